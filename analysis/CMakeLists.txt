@@ -1,0 +1,1 @@
+# Frequency-domain tools (hpp_frob_design, later hpp_analyze).

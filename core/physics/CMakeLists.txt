@@ -1,0 +1,1 @@
+# Sources of core/physics are added here with target_sources(hpp_core PRIVATE ...).

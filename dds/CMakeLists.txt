@@ -1,0 +1,1 @@
+# The one Fast DDS layer (RAII participant, typed readers/writers, DDS bus): issue #3.

@@ -1,0 +1,6 @@
+add_subdirectory(time)
+add_subdirectory(lti)
+add_subdirectory(control)
+add_subdirectory(physics)
+add_subdirectory(bus)
+add_subdirectory(dds)

@@ -1,0 +1,1 @@
+# Tests of core/physics: hpp_add_gtest(physics_test SOURCES ... LIBS hpp_core)
