@@ -1,1 +1,5 @@
-# Sources of core/control are added here with target_sources(hpp_core PRIVATE ...).
+# Sources of core/control (time-domain control blocks and asset frequency controllers).
+target_sources(hpp_core PRIVATE
+  first_order_lag.cc
+  rate_limiter.cc
+)

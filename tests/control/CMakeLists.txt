@@ -1,1 +1,6 @@
-# Tests of core/control: hpp_add_gtest(control_test SOURCES ... LIBS hpp_core)
+# Tests of core/control.
+hpp_add_gtest(control_test
+  SOURCES
+    first_order_lag_test.cc
+    rate_limiter_test.cc
+  LIBS hpp_core GTest::gmock)
