@@ -2,9 +2,10 @@
 # Each subfolder appends its sources with target_sources(); no GLOB.
 add_library(hpp_core STATIC)
 target_include_directories(hpp_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hpp_core PUBLIC Eigen3::Eigen PRIVATE hpp_warnings)
+target_link_libraries(hpp_core PUBLIC Eigen3::Eigen yaml-cpp PRIVATE hpp_warnings)
 
 add_subdirectory(time)
+add_subdirectory(config)
 add_subdirectory(lti)
 add_subdirectory(control)
 add_subdirectory(physics)

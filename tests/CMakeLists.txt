@@ -1,4 +1,5 @@
 add_subdirectory(time)
+add_subdirectory(config)
 add_subdirectory(lti)
 add_subdirectory(control)
 add_subdirectory(physics)

@@ -1,0 +1,134 @@
+#include "core/config/config_node.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace hpp {
+namespace {
+
+using ::testing::HasSubstr;
+
+// Runs `f` and returns the ConfigError message (empty if nothing was thrown).
+template <class F>
+std::string ErrorOf(F&& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+constexpr const char* kScenario =
+    "grid:\n"
+    "  inertia_s: 4\n"
+    "  damping_pu: 0.5\n"
+    "plant:\n"
+    "  wt_count: 20\n"
+    "  strategy: frob\n"
+    "events:\n"
+    "  - at_s: 150\n"
+    "    load_step_pu: 0.05\n";
+
+TEST(ConfigNodeTest, ReadsTypedValuesAndNestedSections) {
+  const auto dut = ConfigNode::LoadString(kScenario, "s.yaml");
+  const auto grid = dut.Child("grid");
+  EXPECT_DOUBLE_EQ(grid.Number("inertia_s", Range::Positive()), 4.0);
+  EXPECT_DOUBLE_EQ(grid.Number("damping_pu", Range::NonNegative()), 0.5);
+  EXPECT_DOUBLE_EQ(grid.Number("f_nominal_hz", 50.0, Range::Positive()), 50.0);  // default
+  const auto plant = dut.Child("plant");
+  EXPECT_EQ(plant.Integer("wt_count", 0, 1000), 20);
+  EXPECT_EQ(plant.Choice("strategy", {"frob", "open_loop", "model_based", "none"}), "frob");
+  const auto events = dut.Sequence("events");
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_DOUBLE_EQ(events[0].Number("at_s"), 150.0);
+  EXPECT_DOUBLE_EQ(events[0].Number("load_step_pu"), 0.05);
+  EXPECT_NO_THROW(dut.Finish());
+}
+
+TEST(ConfigNodeTest, OutOfRangeNamesFileLineFieldAndValue) {
+  const auto dut = ConfigNode::LoadString("grid:\n  inertia_s: -4\n", "bad.yaml");
+  const std::string msg = ErrorOf([&] { dut.Child("grid").Number("inertia_s", Range::Positive()); });
+  EXPECT_THAT(msg, HasSubstr("bad.yaml:2:"));
+  EXPECT_THAT(msg, HasSubstr("grid.inertia_s"));
+  EXPECT_THAT(msg, HasSubstr("> 0"));
+  EXPECT_THAT(msg, HasSubstr("-4"));
+}
+
+TEST(ConfigNodeTest, UnknownKeyIsReportedWithHint) {
+  const auto dut = ConfigNode::LoadString("grid:\n  inertia_s: 4\n  dampng_pu: 0.5\n", "t.yaml");
+  const auto grid = dut.Child("grid");
+  grid.Number("inertia_s");
+  grid.Number("damping_pu", 0.5);
+  const std::string msg = ErrorOf([&] { dut.Finish(); });
+  EXPECT_THAT(msg, HasSubstr("t.yaml:3:3"));
+  EXPECT_THAT(msg, HasSubstr("grid.dampng_pu: unknown key"));
+  EXPECT_THAT(msg, HasSubstr("did you mean 'damping_pu'"));
+}
+
+TEST(ConfigNodeTest, UnknownKeyInsideSequenceItem) {
+  const auto dut = ConfigNode::LoadString("events:\n  - at_s: 1\n    lod_step_pu: 0.1\n", "e.yaml");
+  for (const auto& ev : dut.Sequence("events")) {
+    ev.Number("at_s");
+    ev.Number("load_step_pu", 0.0);
+  }
+  EXPECT_THAT(ErrorOf([&] { dut.Finish(); }), HasSubstr("events[0].lod_step_pu: unknown key"));
+}
+
+TEST(ConfigNodeTest, UnreadTopLevelSectionIsUnknown) {
+  const auto dut = ConfigNode::LoadString("grid: {}\nextra:\n  a: 1\n", "u.yaml");
+  dut.OptionalChild("grid");
+  EXPECT_THAT(ErrorOf([&] { dut.Finish(); }), HasSubstr("extra: unknown key"));
+}
+
+TEST(ConfigNodeTest, MalformedYamlGivesLine) {
+  const std::string msg =
+      ErrorOf([] { ConfigNode::LoadString("grid:\n  a: [1, 2\n  b: 3\n", "m.yaml"); });
+  EXPECT_THAT(msg, HasSubstr("m.yaml:"));
+  EXPECT_THAT(msg, HasSubstr("malformed YAML"));
+}
+
+TEST(ConfigNodeTest, MissingFileIsAnError) {
+  EXPECT_THAT(ErrorOf([] { ConfigNode::LoadFile("/nonexistent/x.yaml"); }),
+              HasSubstr("/nonexistent/x.yaml: cannot open file"));
+}
+
+TEST(ConfigNodeTest, WrongTypesAreRefused) {
+  const auto dut = ConfigNode::LoadString(
+      "a: hello\nb: .nan\nc: 3.5\nd: maybe\ne: [1, x]\nf: 7\n", "w.yaml");
+  EXPECT_THAT(ErrorOf([&] { dut.Number("a"); }), HasSubstr("expected a finite number, got 'hello'"));
+  EXPECT_THAT(ErrorOf([&] { dut.Number("b"); }), HasSubstr("expected a finite number"));
+  EXPECT_THAT(ErrorOf([&] { dut.Integer("c", 0, 10); }), HasSubstr("expected an integer"));
+  EXPECT_THAT(ErrorOf([&] { dut.Bool("d"); }), HasSubstr("expected true or false"));
+  EXPECT_THAT(ErrorOf([&] { dut.Numbers("e"); }), HasSubstr("e[1]"));
+  EXPECT_THAT(ErrorOf([&] { dut.Integer("f", 0, 5); }), HasSubstr("in [0, 5], got 7"));
+  EXPECT_THAT(ErrorOf([&] { dut.Choice("a", {"x", "y"}); }), HasSubstr("one of {x, y}"));
+  EXPECT_THAT(ErrorOf([&] { dut.Number("missing"); }), HasSubstr("missing: required number"));
+}
+
+TEST(ConfigNodeTest, OverridesReplaceCreateAndAreLocated) {
+  auto dut = ConfigNode::LoadString(kScenario, "s.yaml");
+  dut.ApplyOverride("grid.inertia_s=6");
+  dut.ApplyOverride("links.plant->asset.delay_s=0.5");
+  EXPECT_DOUBLE_EQ(dut.Child("grid").Number("inertia_s"), 6.0);
+  EXPECT_DOUBLE_EQ(dut.Child("links").Child("plant->asset").Number("delay_s"), 0.5);
+  dut.ApplyOverride("grid.damping_pu=-1");
+  EXPECT_THAT(ErrorOf([&] { dut.Child("grid").Number("damping_pu", Range::NonNegative()); }),
+              HasSubstr("(--set grid.damping_pu)"));
+  EXPECT_THAT(ErrorOf([&] { dut.ApplyOverride("novalue"); }), HasSubstr("key.path=value"));
+  EXPECT_THAT(ErrorOf([&] { dut.ApplyOverride("grid.inertia_s.x=1"); }),
+              HasSubstr("is not a section"));
+}
+
+TEST(ConfigNodeTest, RangeDescriptions) {
+  EXPECT_EQ(Range::Positive().Describe(), "> 0");
+  EXPECT_EQ(Range::Closed(0, 1).Describe(), "in [0, 1]");
+  EXPECT_EQ(Range::HalfOpen(0, 50).Describe(), "in [0, 50)");
+  EXPECT_FALSE(Range::HalfOpen(0, 50).Contains(50));
+  EXPECT_TRUE(Range::HalfOpen(0, 50).Contains(0));
+}
+
+}  // namespace
+}  // namespace hpp
