@@ -6,6 +6,7 @@ target_link_libraries(hpp_core PUBLIC Eigen3::Eigen yaml-cpp PRIVATE hpp_warning
 
 add_subdirectory(time)
 add_subdirectory(config)
+add_subdirectory(metrics)
 add_subdirectory(lti)
 add_subdirectory(control)
 add_subdirectory(physics)

@@ -1,5 +1,6 @@
 add_subdirectory(time)
 add_subdirectory(config)
+add_subdirectory(metrics)
 add_subdirectory(lti)
 add_subdirectory(control)
 add_subdirectory(physics)

@@ -1,0 +1,1 @@
+target_sources(hpp_core PRIVATE event_metrics.cc)
