@@ -2,4 +2,6 @@
 target_sources(hpp_core PRIVATE
   first_order_lag.cc
   rate_limiter.cc
+  saturation.cc
+  pi_controller.cc
 )

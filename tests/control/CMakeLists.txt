@@ -3,4 +3,6 @@ hpp_add_gtest(control_test
   SOURCES
     first_order_lag_test.cc
     rate_limiter_test.cc
+    saturation_test.cc
+    pi_controller_test.cc
   LIBS hpp_core GTest::gmock)
