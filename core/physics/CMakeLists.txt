@@ -1,2 +1,9 @@
-# Sources of core/physics are added here with target_sources(hpp_core PRIVATE ...).
+# Sources of core/physics: grid model, PoC/frequency meters, PV block, battery, seeded RNG.
+target_sources(hpp_core PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/random.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/power_system.cc
+)
+# Bit-for-bit reproducible random streams: no fused multiply-add contraction (see random.h).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/random.cc TARGET_DIRECTORY hpp_core
+  PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 add_subdirectory(wind)

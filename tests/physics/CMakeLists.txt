@@ -1,2 +1,6 @@
-# Tests of core/physics: hpp_add_gtest(physics_test SOURCES ... LIBS hpp_core)
+# Tests of core/physics (the wind turbine has its own folder).
+hpp_add_gtest(physics_test
+  SOURCES
+    power_system_test.cc
+  LIBS hpp_core GTest::gmock)
 add_subdirectory(wind)
