@@ -4,4 +4,6 @@ target_sources(hpp_core PRIVATE
   rate_limiter.cc
   saturation.cc
   pi_controller.cc
+  fcr_droop.cc
+  ffr_trapezoid.cc
 )

@@ -5,4 +5,6 @@ hpp_add_gtest(control_test
     rate_limiter_test.cc
     saturation_test.cc
     pi_controller_test.cc
+    fcr_droop_test.cc
+    ffr_trapezoid_test.cc
   LIBS hpp_core GTest::gmock)
