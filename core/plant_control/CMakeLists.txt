@@ -1,0 +1,1 @@
+target_sources(hpp_core PRIVATE reserve_dispatch.cc)

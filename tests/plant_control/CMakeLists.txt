@@ -1,0 +1,1 @@
+hpp_add_gtest(plant_control_test SOURCES reserve_dispatch_test.cc LIBS hpp_core)
