@@ -6,4 +6,6 @@ target_sources(hpp_core PRIVATE
   pi_controller.cc
   fcr_droop.cc
   ffr_trapezoid.cc
+  asset_fc.cc
+  asset_controller.cc
 )

@@ -7,4 +7,6 @@ hpp_add_gtest(control_test
     pi_controller_test.cc
     fcr_droop_test.cc
     ffr_trapezoid_test.cc
+    asset_fc_test.cc
+    asset_controller_test.cc
   LIBS hpp_core GTest::gmock)
