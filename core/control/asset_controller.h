@@ -14,8 +14,10 @@
 //      limiter: the paper requires fast FC to be unaffected by ramp-rate limits.
 //   5. Limits (rest of C_A2): clamp to [p_min_mw, p_available_mw] where p_available_mw comes
 //      from the device each step. If p_available_mw < p_min_mw, the available power wins.
-//   Only the sum is clamped; the lag and ramp states are not, so they never wind up into
-//   the limit beyond the setpoint they follow (they follow P*, not the clamp).
+//   Only the sum is clamped; the lag and ramp states follow P* and are not clamped. So
+//   while p_available_mw < setpoint part the order sits at the available power, and when
+//   the available power recovers the order follows it at the resource's own pace (not the
+//   ramp). The watchdog timer counts double seconds from Reset or the last new setpoint.
 //
 // FFR/FCR keep working whatever the watchdog does (the plant controller may be gone).
 // Inputs (AssetControllerInput): setpoint P*_i [MW] with a flag telling whether a new one

@@ -134,6 +134,18 @@ TEST(PiControllerTest, BumplessResetGivesExactlyRequestedOutput) {
   }
 }
 
+TEST(PiControllerTest, ExplicitTrackingGainOverridesDefault) {
+  auto p = Limited(AntiWindup::kBackCalculation);
+  p.tracking_gain_per_s = 20.0;
+  const PiController dut(p);
+  EXPECT_DOUBLE_EQ(dut.tracking_gain_per_s(), 20.0);
+  // One step from a wound-up integrator with e = 0: the excess (I − u_max) decays by
+  // exactly e^{−Kt·dt}.
+  PiControllerState s{3.5};
+  dut.Step(s, 0.0, 0.01);
+  EXPECT_NEAR(s.integral - 1.5, 2.0 * std::exp(-20.0 * 0.01), 1e-12);
+}
+
 TEST(PiControllerTest, InvalidParamsThrowNamingParameter) {
   PiControllerParams p;
   p.kp = -0.3;
