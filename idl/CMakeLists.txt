@@ -22,7 +22,7 @@ endforeach()
 
 # Generated code: compiled without our warning flags (no hpp_warnings).
 add_library(hpp_msgs STATIC ${_types_src})
-target_include_directories(hpp_msgs PUBLIC ${CMAKE_BINARY_DIR}/gen)
+target_include_directories(hpp_msgs SYSTEM PUBLIC ${CMAKE_BINARY_DIR}/gen)
 target_link_libraries(hpp_msgs PUBLIC fastcdr)
 set_target_properties(hpp_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

@@ -1,0 +1,102 @@
+#pragma once
+// The one interface node logic talks to (SPEC R-P2): typed writers and readers of the IDL
+// message types over keyed topics. Implementations: InProcessBus (bus/, no DDS) and DdsBus
+// (dds/). Both deliver through the same Reader<T>, so link models and lockstep visibility are
+// identical.
+//
+//   BusConfig config;            // base step, seed, time mode, link models
+//   InProcessBus bus(config);    // or DdsBus bus(config, dds_options)
+//   Writer<msg::MeterSample> w = bus.CreateWriter<msg::MeterSample>(kTopicMeterSample);
+//   auto r = bus.CreateReader<msg::MeterSample>(kTopicMeterSample, "meter->plant");
+//   r->ExpectProducer(plant_id, {period, offset});  // lockstep barrier input
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <typeindex>
+#include <utility>
+
+#include "bus/input_signal.h"
+#include "bus/link_model.h"
+#include "bus/reader.h"
+#include "bus/writer.h"
+
+namespace hpp {
+
+// Topic names (one keyed topic per kind of data).
+inline constexpr const char* kTopicPlantReference = "hpp/plant_reference";
+inline constexpr const char* kTopicAssetReference = "hpp/asset_reference";
+inline constexpr const char* kTopicAssetMeasurement = "hpp/asset_measurement";
+inline constexpr const char* kTopicPlantMeasurement = "hpp/plant_measurement";
+inline constexpr const char* kTopicMeterSample = "hpp/meter_sample";
+inline constexpr const char* kTopicGridFrequency = "hpp/grid_frequency";
+inline constexpr const char* kTopicOperatorCommand = "hpp/operator_command";
+inline constexpr const char* kTopicAssetDiagnostics = "hpp/asset_diagnostics";
+inline constexpr const char* kTopicPlantDiagnostics = "hpp/plant_diagnostics";
+inline constexpr const char* kTopicLifecycle = "hpp/lifecycle";
+
+struct BusConfig {
+  SimTime base_step = kDefaultBaseStep;
+  std::uint64_t seed = 1;
+  TimeMode mode = TimeMode::kLockstep;
+  double speed_factor = 1.0;  // real-time mode: sim seconds per wall second
+  LinkTable links;
+
+  // Throws std::invalid_argument naming the field and the bad value.
+  void Validate() const;
+};
+
+struct EndpointOptions {
+  // QoS profile name in dds/qos_profiles.xml; empty = the mode's default ("hpp_lockstep" in
+  // lockstep mode, "hpp_measurement" in real-time mode). Ignored by the in-process bus.
+  std::string qos_profile;
+  // Remote endpoints this one must be matched with before WaitForMatched returns true.
+  int min_matched = 0;
+};
+
+class Bus {
+ public:
+  explicit Bus(BusConfig config);
+  virtual ~Bus() = default;
+  Bus(const Bus&) = delete;
+  Bus& operator=(const Bus&) = delete;
+
+  template <BusMessage T>
+  Writer<T> CreateWriter(const std::string& topic, const EndpointOptions& options = {}) {
+    return Writer<T>(CreateRawWriter(EndpointSpec{topic, std::type_index(typeid(T)), options}), topic);
+  }
+
+  // `link_class` names the link model class of this input ("plant->asset", ...; see link_model.h).
+  template <BusMessage T>
+  std::shared_ptr<Reader<T>> CreateReader(const std::string& topic, const std::string& link_class,
+                                          const EndpointOptions& options = {}) {
+    auto reader = std::make_shared<Reader<T>>(topic, link_class, reader_context());
+    AttachReader(EndpointSpec{topic, std::type_index(typeid(T)), options}, reader);
+    return reader;
+  }
+
+  // True when every endpoint has its min_matched remote peers (DDS discovery); false on timeout.
+  virtual bool WaitForMatched(std::chrono::milliseconds timeout) = 0;
+  // True when every written sample is acknowledged by the matched readers; false on timeout.
+  virtual bool WaitForAcknowledgments(std::chrono::milliseconds timeout) = 0;
+
+  const BusConfig& config() const { return config_; }
+  InputSignal& signal() { return signal_; }
+
+ protected:
+  struct EndpointSpec {
+    std::string topic;
+    std::type_index type;
+    EndpointOptions options;
+  };
+  virtual std::unique_ptr<RawWriter> CreateRawWriter(const EndpointSpec& spec) = 0;
+  virtual void AttachReader(const EndpointSpec& spec, std::shared_ptr<ReaderBase> reader) = 0;
+
+ private:
+  ReaderContext reader_context();
+
+  BusConfig config_;
+  InputSignal signal_;
+};
+
+}  // namespace hpp

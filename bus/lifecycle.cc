@@ -1,0 +1,104 @@
+#include "bus/lifecycle.h"
+
+#include <spdlog/spdlog.h>
+
+namespace hpp {
+namespace {
+
+EndpointOptions LifecycleOptions(int min_matched) {
+  EndpointOptions o;
+  o.qos_profile = "hpp_lifecycle";
+  o.min_matched = min_matched;
+  return o;
+}
+
+}  // namespace
+
+LifecycleMember::LifecycleMember(Bus& bus, std::uint32_t node_id, std::string node_name)
+    : bus_(bus),
+      id_(node_id),
+      name_(std::move(node_name)),
+      writer_(bus.CreateWriter<msg::Lifecycle>(kTopicLifecycle, LifecycleOptions(0))),
+      reader_(bus.CreateReader<msg::Lifecycle>(kTopicLifecycle, "clock", LifecycleOptions(0))) {}
+
+void LifecycleMember::Send(msg::LifecycleKind kind, const std::string& text) {
+  msg::Lifecycle m;
+  m.id(id_);
+  m.kind(kind);
+  m.node_name(name_);
+  m.text(text);
+  writer_.Write(m, kZeroTime);
+}
+
+void LifecycleMember::AnnounceReady() { Send(msg::LIFECYCLE_READY, ""); }
+void LifecycleMember::AnnounceDone(const std::string& text) { Send(msg::LIFECYCLE_DONE, text); }
+
+std::optional<SimTime> LifecycleMember::WaitForStart(std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  std::uint64_t seen = bus_.signal().count();
+  while (true) {
+    for (const auto& m : reader_->TakeArrivedRaw()) {
+      if (m.kind() == msg::LIFECYCLE_START) return SimTime::FromNanoseconds(m.run_end_ns());
+    }
+    if (std::chrono::steady_clock::now() >= deadline) {
+      spdlog::error("lifecycle: node '{}' ({}) got no START within {} ms", name_, id_, timeout.count());
+      return std::nullopt;
+    }
+    seen = bus_.signal().WaitChange(seen, deadline);
+  }
+}
+
+LifecycleMaster::LifecycleMaster(Bus& bus, std::uint32_t master_id)
+    : bus_(bus),
+      id_(master_id),
+      writer_(bus.CreateWriter<msg::Lifecycle>(kTopicLifecycle, LifecycleOptions(0))),
+      reader_(bus.CreateReader<msg::Lifecycle>(kTopicLifecycle, "clock", LifecycleOptions(0))) {}
+
+bool LifecycleMaster::WaitFor(const std::vector<std::uint32_t>& ids, bool done,
+                              std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  std::uint64_t seen = bus_.signal().count();
+  while (true) {
+    for (const auto& m : reader_->TakeArrivedRaw()) {
+      if (m.id() == id_) continue;
+      if (m.kind() == msg::LIFECYCLE_READY) ready_.insert(m.id());
+      if (m.kind() == msg::LIFECYCLE_DONE) {
+        ready_.insert(m.id());
+        done_.insert(m.id());
+      }
+    }
+    const auto& have = done ? done_ : ready_;
+    std::vector<std::uint32_t> missing;
+    for (auto id : ids) {
+      if (!have.count(id)) missing.push_back(id);
+    }
+    if (missing.empty()) return true;
+    if (std::chrono::steady_clock::now() >= deadline) {
+      std::string list;
+      for (auto id : missing) list += (list.empty() ? "" : ", ") + std::to_string(id);
+      spdlog::error("lifecycle: no {} from node(s) {} within {} ms", done ? "DONE" : "READY", list,
+                    timeout.count());
+      return false;
+    }
+    seen = bus_.signal().WaitChange(seen, deadline);
+  }
+}
+
+bool LifecycleMaster::WaitForReady(const std::vector<std::uint32_t>& ids, std::chrono::milliseconds timeout) {
+  return WaitFor(ids, false, timeout);
+}
+
+bool LifecycleMaster::WaitForDone(const std::vector<std::uint32_t>& ids, std::chrono::milliseconds timeout) {
+  return WaitFor(ids, true, timeout);
+}
+
+void LifecycleMaster::Start(SimTime run_end) {
+  msg::Lifecycle m;
+  m.id(id_);
+  m.kind(msg::LIFECYCLE_START);
+  m.run_end_ns(run_end.ns());
+  m.node_name("master");
+  writer_.Write(m, kZeroTime);
+}
+
+}  // namespace hpp

@@ -1,0 +1,62 @@
+#pragma once
+// Start/stop handshake of a lockstep run: two rounds per run, none per tick.
+//
+//   member (every node)                       master (grid_node or the launcher)
+//   create endpoints, WaitForMatched
+//   AnnounceReady() ------- READY(id) ------> WaitForReady({ids})
+//   WaitForStart()  <------ START(run_end) --- Start(run_end)
+//   ... ticks t < run_end ...
+//   WaitForAcknowledgments, AnnounceDone() -> WaitForDone({ids})
+//
+// Topic kTopicLifecycle with QoS profile "hpp_lifecycle" (reliable, transient-local, KEEP_LAST 1
+// per key), so a late joiner still sees START and the master still sees READY. Key = node id; the
+// master uses its own id. DONE implies READY.
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "bus/bus.h"
+#include "idl/hpp_msgs.h"
+
+namespace hpp {
+
+class LifecycleMember {
+ public:
+  LifecycleMember(Bus& bus, std::uint32_t node_id, std::string node_name);
+  void AnnounceReady();
+  // The run end from START, or nullopt (logged) on timeout.
+  std::optional<SimTime> WaitForStart(std::chrono::milliseconds timeout);
+  void AnnounceDone(const std::string& text = "");
+
+ private:
+  void Send(msg::LifecycleKind kind, const std::string& text);
+  Bus& bus_;
+  std::uint32_t id_;
+  std::string name_;
+  Writer<msg::Lifecycle> writer_;
+  std::shared_ptr<Reader<msg::Lifecycle>> reader_;
+};
+
+class LifecycleMaster {
+ public:
+  LifecycleMaster(Bus& bus, std::uint32_t master_id);
+  // True when every id reported READY (or DONE); false (logged, names the missing) on timeout.
+  bool WaitForReady(const std::vector<std::uint32_t>& ids, std::chrono::milliseconds timeout);
+  void Start(SimTime run_end);
+  bool WaitForDone(const std::vector<std::uint32_t>& ids, std::chrono::milliseconds timeout);
+
+ private:
+  bool WaitFor(const std::vector<std::uint32_t>& ids, bool done, std::chrono::milliseconds timeout);
+  Bus& bus_;
+  std::uint32_t id_;
+  Writer<msg::Lifecycle> writer_;
+  std::shared_ptr<Reader<msg::Lifecycle>> reader_;
+  std::set<std::uint32_t> ready_, done_;
+};
+
+}  // namespace hpp

@@ -1,0 +1,61 @@
+#pragma once
+// Running lockstep nodes (SPEC R-T2, R-P2).
+//
+// A LockstepNode is node logic with a tick schedule: at each tick t it Takes the inputs visible
+// at t, computes, and writes its outputs stamped t (exactly one sample per (topic, key) it
+// produces, which is what lets its receivers use the data as the barrier).
+//
+// RunLockstep: one node in its own process (over DDS); waits at the gate before every tick.
+// InProcessScheduler: many nodes in one process over the in-process bus; advances time straight
+// to the next tick at which any node is scheduled and ticks every node scheduled then. Thanks to
+// the lookahead of one base step the order of the nodes within a tick does not matter.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bus/lockstep_gate.h"
+#include "bus/node_schedule.h"
+
+namespace hpp {
+
+class LockstepNode {
+ public:
+  virtual ~LockstepNode() = default;
+  virtual std::string name() const = 0;
+  virtual NodeSchedule schedule() const = 0;
+  virtual void Tick(SimTime t) = 0;
+};
+
+struct LockstepRunResult {
+  std::int64_t ticks = 0;
+  std::optional<MissingInput> failure;  // set when an input did not arrive within the grace
+};
+
+// Ticks `node` at its scheduled ticks t < end; stops at the first gate failure.
+LockstepRunResult RunLockstep(LockstepNode& node, LockstepGate& gate, SimTime end);
+
+class InProcessScheduler {
+ public:
+  explicit InProcessScheduler(SimTime base_step);
+  // The gate (optional) is waited on before each tick. Over the in-process bus nothing can be
+  // missing unless a producer does not follow its declared schedule; over an asynchronous bus
+  // (DDS in one thread, used by the tests) the wait covers the transport. A missing input after
+  // the gate's grace throws std::logic_error.
+  void Add(LockstepNode& node, LockstepGate* gate = nullptr);
+  // Runs all nodes for t < end; returns the number of node ticks.
+  std::int64_t Run(SimTime end);
+
+ private:
+  struct Entry {
+    LockstepNode* node;
+    LockstepGate* gate;
+    NodeSchedule schedule;
+    SimTime next;
+  };
+  SimTime base_step_;
+  std::vector<Entry> entries_;
+};
+
+}  // namespace hpp

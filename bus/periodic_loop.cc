@@ -1,0 +1,56 @@
+#include "bus/periodic_loop.h"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+namespace hpp {
+
+void PeriodicLoopParams::Validate() const {
+  if (period <= kZeroTime) {
+    throw std::invalid_argument("PeriodicLoopParams: period must be > 0, got " + period.ToString());
+  }
+  if (!(std::isfinite(speed_factor) && speed_factor > 0.0)) {
+    std::ostringstream os;
+    os << "PeriodicLoopParams: speed_factor must be finite and > 0, got " << speed_factor;
+    throw std::invalid_argument(os.str());
+  }
+}
+
+PeriodicLoop::PeriodicLoop(PeriodicLoopParams params) : params_(params) { params_.Validate(); }
+
+PeriodicLoopStats PeriodicLoop::Run(SimTime end, const std::function<bool(SimTime)>& tick) const {
+  using Clock = std::chrono::steady_clock;
+  PeriodicLoopStats stats;
+  const auto start = Clock::now();
+  auto slot = [&](std::int64_t k) {
+    const double wall_ns = static_cast<double>(params_.period.ns()) * static_cast<double>(k) / params_.speed_factor;
+    return start + std::chrono::nanoseconds(static_cast<std::int64_t>(wall_ns));
+  };
+  auto last_log = start - std::chrono::seconds(1);
+  std::int64_t unlogged = 0;
+  for (std::int64_t k = 0; params_.period * k < end; ++k) {
+    const auto w = slot(k);
+    std::this_thread::sleep_until(w);
+    const auto late = std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - w).count();
+    if (late > stats.max_start_late_ns) stats.max_start_late_ns = late;
+    ++stats.ticks;
+    if (!tick(params_.period * k)) break;
+    if (Clock::now() > slot(k + 1)) {
+      ++stats.overruns;
+      ++unlogged;
+      if (Clock::now() - last_log >= std::chrono::seconds(1)) {
+        spdlog::warn("periodic loop: {} overrun(s), latest at tick {}", unlogged, (params_.period * k).ToString());
+        last_log = Clock::now();
+        unlogged = 0;
+      }
+    }
+  }
+  return stats;
+}
+
+}  // namespace hpp

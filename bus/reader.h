@@ -1,0 +1,190 @@
+#pragma once
+// Receiving side of the bus: every reader input is declared with its link class; the link model
+// (bus/link_model.h) is applied here, in the receiving process (SPEC R-T4).
+//
+// Visibility rule (lockstep, R-T2): a sample stamped t_p on a link with drawn delay d becomes
+// visible at  v = t_p + base_step + d  (keep_order: never before an earlier sample of the same
+// link). Take(now) returns the samples with v <= now, so a node that calls Take at its ticks sees a
+// sample at its first tick >= v: zero delay -> tick k+1, delay d -> tick k+1+d/base_step.
+// Real-time mode (R-T3): the sample is held d / speed_factor of wall time after its arrival, and
+// Take(now) returns those whose hold is over (now is ignored). Each delivered sample carries its
+// delivery wall stamp, so wall_recv_ns - wall_send_ns is the one-way latency including the hold.
+//
+// Lockstep barrier: a reader knows which producers (key + tick schedule) it expects. At tick t
+// every sample stamped <= t - base_step must have arrived (FirstMissing). Samples of one writer
+// arrive in order, so the highest stamp seen per key is the progress of that producer.
+//
+// Threads: PushRaw may run on any thread (a DDS listener); all other members are for the one
+// node thread that owns the reader.
+
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "bus/counter_random.h"
+#include "bus/input_signal.h"
+#include "bus/link_model.h"
+#include "bus/message_traits.h"
+#include "bus/node_schedule.h"
+#include "core/time/sim_time.h"
+
+namespace hpp {
+
+enum class TimeMode { kLockstep, kRealTime };
+
+// What a reader needs from its bus (lives as long as the bus).
+struct ReaderContext {
+  const LinkTable* links = nullptr;
+  std::uint64_t seed = 0;
+  SimTime base_step = kDefaultBaseStep;
+  TimeMode mode = TimeMode::kLockstep;
+  double speed_factor = 1.0;
+  InputSignal* signal = nullptr;
+};
+
+struct MissingInput {
+  std::string topic;
+  std::uint32_t key = 0;
+  std::int64_t stamp_ns = 0;       // the stamp still missing
+  std::int64_t highest_stamp_ns;   // highest stamp received so far (INT64_MIN: none)
+  std::string ToString() const;
+};
+
+class ReaderBase {
+ public:
+  ReaderBase(std::string topic, std::string link_class, ReaderContext context);
+  virtual ~ReaderBase() = default;
+  ReaderBase(const ReaderBase&) = delete;
+  ReaderBase& operator=(const ReaderBase&) = delete;
+
+  const std::string& topic() const { return topic_; }
+  const std::string& link_class() const { return link_class_; }
+
+  // Declares that the producer of `key` writes one sample at each tick of `schedule`.
+  void ExpectProducer(std::uint32_t key, const NodeSchedule& schedule);
+  // First expected sample due at tick t (stamp <= t - base_step) that has not arrived yet.
+  std::optional<MissingInput> FirstMissing(SimTime t) const;
+  std::optional<std::int64_t> HighestStamp(std::uint32_t key) const;
+
+  std::uint64_t arrived_count() const;
+  std::uint64_t dropped_count() const { return dropped_; }
+
+  // Transport side: a copy of one sample of the reader's type (any thread).
+  virtual void PushRaw(const void* sample, std::int64_t wall_arrival_ns) = 0;
+
+ protected:
+  void NoteArrivalLocked(std::uint32_t key, std::int64_t stamp_ns);
+
+  std::string topic_;
+  std::string link_class_;
+  ReaderContext context_;
+  std::vector<std::pair<std::uint32_t, NodeSchedule>> expected_;
+  mutable std::mutex mutex_;  // guards the inbox of the derived class and highest_, arrived_
+  std::unordered_map<std::uint32_t, std::int64_t> highest_;
+  std::uint64_t arrived_ = 0;
+  std::uint64_t dropped_ = 0;
+};
+
+template <BusMessage T>
+class Reader final : public ReaderBase {
+ public:
+  struct Item {
+    T sample;
+    std::int64_t visible_ns;    // lockstep: sim ns; real-time: steady-clock ns
+    std::int64_t wall_recv_ns;  // wall clock at delivery by Take
+  };
+
+  using ReaderBase::ReaderBase;
+
+  void PushRaw(const void* sample, std::int64_t wall_arrival_ns) override {
+    const T& s = *static_cast<const T*>(sample);
+    {
+      std::lock_guard lock(mutex_);
+      inbox_.push_back({s, SteadyNowNs()});
+      NoteArrivalLocked(s.id(), s.stamp_ns());
+    }
+    (void)wall_arrival_ns;
+    if (context_.signal != nullptr) context_.signal->Notify();
+  }
+
+  // Samples visible at `now`, ordered by (visible, key, seq). Valid until the next Take.
+  const std::vector<Item>& Take(SimTime now) {
+    Drain();
+    const std::int64_t limit = context_.mode == TimeMode::kLockstep ? now.ns() : SteadyNowNs();
+    out_.clear();
+    auto split = std::stable_partition(pending_.begin(), pending_.end(),
+                                       [limit](const Item& i) { return i.visible_ns > limit; });
+    out_.assign(std::make_move_iterator(split), std::make_move_iterator(pending_.end()));
+    pending_.erase(split, pending_.end());
+    std::sort(out_.begin(), out_.end(), [](const Item& a, const Item& b) {
+      if (a.visible_ns != b.visible_ns) return a.visible_ns < b.visible_ns;
+      if (a.sample.id() != b.sample.id()) return a.sample.id() < b.sample.id();
+      return a.sample.seq() < b.sample.seq();
+    });
+    const std::int64_t wall = WallNowNs();
+    for (auto& i : out_) i.wall_recv_ns = wall;
+    return out_;
+  }
+
+  // Everything that has arrived, in arrival order, bypassing the link model (lifecycle).
+  std::vector<T> TakeArrivedRaw() {
+    std::vector<T> out;
+    std::lock_guard lock(mutex_);
+    for (auto& a : inbox_) out.push_back(std::move(a.sample));
+    inbox_.clear();
+    return out;
+  }
+
+  std::size_t pending_count() const { return pending_.size(); }
+
+ private:
+  struct Arrival {
+    T sample;
+    std::int64_t steady_ns;
+  };
+
+  void Drain() {
+    {
+      std::lock_guard lock(mutex_);
+      scratch_.swap(inbox_);
+    }
+    for (auto& a : scratch_) {
+      const std::uint32_t key = a.sample.id();
+      auto& link = links_[key];
+      if (link.hash == 0) link.hash = HashLinkName(LinkTable::LinkName(link_class_, key)) | 1u;
+      const LinkModelParams& model = context_.links->Resolve(link_class_, key, a.sample.stamp_ns());
+      const LinkDecision d = DecideLink(model, context_.seed, link.hash, a.sample.stamp_ns(), a.sample.seq());
+      if (!d.delivered) {
+        ++dropped_;
+        continue;
+      }
+      std::int64_t visible;
+      if (context_.mode == TimeMode::kLockstep) {
+        visible = a.sample.stamp_ns() + context_.base_step.ns() + d.delay_ns;
+      } else {
+        visible = a.steady_ns + static_cast<std::int64_t>(static_cast<double>(d.delay_ns) / context_.speed_factor);
+      }
+      visible = ApplyKeepOrder(model, link.order, visible);
+      pending_.push_back({std::move(a.sample), visible, 0});
+    }
+    scratch_.clear();
+  }
+
+  struct LinkSlot {
+    std::uint64_t hash = 0;
+    LinkOrderState order;
+  };
+  std::vector<Arrival> inbox_;    // guarded by mutex_
+  std::vector<Arrival> scratch_;  // node thread
+  std::vector<Item> pending_;
+  std::vector<Item> out_;
+  std::unordered_map<std::uint32_t, LinkSlot> links_;
+};
+
+}  // namespace hpp

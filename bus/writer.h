@@ -1,0 +1,54 @@
+#pragma once
+// Sending side of the bus. Write() fills the header fields of the sample (stamp_ns, seq per key,
+// wall_send_ns) and hands it to the transport. One Writer per (node, topic).
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bus/message_traits.h"
+#include "core/time/sim_time.h"
+
+namespace hpp {
+
+// Type-erased transport endpoint (in-process or DDS).
+class RawWriter {
+ public:
+  virtual ~RawWriter() = default;
+  virtual void WriteRaw(const void* sample) = 0;
+};
+
+template <BusMessage T>
+class Writer {
+ public:
+  Writer(std::unique_ptr<RawWriter> raw, std::string topic) : raw_(std::move(raw)), topic_(std::move(topic)) {}
+
+  // Stamps the sample with the producer tick time `stamp`, the next seq of its key and the wall
+  // clock, then sends it.
+  void Write(T& sample, SimTime stamp) {
+    sample.stamp_ns(stamp.ns());
+    sample.seq(NextSeq(sample.id()));
+    sample.wall_send_ns(WallNowNs());
+    raw_->WriteRaw(&sample);
+  }
+
+  const std::string& topic() const { return topic_; }
+
+ private:
+  std::uint64_t NextSeq(std::uint32_t key) {
+    for (auto& [k, s] : seq_) {
+      if (k == key) return s++;
+    }
+    seq_.emplace_back(key, 1);
+    return 0;
+  }
+
+  std::unique_ptr<RawWriter> raw_;
+  std::string topic_;
+  std::vector<std::pair<std::uint32_t, std::uint64_t>> seq_;
+};
+
+}  // namespace hpp
