@@ -6,5 +6,7 @@ hpp_add_gtest(physics_test
     band_limited_noise_test.cc
     poc_meter_test.cc
     frequency_meter_test.cc
+    pv_block_test.cc
+    battery_test.cc
   LIBS hpp_core GTest::gmock)
 add_subdirectory(wind)
