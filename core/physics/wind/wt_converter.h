@@ -22,11 +22,15 @@
 // δ5/δ6 = 0.1, so the all-upper-bound set (δ4 = 0.1) sits exactly on the stability
 // boundary (an undamped mode at sqrt(δ5/(2H_dc·δ4)) = 150 rad/s); see DcLoopStable().
 //
-// Discrete form: internal sub-steps h ≤ max_substep_s (default 0.25 ms), blocks updated in
+// Discrete form: internal sub-steps h ≤ max_substep_s (default 0.1 ms), blocks updated in
 // signal order: PI integrators by forward Euler, current loops by the exact exponential
-// update (FirstOrderLag, stable for any T_cc ≥ 1 ms), DC link by forward Euler with the
-// new P_msc. P_msc and P_gsc are limited to [0, p_max_pu] (no motoring, current limit) and
-// the PI integrators to the same range (anti-windup). P_order is clamped to [0, p_max_pu].
+// update (FirstOrderLag, unconditionally stable, so T_cc = 1 ms is no problem), DC link by
+// forward Euler with the new P_msc. The sequential update is first-order accurate: at
+// h = 0.1 ms the unit-step response deviates from the exact linear one by about 0.2 % of
+// the step (measured in wt_converter_test). A caller step of 1 ms gives 10 sub-steps. P_msc and P_gsc are limited to [0, p_max_pu] (no motoring, current limit) and
+// the PI integrators to the same range (anti-windup; large steps at the upper-bound δ set
+// do reach the integrator limit, so their response is not linear). P_order is clamped to
+// [0, p_max_pu].
 
 #include <vector>
 
@@ -43,7 +47,7 @@ struct WtConverterParams {
   double ki_vc_gsc = 150.0;   // δ6, GSC DC-voltage integral gain [pu/(pu·s)]
   double two_h_dc_s = 0.01;   // 2·H_dc of the DC-link capacitor
   double p_max_pu = 1.1;      // converter power (current) limit
-  double max_substep_s = 0.25e-3;
+  double max_substep_s = 0.1e-3;
   void Validate() const;
 
   // The paper's §IV-C-1 ranges: all six δ at their lower / upper bounds (other fields
