@@ -2,7 +2,8 @@
 // Assembled Type 4 wind turbine (default 3 MW): aerodynamics + two-mass drive train +
 // turbine control (torque and pitch) + converter active-power chain (δ1…δ6).
 //
-// Signal flow per internal sub-step h (≤ substep_s, default 0.25 ms), all in pu of rating:
+// Signal flow per internal sub-step h (≤ substep_s, default 0.25 ms; the converter splits h
+// further into its own ≤ 0.1 ms sub-steps), all in pu of rating:
 //   ω_ref   = min(1, (1 + speed_margin_pu)·ω_opt(v)/ω_rated)   pitch speed reference
 //   β       = PitchControl(ω_gen − ω_ref)                        [deg]
 //   P_aero  = ½ρAv³Cp(λ(ω_wtr, v), β),   T_aero = P_aero/ω_wtr
