@@ -39,9 +39,16 @@ PiController::PiController(const PiControllerParams& params) : params_(params) {
 
 PiControllerOutput PiController::StepWithDiagnostics(PiControllerState& state, double e,
                                                      double dt_s) const {
+  return StepWithLimits(state, e, dt_s, params_.u_min, params_.u_max);
+}
+
+PiControllerOutput PiController::StepWithLimits(PiControllerState& state, double e, double dt_s,
+                                                double u_min, double u_max) const {
+  // Inverted limits (u_min > u_max) collapse to u_max: the tighter upper bound wins.
+  u_min = std::min(u_min, u_max);
   PiControllerOutput out;
   out.u_unsaturated = params_.kp * e + state.integral;
-  out.u = std::clamp(out.u_unsaturated, params_.u_min, params_.u_max);
+  out.u = std::clamp(out.u_unsaturated, u_min, u_max);
   out.saturated = out.u != out.u_unsaturated;
   const double h = dt_s > 0.0 ? dt_s : 0.0;
   const double increment = params_.ki * e * h;
@@ -51,8 +58,8 @@ PiControllerOutput PiController::StepWithDiagnostics(PiControllerState& state, d
       state.integral += increment;
       break;
     case AntiWindup::kClamping: {
-      const bool pushes_up = out.u_unsaturated > params_.u_max && increment > 0.0;
-      const bool pushes_down = out.u_unsaturated < params_.u_min && increment < 0.0;
+      const bool pushes_up = out.u_unsaturated > u_max && increment > 0.0;
+      const bool pushes_down = out.u_unsaturated < u_min && increment < 0.0;
       if (!pushes_up && !pushes_down) state.integral += increment;
       break;
     }

@@ -65,6 +65,10 @@ class PiController {
   double Step(PiControllerState& state, double e, double dt_s) const;
   // Same, with diagnostics.
   PiControllerOutput StepWithDiagnostics(PiControllerState& state, double e, double dt_s) const;
+  // Same, with output limits given for this step instead of the params' (a plant controller's
+  // range follows the weather). If u_min > u_max, u_max wins.
+  PiControllerOutput StepWithLimits(PiControllerState& state, double e, double dt_s, double u_min,
+                                    double u_max) const;
 
   // Bumpless initialisation: sets I so that the next Step with error e_now outputs u_now
   // (u_now is clamped to the output limits first).

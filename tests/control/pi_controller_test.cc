@@ -53,6 +53,23 @@ TEST(PiControllerTest, ClampingStopsIntegratorWhileSaturated) {
   EXPECT_EQ(s.integral, frozen);
 }
 
+TEST(PiControllerTest, PerStepLimitsOverrideParamsAndStopTheIntegrator) {
+  // Params allow +-1.5; a step-wise limit of 0.8 (e.g. less wind) must clamp and freeze.
+  const PiController dut(Limited(AntiWindup::kClamping));
+  PiControllerState s;
+  for (int k = 0; k < 500; ++k) {
+    const auto out = dut.StepWithLimits(s, 0.2, 0.01, -1.5, 0.8);
+    EXPECT_LE(out.u, 0.8);
+  }
+  // Saturates once 1 + I > 0.8, i.e. immediately (I would need to be < -0.2): no integration.
+  EXPECT_EQ(s.integral, 0.0);
+  // Limits widen again: integration resumes at once.
+  dut.StepWithLimits(s, 0.2, 0.01, -1.5, 1.5);
+  EXPECT_NEAR(s.integral, 5.0 * 0.2 * 0.01, 1e-15);
+  // Inverted limits collapse to the upper one.
+  EXPECT_DOUBLE_EQ(dut.StepWithLimits(s, 0.2, 0.01, 1.0, 0.5).u, 0.5);
+}
+
 TEST(PiControllerTest, BackCalculationBleedsIntegratorToTrackingEquilibrium) {
   const PiController dut(Limited(AntiWindup::kBackCalculation));
   EXPECT_DOUBLE_EQ(dut.tracking_gain_per_s(), 1.0);  // Ki/Kp
