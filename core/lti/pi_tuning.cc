@@ -127,6 +127,29 @@ PiTuningResult TunePi(const TransferFunction& plant, const PiTuningTargets& targ
   const PhaseModel phase(plant);
   const double pm = targets.phase_margin_deg;
   const double target_bw_rad_s = 2.0 * std::numbers::pi * targets.bandwidth_hz;
+  if (targets.definition == BandwidthDefinition::kCrossover) {
+    PiTuningResult r;
+    const Trial t = Evaluate(plant, phase, pm, target_bw_rad_s);
+    std::ostringstream msg;
+    if (!t.admissible) {
+      msg << "phase margin " << pm << " deg at crossover " << targets.bandwidth_hz
+          << " Hz needs a PI phase of " << -180.0 + pm - phase.PhaseDeg(target_bw_rad_s)
+          << " deg, outside (-90, 0); no gains returned";
+      r.message = msg.str();
+      return r;
+    }
+    r.kp = t.kp;
+    r.ki = t.ki;
+    const TransferFunction loop = MakePi(r.kp, r.ki) * plant;
+    r.bandwidth_hz = ClosedLoopBandwidthHz(loop);
+    r.phase_margin_deg = PhaseMarginDeg(loop, &r.crossover_rad_s);
+    r.feasible = ClosedLoopStable(loop);
+    msg << (r.feasible ? "met" : "closed loop unstable with") << " crossover "
+        << r.crossover_rad_s / (2.0 * std::numbers::pi) << " Hz, phase margin "
+        << r.phase_margin_deg << " deg (closed-loop -3 dB bandwidth " << r.bandwidth_hz << " Hz)";
+    r.message = msg.str();
+    return r;
+  }
 
   // Log grid of trial crossovers, 40 per decade, 1e-3..1e3 times the target bandwidth.
   const int n_grid = 241;

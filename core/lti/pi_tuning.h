@@ -22,9 +22,18 @@
 
 namespace hpp {
 
+// What "bandwidth" means in the targets.
+//   kClosedLoop3Db  the −3 dB frequency of T = C G/(1 + C G) (the method above).
+//   kCrossover      the gain-crossover frequency of L = C G (MATLAB pidtune's "wc"). Then the
+//                   two conditions fix Kp and Ki in closed form at ω_gc = 2π·bandwidth_hz.
+// The paper's pair (0.25 Hz, 150°) is reachable only in the crossover sense: a 150° margin leaves
+// a PI about 30° of lag, which caps the −3 dB bandwidth of T well below the crossover.
+enum class BandwidthDefinition { kClosedLoop3Db, kCrossover };
+
 struct PiTuningTargets {
   double bandwidth_hz = 0.25;
   double phase_margin_deg = 150.0;
+  BandwidthDefinition definition = BandwidthDefinition::kClosedLoop3Db;
   // bandwidth_hz > 0; phase_margin_deg in (0, 180). Throws std::invalid_argument.
   void Validate() const;
 };

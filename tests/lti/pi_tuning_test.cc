@@ -98,6 +98,26 @@ TEST(PiTuningTest, DefaultTargetsAreUnreachableForPaperLikePlants) {
   }
 }
 
+// In the crossover sense the paper's targets are reachable; check the loop independently:
+// |C G| = 1 and 180° + arg(C G) = 150° at ω = 2π·0.25.
+TEST(PiTuningTest, PaperTargetsMetAsCrossoverFrequency) {
+  const TransferFunction g = TransferFunction::FirstOrderLag(0.2);
+  PiTuningTargets targets;
+  targets.definition = BandwidthDefinition::kCrossover;
+  const PiTuningResult dut = TunePi(g, targets);
+  ASSERT_TRUE(dut.feasible) << dut.message;
+  const double w = 2.0 * std::numbers::pi * 0.25;
+  const std::complex<double> l = MakePi(dut.kp, dut.ki).FreqResponse(w) * g.FreqResponse(w);
+  EXPECT_NEAR(std::abs(l), 1.0, 1e-9);
+  EXPECT_NEAR(180.0 + std::arg(l) * 180.0 / std::numbers::pi, 150.0, 1e-6);
+  // Closed form for 1/(τs+1): φ_C = −30° + atan(ωτ); Kp = cos φ_C·|1 + jωτ|, Ki = Kp ω tan(−φ_C).
+  const double phi_c = (-30.0 * std::numbers::pi / 180.0) + std::atan(w * 0.2);
+  const double kp = std::cos(phi_c) * std::hypot(1.0, w * 0.2);
+  EXPECT_NEAR(dut.kp, kp, 1e-9);
+  EXPECT_NEAR(dut.ki, kp * w * std::tan(-phi_c), 1e-9);
+  EXPECT_LT(dut.bandwidth_hz, 0.25);  // the -3 dB bandwidth of T lies below the crossover
+}
+
 TEST(PiTuningTest, UnreachableBandwidthIsFlagged) {
   // Three unit lags: the plant phase is above −30° only below ~0.18 rad/s, so with PM 150°
   // the bandwidth cannot reach 5 Hz.
