@@ -18,8 +18,8 @@ LifecycleMember::LifecycleMember(Bus& bus, std::uint32_t node_id, std::string no
     : bus_(bus),
       id_(node_id),
       name_(std::move(node_name)),
-      writer_(bus.CreateWriter<msg::Lifecycle>(kTopicLifecycle, LifecycleOptions(0))),
-      reader_(bus.CreateReader<msg::Lifecycle>(kTopicLifecycle, "clock", LifecycleOptions(0))) {}
+      writer_(bus.CreateWriter<msg::Lifecycle>(kTopicLifecycle, LifecycleOptions(1))),
+      reader_(bus.CreateReader<msg::Lifecycle>(kTopicLifecycle, "clock", LifecycleOptions(1))) {}
 
 void LifecycleMember::Send(msg::LifecycleKind kind, const std::string& text) {
   msg::Lifecycle m;

@@ -10,7 +10,8 @@
 //
 // Topic kTopicLifecycle with QoS profile "hpp_lifecycle" (reliable, transient-local, KEEP_LAST 1
 // per key), so a late joiner still sees START and the master still sees READY. Key = node id; the
-// master uses its own id. DONE implies READY.
+// master uses its own id. DONE implies READY. A member's lifecycle endpoints ask for one match
+// (the master) in Bus::WaitForMatched.
 
 #include <chrono>
 #include <cstdint>

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <map>
 #include <memory>
@@ -20,6 +21,7 @@
 #include "bus/bus.h"
 #include "bus/counter_random.h"
 #include "bus/lockstep_runner.h"
+#include "bus/periodic_loop.h"
 #include "idl/hpp_msgs.h"
 
 namespace hpp::testing {
@@ -30,6 +32,8 @@ struct BusFlavour {
   std::string name;
   BusFactory make;
 };
+
+inline void PrintTo(const BusFlavour& f, std::ostream* os) { *os << f.name; }
 
 inline std::string FlavourName(const ::testing::TestParamInfo<BusFlavour>& info) { return info.param.name; }
 
@@ -292,6 +296,39 @@ TEST_P(BusSuite, DeadProducerEndsTheWaitAfterTheGraceWithTheMissingInputNamed) {
   EXPECT_THAT(missing->ToString(), ::testing::HasSubstr(kTopicMeterSample));
   EXPECT_GE(waited_s, 0.3);
   EXPECT_LT(waited_s, 3.0);
+}
+
+TEST_P(BusSuite, RealTimeInjectedDelayShowsInTheOneWayLatency) {
+  BusConfig config;
+  config.base_step = kStep;
+  config.mode = TimeMode::kRealTime;
+  LinkModelParams p;
+  p.delay_ns = SimTime::FromMilliseconds(50).ns();
+  config.links.Set("grid->asset", p);
+  auto bus = GetParam().make(config);
+  auto writer = bus->CreateWriter<msg::GridFrequency>(kTopicGridFrequency);
+  auto reader = bus->CreateReader<msg::GridFrequency>(kTopicGridFrequency, "grid->asset");
+  ASSERT_TRUE(bus->WaitForMatched(std::chrono::milliseconds(5000)));
+  std::vector<double> latency_ms;
+  PeriodicLoop loop({SimTime::FromMilliseconds(10), 1.0});
+  const auto stats = loop.Run(SimTime::FromMilliseconds(400), [&](SimTime t) {
+    for (const auto& item : reader->Take(t)) {
+      latency_ms.push_back(static_cast<double>(item.wall_recv_ns - item.sample.wall_send_ns()) * 1e-6);
+    }
+    if (t < SimTime::FromMilliseconds(300)) {
+      msg::GridFrequency m;
+      m.id(1);
+      m.f_hz(50.0);
+      writer.Write(m, t);
+    }
+    return true;
+  });
+  ASSERT_GE(latency_ms.size(), 25u) << "30 samples sent, the last held 50 ms of the 100 ms tail";
+  std::sort(latency_ms.begin(), latency_ms.end());
+  EXPECT_GE(latency_ms.front(), 50.0);
+  std::printf("%s real-time: %zu samples, one-way latency with 50 ms hold: min %.3f p50 %.3f max %.3f ms; loop overruns %lld\n",
+              GetParam().name.c_str(), latency_ms.size(), latency_ms.front(), latency_ms[latency_ms.size() / 2],
+              latency_ms.back(), static_cast<long long>(stats.overruns));
 }
 
 }  // namespace hpp::testing

@@ -1,1 +1,16 @@
-# Tests of dds/
+# Tests of dds/ (and of the lockstep runtime across processes).
+# Toy loop (3 nodes) shared by the tests and bench/bus_bench.
+add_library(hpp_toy_loop STATIC toy_loop.cc)
+target_link_libraries(hpp_toy_loop PUBLIC hpp_bus PRIVATE hpp_warnings)
+
+add_executable(toy_node toy_node_main.cc)
+target_link_libraries(toy_node PRIVATE hpp_toy_loop hpp_dds CLI11::CLI11 spdlog::spdlog hpp_warnings)
+add_executable(dds_peer dds_peer_main.cc)
+target_link_libraries(dds_peer PRIVATE hpp_dds CLI11::CLI11 spdlog::spdlog hpp_warnings)
+
+hpp_add_gtest(dds_test SOURCES dds_test.cc LIBS hpp_dds hpp_toy_loop GTest::gmock)
+target_compile_definitions(dds_test PRIVATE HPP_TOY_NODE_PATH="$<TARGET_FILE:toy_node>"
+                                            HPP_DDS_PEER_PATH="$<TARGET_FILE:dds_peer>")
+add_dependencies(dds_test toy_node dds_peer)
+
+hpp_add_gtest(dds_bus_suite_test SOURCES dds_bus_suite_test.cc LIBS hpp_dds GTest::gmock)

@@ -1,0 +1,309 @@
+#include "dds/dds_bus.h"
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+#include <typeindex>
+#include <unordered_map>
+
+#include "dds/domain_id.h"
+#include "idl/hpp_msgsPubSubTypes.h"
+
+#ifndef HPP_QOS_PROFILES_SOURCE
+#define HPP_QOS_PROFILES_SOURCE ""
+#endif
+
+namespace hpp {
+namespace fdds = eprosima::fastdds::dds;
+namespace {
+
+using TypeFactory = std::function<fdds::TopicDataType*()>;
+
+// Every message type of idl/hpp_msgs.idl, by C++ type.
+const std::unordered_map<std::type_index, TypeFactory>& TypeTable() {
+  static const std::unordered_map<std::type_index, TypeFactory> table = [] {
+    std::unordered_map<std::type_index, TypeFactory> t;
+    auto add = [&t]<class T, class PubSub>() { t.emplace(std::type_index(typeid(T)), [] { return new PubSub(); }); };
+    add.operator()<msg::PlantReference, msg::PlantReferencePubSubType>();
+    add.operator()<msg::AssetReference, msg::AssetReferencePubSubType>();
+    add.operator()<msg::AssetMeasurement, msg::AssetMeasurementPubSubType>();
+    add.operator()<msg::PlantMeasurement, msg::PlantMeasurementPubSubType>();
+    add.operator()<msg::MeterSample, msg::MeterSamplePubSubType>();
+    add.operator()<msg::GridFrequency, msg::GridFrequencyPubSubType>();
+    add.operator()<msg::OperatorCommand, msg::OperatorCommandPubSubType>();
+    add.operator()<msg::AssetDiagnostics, msg::AssetDiagnosticsPubSubType>();
+    add.operator()<msg::PlantDiagnostics, msg::PlantDiagnosticsPubSubType>();
+    add.operator()<msg::Lifecycle, msg::LifecyclePubSubType>();
+    return t;
+  }();
+  return table;
+}
+
+eprosima::fastrtps::Duration_t ToDuration(std::chrono::milliseconds ms) {
+  return eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(ms.count() / 1000),
+                          static_cast<std::uint32_t>((ms.count() % 1000) * 1'000'000));
+}
+
+std::string ExeDir() {
+  std::error_code ec;
+  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string() : p.parent_path().string();
+}
+
+class DdsRawWriter final : public RawWriter {
+ public:
+  DdsRawWriter(fdds::DataWriter* writer, std::string topic) : writer_(writer), topic_(std::move(topic)) {}
+  void WriteRaw(const void* sample) override {
+    if (!writer_->write(const_cast<void*>(sample))) {
+      spdlog::error("dds: write on topic '{}' failed (history full and not acknowledged in time?)", topic_);
+    }
+  }
+
+ private:
+  fdds::DataWriter* writer_;
+  std::string topic_;
+};
+
+// Copies every valid sample into the bus reader's mailbox (no node state touched here).
+class ForwardingListener final : public fdds::DataReaderListener {
+ public:
+  ForwardingListener(std::shared_ptr<ReaderBase> target, fdds::TopicDataType* type)
+      : target_(std::move(target)), type_(type), buffer_(type->createData()) {}
+  ~ForwardingListener() override { type_->deleteData(buffer_); }
+  void on_data_available(fdds::DataReader* reader) override {
+    std::lock_guard lock(mutex_);
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(buffer_, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) target_->PushRaw(buffer_, WallNowNs());
+    }
+  }
+
+ private:
+  std::mutex mutex_;
+  std::shared_ptr<ReaderBase> target_;
+  fdds::TopicDataType* type_;
+  void* buffer_;
+};
+
+}  // namespace
+
+void DdsBusOptions::Validate() const {
+  if (domain_id < 0 || domain_id > kMaxDomainId) {
+    throw std::invalid_argument("DdsBusOptions: domain_id must be in 0.." + std::to_string(kMaxDomainId) +
+                                ", got " + std::to_string(domain_id));
+  }
+  if (participant_name.empty()) throw std::invalid_argument("DdsBusOptions: participant_name must not be empty");
+}
+
+std::string FindQosProfilesFile() {
+  namespace fs = std::filesystem;
+  if (const char* env = std::getenv("HPP_QOS_PROFILES"); env != nullptr && *env != '\0') {
+    if (!fs::exists(env)) throw std::runtime_error(std::string("HPP_QOS_PROFILES names a missing file: ") + env);
+    return env;
+  }
+  const std::string dir = ExeDir();
+  for (const std::string& candidate : {dir + "/hpp_qos_profiles.xml", dir + "/../bin/hpp_qos_profiles.xml",
+                                       std::string(HPP_QOS_PROFILES_SOURCE)}) {
+    if (!candidate.empty() && fs::exists(candidate)) return candidate;
+  }
+  throw std::runtime_error("no QoS profile file found (set HPP_QOS_PROFILES or put hpp_qos_profiles.xml next to " +
+                           dir + ")");
+}
+
+struct DdsBus::Impl {
+  DdsBusOptions options;
+  std::string qos_file;
+  fdds::DomainParticipant* participant = nullptr;
+  fdds::Publisher* publisher = nullptr;
+  fdds::Subscriber* subscriber = nullptr;
+  std::map<std::string, fdds::Topic*> topics;
+  std::map<std::type_index, fdds::TypeSupport> types;
+  struct WriterSlot {
+    fdds::DataWriter* writer;
+    int min_matched;
+    std::string topic;
+  };
+  struct ReaderSlot {
+    fdds::DataReader* reader;
+    int min_matched;
+    std::string topic;
+    std::unique_ptr<ForwardingListener> listener;
+  };
+  std::vector<WriterSlot> writers;
+  std::vector<ReaderSlot> readers;
+  std::mutex mutex;
+
+  fdds::Topic* TopicFor(const EndpointSpec& spec) {
+    auto type_it = types.find(spec.type);
+    if (type_it == types.end()) {
+      const auto& table = TypeTable();
+      auto f = table.find(spec.type);
+      if (f == table.end()) {
+        throw std::invalid_argument(std::string("DdsBus: no DDS type support for C++ type ") + spec.type.name());
+      }
+      fdds::TypeSupport ts(f->second());
+      if (ts.register_type(participant) != ReturnCode_t::RETCODE_OK) {
+        throw std::runtime_error("DdsBus: cannot register type " + ts.get_type_name());
+      }
+      type_it = types.emplace(spec.type, ts).first;
+    }
+    auto it = topics.find(spec.topic);
+    if (it != topics.end()) {
+      if (it->second->get_type_name() != type_it->second.get_type_name()) {
+        throw std::invalid_argument("DdsBus: topic '" + spec.topic + "' has type " + it->second->get_type_name() +
+                                    ", asked for " + type_it->second.get_type_name());
+      }
+      return it->second;
+    }
+    fdds::Topic* topic = participant->create_topic(spec.topic, type_it->second.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    if (topic == nullptr) throw std::runtime_error("DdsBus: cannot create topic '" + spec.topic + "'");
+    topics.emplace(spec.topic, topic);
+    return topic;
+  }
+};
+
+DdsBus::DdsBus(BusConfig config, DdsBusOptions options) : Bus(std::move(config)), impl_(std::make_unique<Impl>()) {
+  options.Validate();
+  impl_->options = options;
+  impl_->qos_file = options.qos_file.empty() ? FindQosProfilesFile() : options.qos_file;
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  if (factory->load_XML_profiles_file(impl_->qos_file) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("DdsBus: cannot load QoS profiles from " + impl_->qos_file);
+  }
+  fdds::DomainParticipantQos pqos;
+  if (factory->get_participant_qos_from_profile("hpp_participant", pqos) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("DdsBus: profile 'hpp_participant' missing in " + impl_->qos_file);
+  }
+  pqos.name(options.participant_name);
+  impl_->participant = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain_id), pqos);
+  if (impl_->participant == nullptr) {
+    throw std::runtime_error("DdsBus: cannot create participant on domain " + std::to_string(options.domain_id));
+  }
+  fdds::PublisherQos pub_qos = fdds::PUBLISHER_QOS_DEFAULT;
+  fdds::SubscriberQos sub_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+  for (const auto& p : options.partitions) {
+    pub_qos.partition().push_back(p.c_str());
+    sub_qos.partition().push_back(p.c_str());
+  }
+  impl_->publisher = impl_->participant->create_publisher(pub_qos);
+  impl_->subscriber = impl_->participant->create_subscriber(sub_qos);
+  if (impl_->publisher == nullptr || impl_->subscriber == nullptr) {
+    impl_->participant->delete_contained_entities();
+    factory->delete_participant(impl_->participant);
+    throw std::runtime_error("DdsBus: cannot create publisher/subscriber");
+  }
+  spdlog::debug("dds: participant '{}' on domain {} (QoS {})", options.participant_name, options.domain_id,
+                impl_->qos_file);
+}
+
+DdsBus::~DdsBus() {
+  if (impl_->participant != nullptr) {
+    for (auto& r : impl_->readers) r.reader->set_listener(nullptr);
+    impl_->participant->delete_contained_entities();
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(impl_->participant);
+  }
+}
+
+static std::string ProfileFor(const BusConfig& config, const EndpointOptions& options) {
+  if (!options.qos_profile.empty()) return options.qos_profile;
+  return config.mode == TimeMode::kLockstep ? "hpp_lockstep" : "hpp_measurement";
+}
+
+std::unique_ptr<RawWriter> DdsBus::CreateRawWriter(const EndpointSpec& spec) {
+  std::lock_guard lock(impl_->mutex);
+  fdds::Topic* topic = impl_->TopicFor(spec);
+  const std::string profile = ProfileFor(config(), spec.options);
+  fdds::DataWriterQos qos;
+  if (impl_->publisher->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+    throw std::invalid_argument("DdsBus: unknown writer QoS profile '" + profile + "' in " + impl_->qos_file);
+  }
+  qos.reliable_writer_qos().disable_heartbeat_piggyback = impl_->options.disable_heartbeat_piggyback;
+  fdds::DataWriter* w = impl_->publisher->create_datawriter(topic, qos);
+  if (w == nullptr) throw std::runtime_error("DdsBus: cannot create writer on '" + spec.topic + "' (" + profile + ")");
+  impl_->writers.push_back({w, spec.options.min_matched, spec.topic});
+  return std::make_unique<DdsRawWriter>(w, spec.topic);
+}
+
+void DdsBus::AttachReader(const EndpointSpec& spec, std::shared_ptr<ReaderBase> reader) {
+  std::lock_guard lock(impl_->mutex);
+  fdds::Topic* topic = impl_->TopicFor(spec);
+  const std::string profile = ProfileFor(config(), spec.options);
+  fdds::DataReaderQos qos;
+  if (impl_->subscriber->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+    throw std::invalid_argument("DdsBus: unknown reader QoS profile '" + profile + "' in " + impl_->qos_file);
+  }
+  auto listener = std::make_unique<ForwardingListener>(std::move(reader), impl_->types.at(spec.type).get());
+  fdds::DataReader* r = impl_->subscriber->create_datareader(topic, qos, listener.get());
+  if (r == nullptr) throw std::runtime_error("DdsBus: cannot create reader on '" + spec.topic + "' (" + profile + ")");
+  impl_->readers.push_back({r, spec.options.min_matched, spec.topic, std::move(listener)});
+}
+
+bool DdsBus::WaitForMatched(std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (true) {
+    std::string missing;
+    {
+      std::lock_guard lock(impl_->mutex);
+      for (const auto& w : impl_->writers) {
+        fdds::PublicationMatchedStatus st;
+        w.writer->get_publication_matched_status(st);
+        if (st.current_count < w.min_matched) {
+          missing = "writer on '" + w.topic + "' has " + std::to_string(st.current_count) + " of " +
+                    std::to_string(w.min_matched) + " readers";
+          break;
+        }
+      }
+      if (missing.empty()) {
+        for (const auto& r : impl_->readers) {
+          fdds::SubscriptionMatchedStatus st;
+          r.reader->get_subscription_matched_status(st);
+          if (st.current_count < r.min_matched) {
+            missing = "reader on '" + r.topic + "' has " + std::to_string(st.current_count) + " of " +
+                      std::to_string(r.min_matched) + " writers";
+            break;
+          }
+        }
+      }
+    }
+    if (missing.empty()) return true;
+    if (std::chrono::steady_clock::now() >= deadline) {
+      spdlog::error("dds: '{}' not matched after {} ms: {}", impl_->options.participant_name, timeout.count(), missing);
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+}
+
+bool DdsBus::WaitForAcknowledgments(std::chrono::milliseconds timeout) {
+  std::lock_guard lock(impl_->mutex);
+  bool ok = true;
+  for (const auto& w : impl_->writers) {
+    if (w.writer->wait_for_acknowledgments(ToDuration(timeout)) != ReturnCode_t::RETCODE_OK) {
+      spdlog::error("dds: writer on '{}' not acknowledged within {} ms", w.topic, timeout.count());
+      ok = false;
+    }
+  }
+  return ok;
+}
+
+}  // namespace hpp

@@ -1,0 +1,55 @@
+#pragma once
+// The DDS implementation of the bus (SPEC R-P1, R-D1, R-D4), over Fast DDS 2.9. This folder is
+// the only place that includes Fast DDS headers, and only in .cc files: node code sees the
+// DDS-free Bus interface.
+//
+// One DdsBus = one RAII owner: participant -> publisher/subscriber -> topics -> writers/readers.
+// On destruction contained entities are deleted before the participant. QoS comes from the XML
+// profile file (dds/qos_profiles.xml, copied next to the binaries as hpp_qos_profiles.xml) under
+// profile names; the participant uses profile "hpp_participant". Readers take every sample in
+// their listener (the DDS callback only copies into the reader's mailbox; node state is never
+// touched there) and the Reader<T> applies the link model in this process.
+// The bus must outlive the writers and readers it created.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bus/bus.h"
+
+namespace hpp {
+
+struct DdsBusOptions {
+  int domain_id = 0;                    // 0..232, see dds/domain_id.h
+  std::string participant_name = "hpp_node";
+  std::string qos_file;                 // empty: FindQosProfilesFile()
+  std::vector<std::string> partitions;  // isolates runs (and tests) sharing a domain
+  bool disable_heartbeat_piggyback = true;
+
+  void Validate() const;
+};
+
+// HPP_QOS_PROFILES env, else hpp_qos_profiles.xml next to the running executable or in its
+// ../bin, else the source copy. Throws std::runtime_error when none exists.
+std::string FindQosProfilesFile();
+
+class DdsBus final : public Bus {
+ public:
+  // Throws std::invalid_argument for bad options and std::runtime_error when an entity cannot be
+  // created (the message names the entity, the topic or the profile).
+  DdsBus(BusConfig config, DdsBusOptions options);
+  ~DdsBus() override;
+
+  bool WaitForMatched(std::chrono::milliseconds timeout) override;
+  bool WaitForAcknowledgments(std::chrono::milliseconds timeout) override;
+
+ protected:
+  std::unique_ptr<RawWriter> CreateRawWriter(const EndpointSpec& spec) override;
+  void AttachReader(const EndpointSpec& spec, std::shared_ptr<ReaderBase> reader) override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace hpp

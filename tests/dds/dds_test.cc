@@ -1,0 +1,215 @@
+// DDS layer: domain id, QoS profiles, two processes exchanging keyed samples, and the 3-process
+// lockstep toy loop (byte-identical logs twice in a row and equal to the in-process run).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "bus/in_process_bus.h"
+#include "bus/lifecycle.h"
+#include "dds/dds_bus.h"
+#include "dds/domain_id.h"
+#include "tests/dds/spawn.h"
+#include "tests/dds/toy_loop.h"
+
+namespace hpp::testing {
+namespace {
+
+using ::testing::HasSubstr;
+using namespace std::chrono_literals;
+
+TEST(DomainId, CommandLineWinsAndIsValidated) {
+  EXPECT_EQ(ResolveDomainId(7), 7);
+  EXPECT_EQ(ResolveDomainId(232), 232);
+  EXPECT_THAT([] { ResolveDomainId(233); }, ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("233")));
+  EXPECT_THAT([] { ResolveDomainId(-1); }, ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("domain_id")));
+}
+
+TEST(DomainId, EnvironmentIsReadAndValidated) {
+  ::setenv("HPP_DOMAIN_ID", "42", 1);
+  EXPECT_EQ(ResolveDomainId(std::nullopt), 42);
+  ::setenv("HPP_DOMAIN_ID", "300", 1);
+  EXPECT_THAT([] { ResolveDomainId(std::nullopt); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("HPP_DOMAIN_ID")));
+  ::setenv("HPP_DOMAIN_ID", "4x", 1);
+  EXPECT_THAT([] { ResolveDomainId(std::nullopt); }, ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("'4x'")));
+  ::unsetenv("HPP_DOMAIN_ID");
+  EXPECT_EQ(ResolveDomainId(std::nullopt), 0);
+  DdsBusOptions bad;
+  bad.domain_id = 250;
+  EXPECT_THAT([&] { bad.Validate(); }, ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("domain_id")));
+}
+
+TEST(QosProfiles, TheShippedFileIsFoundAndEveryProfileCreatesEndpoints) {
+  const std::string file = FindQosProfilesFile();
+  EXPECT_TRUE(std::filesystem::exists(file));
+  DdsBusOptions opt;
+  opt.domain_id = 150;
+  opt.partitions.push_back(UniquePartition("qos"));
+  DdsBus dut(BusConfig{}, opt);
+  for (const char* profile : {"hpp_lockstep", "hpp_setpoint", "hpp_measurement", "hpp_sensor", "hpp_lifecycle"}) {
+    EndpointOptions o;
+    o.qos_profile = profile;
+    const std::string topic = std::string("qos_test/") + profile;
+    EXPECT_NO_THROW(dut.CreateWriter<msg::MeterSample>(topic, o)) << profile;
+    EXPECT_NO_THROW(dut.CreateReader<msg::MeterSample>(topic, "meter->plant", o)) << profile;
+  }
+  EndpointOptions unknown;
+  unknown.qos_profile = "no_such_profile";
+  EXPECT_THAT([&] { dut.CreateWriter<msg::MeterSample>("qos_test/x", unknown); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("no_such_profile")));
+}
+
+TEST(QosProfiles, SetpointsAreTransientLocalForALateReader) {
+  DdsBusOptions opt;
+  opt.domain_id = 151;
+  opt.partitions.push_back(UniquePartition("late"));
+  BusConfig config;
+  config.mode = TimeMode::kRealTime;
+  DdsBus writer_bus(config, opt);
+  EndpointOptions sp;
+  sp.qos_profile = "hpp_setpoint";
+  auto w = writer_bus.CreateWriter<msg::AssetReference>(kTopicAssetReference, sp);
+  for (std::uint32_t key : {1u, 2u}) {
+    for (int i = 0; i < 3; ++i) {
+      msg::AssetReference m;
+      m.id(key);
+      m.p_ref_mw(10.0 * key + i);
+      w.Write(m, SimTime::FromMilliseconds(100 * i));
+    }
+  }
+  // A "restarted asset" joins afterwards and still gets the last setpoint of each key.
+  opt.participant_name = "late_reader";
+  DdsBus reader_bus(config, opt);
+  sp.min_matched = 1;
+  auto r = reader_bus.CreateReader<msg::AssetReference>(kTopicAssetReference, "plant->asset", sp);
+  ASSERT_TRUE(reader_bus.WaitForMatched(5s));
+  std::map<std::uint32_t, double> last;
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  while (last.size() < 2 && std::chrono::steady_clock::now() < deadline) {
+    for (const auto& i : r->Take(kZeroTime)) last[i.sample.id()] = i.sample.p_ref_mw();
+    std::this_thread::sleep_for(2ms);
+  }
+  EXPECT_EQ(last, (std::map<std::uint32_t, double>{{1, 12.0}, {2, 22.0}}));
+}
+
+TEST(TwoProcesses, ExchangeKeyedSamplesOverDds) {
+  const int domain = 152;
+  const std::string partition = UniquePartition("two");
+  const int keys = 20, per_key = 5;
+  const pid_t peer = Spawn(HPP_DDS_PEER_PATH, {"--domain", std::to_string(domain), "--partition", partition,
+                                               "--count", std::to_string(keys * per_key)});
+  ASSERT_GT(peer, 0);
+  DdsBusOptions opt;
+  opt.domain_id = domain;
+  opt.participant_name = "two_processes_test";
+  opt.partitions.push_back(partition);
+  DdsBus bus(BusConfig{}, opt);
+  EndpointOptions one;
+  one.min_matched = 1;
+  auto w = bus.CreateWriter<msg::GridFrequency>(kTopicGridFrequency, one);
+  auto r = bus.CreateReader<msg::MeterSample>(kTopicMeterSample, "meter->plant", one);
+  ASSERT_TRUE(bus.WaitForMatched(10s));
+  for (int i = 0; i < per_key; ++i) {
+    for (int k = 0; k < keys; ++k) {
+      msg::GridFrequency m;
+      m.id(static_cast<std::uint32_t>(k));
+      m.f_hz(49.0 + 0.01 * k + 0.1 * i);
+      w.Write(m, SimTime::FromMilliseconds(10 * i));
+    }
+  }
+  std::map<std::uint32_t, std::vector<double>> got;
+  std::size_t n = 0;
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  std::uint64_t seen = bus.signal().count();
+  while (n < static_cast<std::size_t>(keys * per_key) && std::chrono::steady_clock::now() < deadline) {
+    for (const auto& i : r->Take(SimTime::FromWholeSeconds(1000))) {
+      got[i.sample.id()].push_back(i.sample.f_hz());
+      ++n;
+    }
+    seen = bus.signal().WaitChange(seen, std::chrono::steady_clock::now() + 50ms);
+  }
+  EXPECT_EQ(WaitExit(peer, 10s), 0);
+  ASSERT_EQ(got.size(), static_cast<std::size_t>(keys));
+  for (const auto& [k, values] : got) {
+    ASSERT_EQ(values.size(), static_cast<std::size_t>(per_key)) << "key " << k;
+    for (int i = 0; i < per_key; ++i) EXPECT_DOUBLE_EQ(values[i], 49.0 + 0.01 * k + 0.1 * i) << "key " << k;
+  }
+}
+
+// Runs the toy loop as 3 processes over DDS; returns the three logs (operator, controller, plant).
+std::vector<std::string> RunToyMultiProcess(int domain, const std::string& tag, std::uint64_t seed, SimTime end) {
+  const std::string partition = UniquePartition(tag);
+  const std::string dir = ::testing::TempDir();
+  DdsBusOptions opt;
+  opt.domain_id = domain;
+  opt.participant_name = "toy_master";
+  opt.partitions.push_back(partition);
+  DdsBus bus(toy::ToyBusConfig(seed), opt);
+  LifecycleMaster master(bus, toy::kMasterId);
+  std::vector<pid_t> pids;
+  std::vector<std::string> logs;
+  for (const char* role : {"operator", "controller", "plant"}) {
+    logs.push_back(dir + "toy_" + tag + "_" + role + ".csv");
+    pids.push_back(Spawn(HPP_TOY_NODE_PATH, {"--role", role, "--domain", std::to_string(domain), "--partition",
+                                             partition, "--seed", std::to_string(seed), "--log", logs.back()}));
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_TRUE(master.WaitForReady({1, 2, 3}, 20s));
+  const auto t1 = std::chrono::steady_clock::now();
+  master.Start(end);
+  EXPECT_TRUE(master.WaitForDone({1, 2, 3}, 60s));
+  const auto t2 = std::chrono::steady_clock::now();
+  for (pid_t p : pids) EXPECT_EQ(WaitExit(p, 10s), 0);
+  const auto t3 = std::chrono::steady_clock::now();
+  auto s = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
+  std::printf("toy loop %s: ready %.3f s, run %.3f s, exit %.3f s\n", tag.c_str(), s(t0, t1), s(t1, t2), s(t2, t3));
+  std::vector<std::string> out;
+  for (const auto& l : logs) out.push_back(toy::ReadFile(l));
+  return out;
+}
+
+std::vector<std::string> RunToyInProcess(std::uint64_t seed, SimTime end) {
+  InProcessBus bus(toy::ToyBusConfig(seed));
+  const std::string dir = ::testing::TempDir();
+  std::vector<std::string> paths;
+  std::vector<std::FILE*> files;
+  std::vector<std::unique_ptr<toy::ToyNode>> nodes;
+  InProcessScheduler sched(bus.config().base_step);
+  for (toy::Role role : {toy::Role::kPlant, toy::Role::kController, toy::Role::kOperator}) {
+    paths.push_back(dir + "toy_inproc_" + toy::RoleName(role) + ".csv");
+    files.push_back(std::fopen(paths.back().c_str(), "w"));
+    nodes.push_back(std::make_unique<toy::ToyNode>(role, bus, files.back(), 1000ms));
+    sched.Add(*nodes.back(), &nodes.back()->gate());
+  }
+  sched.Run(end);
+  for (auto* f : files) std::fclose(f);
+  // same order as the multi-process run: operator, controller, plant
+  return {toy::ReadFile(paths[2]), toy::ReadFile(paths[1]), toy::ReadFile(paths[0])};
+}
+
+TEST(ToyLoop, ThreeProcessRunsAreByteIdenticalTwiceAndEqualToTheInProcessRun) {
+  const SimTime end = SimTime::FromMilliseconds(2000);
+  const auto a = RunToyMultiProcess(160, "a", 3, end);
+  const auto b = RunToyMultiProcess(161, "b", 3, end);
+  const auto in = RunToyInProcess(3, end);
+  ASSERT_EQ(a.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    SCOPED_TRACE("node " + std::to_string(i));
+    EXPECT_GT(a[i].size(), 500u);
+    EXPECT_EQ(toy::StripWallColumns(a[i]), toy::StripWallColumns(b[i]));
+    EXPECT_EQ(toy::StripWallColumns(a[i]), toy::StripWallColumns(in[i]));
+    EXPECT_NE(a[i], b[i]) << "the wall_ columns differ between runs (they are real clocks)";
+  }
+  // The loop did something: the controller received measurements that moved toward r.
+  EXPECT_THAT(a[1], HasSubstr(",controller,recv_y,"));
+  EXPECT_THAT(a[2], HasSubstr(",plant,recv_u,"));
+  // A different seed changes the random delays and losses.
+  EXPECT_NE(toy::StripWallColumns(RunToyInProcess(4, end)[1]), toy::StripWallColumns(in[1]));
+}
+
+}  // namespace
+}  // namespace hpp::testing
