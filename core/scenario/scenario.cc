@@ -1,0 +1,496 @@
+#include "core/scenario/scenario.h"
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <limits>
+#include <map>
+#include <stdexcept>
+
+namespace hpp {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+const std::vector<std::string> kStrategyNames = {"frob", "open_loop", "model_based", "none"};
+
+Strategy ParseStrategy(const std::string& s) {
+  if (s == "frob") return Strategy::kFrob;
+  if (s == "open_loop") return Strategy::kOpenLoop;
+  if (s == "model_based") return Strategy::kModelBased;
+  return Strategy::kNone;
+}
+
+// A SimTime from seconds that must be a positive multiple of `step` (if given).
+SimTime ReadPeriod(const ConfigNode& n, std::string_view key, SimTime fallback,
+                   std::optional<SimTime> step) {
+  const double s = n.Number(key, fallback.seconds(), Range::Positive());
+  const SimTime t = SimTime::FromSeconds(s);
+  if (t.ns() <= 0) n.Fail(key, "must be at least 1 ns");
+  if (step && !t.IsMultipleOf(*step)) {
+    n.Fail(key, "must be a whole multiple of time.base_step_s (" + step->ToString() + "), got " +
+                    t.ToString());
+  }
+  return t;
+}
+
+// Runs a params struct's own Validate() and turns its message into a located ConfigError.
+template <class P>
+void ValidateAt(const ConfigNode& n, const P& params) {
+  try {
+    params.Validate();
+  } catch (const std::invalid_argument& e) {
+    n.Fail("", e.what());
+  }
+}
+
+// Either a number (constant) or a list of [t_s, value] pairs.
+std::vector<std::pair<double, double>> ReadSeries(const ConfigNode& n, std::string_view key,
+                                                  std::vector<std::pair<double, double>> fallback,
+                                                  Range range) {
+  const std::string series_key = std::string(key) + "_series";
+  const bool has_const = n.Has(key);
+  const bool has_series = n.Has(series_key);
+  if (has_const && has_series) n.Fail(series_key, "give either " + std::string(key) + " or " + series_key + ", not both");
+  if (has_const) return {{0.0, n.Number(key, range)}};
+  if (!has_series) {
+    n.Number(key, 0.0);  // records the key as known (for did-you-mean hints)
+    return fallback;
+  }
+  const std::vector<double> flat = n.Numbers(series_key);
+  if (flat.size() < 2 || flat.size() % 2 != 0) {
+    n.Fail(series_key, "expected a flat list t0, v0, t1, v1, ... with at least one pair");
+  }
+  std::vector<std::pair<double, double>> out;
+  for (std::size_t i = 0; i < flat.size(); i += 2) {
+    if (!out.empty() && !(flat[i] > out.back().first)) {
+      n.Fail(series_key, "times must increase, got " + std::to_string(flat[i]) + " after " +
+                             std::to_string(out.back().first));
+    }
+    if (!range.Contains(flat[i + 1])) {
+      n.Fail(series_key, "value must be " + range.Describe() + ", got " + std::to_string(flat[i + 1]));
+    }
+    out.emplace_back(flat[i], flat[i + 1]);
+  }
+  return out;
+}
+
+Reserve ReadReserve(const ConfigNode& parent, std::string_view key, Reserve fallback) {
+  const auto n = parent.OptionalChild(key);
+  if (!n) return fallback;
+  Reserve r;
+  r.ffr_mw = n->Number("ffr_mw", fallback.ffr_mw, Range::NonNegative());
+  r.fcr_mw = n->Number("fcr_mw", fallback.fcr_mw, Range::NonNegative());
+  r.frr_mw = n->Number("frr_mw", fallback.frr_mw, Range::NonNegative());
+  return r;
+}
+
+PiSpec ReadPi(const ConfigNode& parent, PiSpec fallback) {
+  const auto n = parent.OptionalChild("pi");
+  if (!n) return fallback;
+  PiSpec p = fallback;
+  if (n->Has("kp") != n->Has("ki")) n->Fail(n->Has("kp") ? "ki" : "kp", "give both kp and ki, or neither");
+  if (n->Has("kp")) {
+    p.kp = n->Number("kp", Range::NonNegative());
+    p.ki = n->Number("ki", Range::NonNegative());
+  } else {
+    n->Number("kp", 0.0);
+    n->Number("ki", 0.0);
+  }
+  p.crossover_hz = n->Number("crossover_hz", fallback.crossover_hz, Range::Positive());
+  p.phase_margin_deg = n->Number("phase_margin_deg", fallback.phase_margin_deg, {0.0, 180.0, true, true});
+  return p;
+}
+
+FrobSpec ReadFrob(const ConfigNode& parent, FrobSpec fallback, SimTime period) {
+  const auto n = parent.OptionalChild("frob");
+  FrobSpec f = fallback;
+  if (n) {
+    f.order = static_cast<int>(n->Integer("order", fallback.order, 1, 5));
+    f.omega_c_rad_s = n->Number("omega_c_rad_s", fallback.omega_c_rad_s, Range::Positive());
+    const std::string m = n->Choice("method", ToString(fallback.method), {"tustin", "zoh"});
+    f.method = ParseDiscretizationMethod(m);
+  }
+  const double nyquist = std::numbers::pi / period.seconds();
+  if (!(f.omega_c_rad_s < nyquist)) {
+    (n ? *n : parent).Fail(n ? "omega_c_rad_s" : "frob",
+                           "omega_c_rad_s must be below pi/T_s = " + std::to_string(nyquist) +
+                               " rad/s at the controller period, got " + std::to_string(f.omega_c_rad_s));
+  }
+  return f;
+}
+
+PlantId ParsePlant(const ConfigNode& n, std::string_view key) {
+  const std::string s = n.Choice(key, {"WPP", "SPP", "ESS"});
+  return s == "WPP" ? PlantId::kWpp : s == "SPP" ? PlantId::kSpp : PlantId::kEss;
+}
+
+std::vector<PriorityEntry> ReadPriority(const ConfigNode& n, std::string_view key,
+                                        std::vector<PriorityEntry> fallback) {
+  if (!n.Has(key)) {
+    n.Sequence(key);
+    return fallback;
+  }
+  std::vector<PriorityEntry> out;
+  for (const auto& e : n.Sequence(key)) {
+    PriorityEntry p;
+    p.plant = ParsePlant(e, "plant");
+    p.cap_mw = e.Number("cap_mw", kInf, Range::NonNegative());
+    out.push_back(p);
+  }
+  return out;
+}
+
+LinkModelParams ReadLinkModel(const ConfigNode& n) {
+  LinkModelParams m;
+  const int kinds = int(n.Has("delay_s")) + int(n.Has("uniform_delay_s")) + int(n.Has("trace"));
+  if (kinds > 1) n.Fail("", "give only one of delay_s, uniform_delay_s, trace");
+  if (n.Has("uniform_delay_s")) {
+    const auto v = n.Numbers("uniform_delay_s", Range::NonNegative());
+    if (v.size() != 2 || !(v[0] <= v[1])) n.Fail("uniform_delay_s", "expected [T1, T2] with 0 <= T1 <= T2");
+    m.delay_kind = DelayKind::kUniform;
+    m.min_delay_ns = SimTime::FromSeconds(v[0]).ns();
+    m.max_delay_ns = SimTime::FromSeconds(v[1]).ns();
+  } else if (n.Has("trace")) {
+    m.delay_kind = DelayKind::kTrace;
+    try {
+      m.trace = LoadDelayTrace(n.String("trace"));
+    } catch (const std::invalid_argument& e) {
+      n.Fail("trace", e.what());
+    }
+  } else {
+    m.delay_ns = SimTime::FromSeconds(n.Number("delay_s", 0.0, Range::NonNegative())).ns();
+  }
+  m.keep_order = n.Bool("keep_order", false);
+  m.loss_probability = n.Number("loss", 0.0, Range::Closed(0.0, 1.0));
+  for (const auto& w : n.Sequence("outages")) {
+    OutageWindow o;
+    o.start_ns = SimTime::FromSeconds(w.Number("from_s", Range::NonNegative())).ns();
+    o.end_ns = SimTime::FromSeconds(w.Number("to_s", Range::NonNegative())).ns();
+    if (!(o.end_ns > o.start_ns)) w.Fail("to_s", "must be after from_s");
+    m.outages.push_back(o);
+  }
+  ValidateAt(n, m);
+  return m;
+}
+
+void ReadAssetController(const ConfigNode& parent, AssetControllerParams& c) {
+  const auto n = parent.OptionalChild("controller");
+  if (!n) return;
+  c.setpoint_lag_s = n->Number("setpoint_lag_s", c.setpoint_lag_s, Range::Positive());
+  c.ramp_up_mw_per_s = n->Number("ramp_up_mw_per_s", c.ramp_up_mw_per_s, {0.0, kInf, true, false});
+  c.ramp_down_mw_per_s = n->Number("ramp_down_mw_per_s", c.ramp_down_mw_per_s, {0.0, kInf, true, false});
+  c.setpoint_timeout_s = n->Number("setpoint_timeout_s", c.setpoint_timeout_s);
+  c.safe_setpoint_mw = n->Number("safe_setpoint_mw", c.safe_setpoint_mw);
+}
+
+void ReadWt(const ConfigNode& g, AssetGroupSpec& a) {
+  if (const auto n = g.OptionalChild("wt")) {
+    auto& w = a.wt;
+    w.aerodynamics.rated_power_mw = n->Number("rated_mw", w.aerodynamics.rated_power_mw, Range::Positive());
+    w.aerodynamics.rotor_radius_m = n->Number("rotor_radius_m", w.aerodynamics.rotor_radius_m, Range::Positive());
+    const std::string model = n->Choice("available_power_model", "cp_curve", {"cp_curve", "generic_lag"});
+    w.available_power_model = model == "cp_curve" ? AvailablePowerModel::kCpCurve : AvailablePowerModel::kGenericLag;
+    auto& c = w.converter;  // the paper's uncertain parameters delta1..delta6
+    c.t_cc_msc_s = n->Number("t_cc_msc_s", c.t_cc_msc_s, Range::Positive());
+    c.kp_pc_msc = n->Number("kp_pc_msc", c.kp_pc_msc, Range::Positive());
+    c.ki_pc_msc = n->Number("ki_pc_msc", c.ki_pc_msc, Range::Positive());
+    c.t_cc_gsc_s = n->Number("t_cc_gsc_s", c.t_cc_gsc_s, Range::Positive());
+    c.kp_vc_gsc = n->Number("kp_vc_gsc", c.kp_vc_gsc, Range::Positive());
+    c.ki_vc_gsc = n->Number("ki_vc_gsc", c.ki_vc_gsc, Range::Positive());
+    ValidateAt(*n, w);
+  }
+  a.rated_mw = a.wt.aerodynamics.rated_power_mw;
+  a.wind_speed_m_s = ReadSeries(g, "wind_speed_m_s", a.wind_speed_m_s, Range::NonNegative());
+}
+
+void ReadPv(const ConfigNode& g, AssetGroupSpec& a) {
+  if (const auto n = g.OptionalChild("pv")) {
+    auto& p = a.pv;
+    p.rated_mw = n->Number("rated_mw", p.rated_mw, Range::Positive());
+    p.mppt_time_constant_s = n->Number("mppt_time_constant_s", p.mppt_time_constant_s, Range::Positive());
+    p.current_time_constant_s = n->Number("current_time_constant_s", p.current_time_constant_s, Range::Positive());
+    p.ramp_rate_mw_per_s = n->Number("ramp_rate_mw_per_s", p.ramp_rate_mw_per_s, {0.0, kInf, true, false});
+    ValidateAt(*n, p);
+  }
+  a.rated_mw = a.pv.rated_mw;
+  a.irradiance_w_m2 = ReadSeries(g, "irradiance_w_m2", a.irradiance_w_m2, Range::Closed(0.0, 1500.0));
+  a.ambient_c = g.Number("ambient_c", a.ambient_c, Range::Closed(-50.0, 60.0));
+}
+
+void ReadEs(const ConfigNode& g, AssetGroupSpec& a) {
+  if (const auto n = g.OptionalChild("es")) {
+    auto& b = a.es;
+    b.rated_power_mw = n->Number("rated_mw", b.rated_power_mw, Range::Positive());
+    b.energy_mwh = n->Number("energy_mwh", b.energy_mwh, Range::Positive());
+    b.initial_soc = n->Number("initial_soc", b.initial_soc, Range::Closed(0.0, 1.0));
+    b.soc_min = n->Number("soc_min", b.soc_min, Range::Closed(0.0, 1.0));
+    b.soc_max = n->Number("soc_max", b.soc_max, Range::Closed(0.0, 1.0));
+    b.charge_efficiency = n->Number("charge_efficiency", b.charge_efficiency, {0.0, 1.0, true, false});
+    b.discharge_efficiency = n->Number("discharge_efficiency", b.discharge_efficiency, {0.0, 1.0, true, false});
+    ValidateAt(*n, b);
+  }
+  a.rated_mw = a.es.rated_power_mw;
+  a.controller.p_min_mw = -a.es.rated_power_mw;
+}
+
+}  // namespace
+
+const char* ToString(AssetKind k) {
+  switch (k) {
+    case AssetKind::kWindTurbine: return "wt";
+    case AssetKind::kPv: return "pv";
+    case AssetKind::kBattery: return "es";
+  }
+  return "?";
+}
+
+AssetKind AssetKindOf(PlantId p) {
+  switch (p) {
+    case PlantId::kWpp: return AssetKind::kWindTurbine;
+    case PlantId::kSpp: return AssetKind::kPv;
+    case PlantId::kEss: return AssetKind::kBattery;
+  }
+  return AssetKind::kBattery;
+}
+
+const char* ToString(Strategy s) { return kStrategyNames[static_cast<std::size_t>(s)].c_str(); }
+const char* ToString(Architecture a) { return a == Architecture::kDistributed ? "distributed" : "centralized"; }
+
+PlantId PlantOfAsset(std::uint32_t asset_id) {
+  const std::uint32_t p = asset_id / 1000u;
+  if (p < 1 || p > kPlantCount) throw std::invalid_argument("not an asset id: " + std::to_string(asset_id));
+  return static_cast<PlantId>(p - 1);
+}
+
+std::vector<AssetInfo> Scenario::AssetsOf(PlantId p) const {
+  std::vector<AssetInfo> out;
+  const PlantSpec& ps = plant(p);
+  for (int i = 1; i <= ps.assets.count; ++i) {
+    AssetInfo a;
+    a.id = AssetEntityId(p, i);
+    a.plant = p;
+    a.kind = AssetKindOf(p);
+    a.index = i;
+    char buf[16];
+    std::snprintf(buf, sizeof buf, "%s%02d", ToString(a.kind), i);
+    a.name = buf;
+    a.rated_mw = ps.assets.rated_mw;
+    out.push_back(a);
+  }
+  return out;
+}
+
+std::vector<AssetInfo> Scenario::Assets() const {
+  std::vector<AssetInfo> out;
+  for (std::size_t p = 0; p < kPlantCount; ++p) {
+    const auto part = AssetsOf(static_cast<PlantId>(p));
+    out.insert(out.end(), part.begin(), part.end());
+  }
+  return out;
+}
+
+double Scenario::PlantRatingMw(PlantId p) const {
+  return plant(p).assets.count * plant(p).assets.rated_mw;
+}
+
+std::vector<PowerSystemEvent> Scenario::GridEvents() const {
+  std::vector<PowerSystemEvent> out;
+  for (const auto& e : events) {
+    switch (e.kind) {
+      case EventKind::kLoadStep: out.push_back(PowerSystemEvent::LoadStep(e.at, e.value)); break;
+      case EventKind::kAgcOn: out.push_back(PowerSystemEvent::AgcOn(e.at)); break;
+      case EventKind::kAgcOff: out.push_back(PowerSystemEvent::AgcOff(e.at)); break;
+      case EventKind::kUnitTrip: out.push_back(PowerSystemEvent::Trip(e.at, e.unit, e.value)); break;
+      case EventKind::kFrrSet: break;  // goes to the HPPC as an operator command
+    }
+  }
+  return out;
+}
+
+namespace {
+
+Scenario ReadScenario(ConfigNode& root, const std::string& source) {
+  Scenario sc;
+  sc.source_path = source;
+  sc.name = root.String("name");
+  root.String("description", "");
+  sc.seed = static_cast<std::uint64_t>(root.Integer("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
+
+  // Time.
+  if (const auto t = root.OptionalChild("time")) {
+    auto& tm = sc.timing;
+    tm.mode = t->Choice("mode", "lockstep", {"lockstep", "realtime"}) == "lockstep" ? TimeModeSpec::kLockstep
+                                                                                      : TimeModeSpec::kRealTime;
+    tm.speed = t->Number("speed", 1.0, Range::Positive());
+    tm.base_step = ReadPeriod(*t, "base_step_s", tm.base_step, std::nullopt);
+    tm.asset_period = ReadPeriod(*t, "asset_period_s", tm.asset_period, tm.base_step);
+    tm.plant_period = ReadPeriod(*t, "plant_period_s", tm.plant_period, tm.base_step);
+    tm.hppc_period = ReadPeriod(*t, "hppc_period_s", tm.hppc_period, tm.base_step);
+    tm.physics_substep = ReadPeriod(*t, "physics_substep_s", tm.physics_substep, std::nullopt);
+    if (tm.physics_substep > SimTime::FromMilliseconds(1)) {
+      t->Fail("physics_substep_s", "must be <= 0.001 s (SPEC R-T5), got " + tm.physics_substep.ToString());
+    }
+    if (!tm.asset_period.IsMultipleOf(tm.physics_substep)) {
+      t->Fail("physics_substep_s", "must divide asset_period_s exactly");
+    }
+    tm.grace_s = t->Number("grace_s", tm.grace_s, Range::Positive());
+  }
+  sc.timing.duration = ReadPeriod(root, "duration_s", sc.timing.duration, sc.timing.base_step);
+
+  // Grid.
+  if (const auto g = root.OptionalChild("grid")) {
+    auto& ps = sc.grid.power_system;
+    ps.base_mw = g->Number("base_mw", ps.base_mw, Range::Positive());
+    ps.f_nominal_hz = g->Number("f_nominal_hz", ps.f_nominal_hz, Range::Positive());
+    ps.inertia_h_s = g->Number("inertia_h_s", ps.inertia_h_s, Range::Positive());
+    ps.damping_d_pu = g->Number("damping_d_pu", ps.damping_d_pu, Range::NonNegative());
+    ps.steam_share = g->Number("steam_share", ps.steam_share, Range::Closed(0, 1));
+    ps.steam_droop_r_pu = g->Number("steam_droop_r_pu", ps.steam_droop_r_pu, Range::Positive());
+    ps.hydro_share = g->Number("hydro_share", ps.hydro_share, Range::Closed(0, 1));
+    ps.hydro_droop_r_pu = g->Number("hydro_droop_r_pu", ps.hydro_droop_r_pu, Range::Positive());
+    ps.agc_gain_ki = g->Number("agc_gain_ki", ps.agc_gain_ki, Range::NonNegative());
+    ValidateAt(*g, ps);
+    if (const auto m = g->OptionalChild("meter")) {
+      sc.grid.meter.noise_sigma_fraction = m->Number("noise_sigma_fraction", sc.grid.meter.noise_sigma_fraction, Range::Closed(0, 0.1));
+      sc.grid.meter.noise_bandwidth_hz = m->Number("noise_bandwidth_hz", sc.grid.meter.noise_bandwidth_hz, Range::Positive());
+    }
+    sc.grid.pll.pll_time_constant_s = g->Number("pll_time_constant_s", sc.grid.pll.pll_time_constant_s, Range::Positive());
+  }
+  const double f_n = sc.grid.power_system.f_nominal_hz;
+
+  // FC settings.
+  if (const auto f = root.OptionalChild("fc")) {
+    auto& fc = sc.fc;
+    fc.ffr_deadband_hz = f->Number("ffr_deadband_hz", fc.ffr_deadband_hz, Range::HalfOpen(0.0, f_n));
+    fc.fcr_deadband_hz = f->Number("fcr_deadband_hz", fc.fcr_deadband_hz, Range::HalfOpen(0.0, f_n));
+    fc.fcr_full_activation_hz = f->Number("fcr_full_activation_hz", fc.fcr_full_activation_hz, {0.0, f_n, true, true});
+    if (!(fc.fcr_full_activation_hz < f_n - fc.fcr_deadband_hz)) {
+      f->Fail("fcr_full_activation_hz", "must lie below f_n - fcr_deadband_hz = " + std::to_string(f_n - fc.fcr_deadband_hz));
+    }
+    fc.ffr_rise_s = f->Number("ffr_rise_s", fc.ffr_rise_s, Range::NonNegative());
+    fc.ffr_duration_s = f->Number("ffr_duration_s", fc.ffr_duration_s, Range::NonNegative());
+    fc.ffr_fall_s = f->Number("ffr_fall_s", fc.ffr_fall_s, Range::NonNegative());
+    fc.ffr_rearm_s = f->Number("ffr_rearm_s", fc.ffr_rearm_s, Range::NonNegative());
+  }
+
+  // HPP.
+  const auto h = root.Child("hpp");
+  auto& hpp = sc.hpp;
+  hpp.rating_mw = h.Number("rating_mw", hpp.rating_mw, Range::Positive());
+  hpp.p_ref_mw = h.Number("p_ref_mw", Range::Closed(-hpp.rating_mw, hpp.rating_mw));
+  hpp.reserve_up = ReadReserve(h, "reserve_up", hpp.reserve_up);
+  hpp.reserve_down = ReadReserve(h, "reserve_down", hpp.reserve_down);
+  hpp.architecture = h.Choice("architecture", "distributed", {"distributed", "centralized"}) == "distributed"
+                         ? Architecture::kDistributed
+                         : Architecture::kCentralized;
+  hpp.strategy = ParseStrategy(h.Choice("strategy", "frob", kStrategyNames));
+  hpp.pi = ReadPi(h, hpp.pi);
+  hpp.frob = ReadFrob(h, hpp.frob, sc.timing.hppc_period);
+  hpp.frr_full_activation_s = h.Number("frr_full_activation_s", hpp.frr_full_activation_s, Range::Positive());
+  if (const auto d = h.OptionalChild("dispatch")) {
+    const std::array<const char*, kProductCount> names = {"ffr", "fcr", "frr"};
+    if (const auto up = d->OptionalChild("up")) {
+      for (std::size_t p = 0; p < kProductCount; ++p)
+        hpp.dispatch.up_priority[p] = ReadPriority(*up, names[p], hpp.dispatch.up_priority[p]);
+    }
+    if (const auto down = d->OptionalChild("down")) {
+      for (std::size_t p = 0; p < kProductCount; ++p)
+        hpp.dispatch.down_priority[p] = ReadPriority(*down, names[p], hpp.dispatch.down_priority[p]);
+    }
+    ValidateAt(*d, hpp.dispatch);
+  }
+
+  // Plants.
+  const auto plants = root.Child("plants");
+  const std::array<const char*, kPlantCount> plant_keys = {"wpp", "spp", "ess"};
+  int total_assets = 0;
+  for (std::size_t i = 0; i < kPlantCount; ++i) {
+    PlantSpec& ps = sc.plants[i];
+    ps.strategy = hpp.strategy;
+    const auto n = plants.OptionalChild(plant_keys[i]);
+    const auto id = static_cast<PlantId>(i);
+    if (!n) continue;
+    ps.assets.count = static_cast<int>(n->Integer("count", 0, 999));
+    total_assets += ps.assets.count;
+    if (n->Has("strategy")) ps.strategy = ParseStrategy(n->Choice("strategy", kStrategyNames));
+    ps.pi = ReadPi(*n, ps.pi);
+    ps.frob = ReadFrob(*n, ps.frob, sc.timing.plant_period);
+    ReadAssetController(*n, ps.assets.controller);
+    switch (id) {
+      case PlantId::kWpp: ReadWt(*n, ps.assets); break;
+      case PlantId::kSpp: ReadPv(*n, ps.assets); break;
+      case PlantId::kEss: ReadEs(*n, ps.assets); break;
+    }
+    ValidateAt(*n, ps.assets.controller);
+  }
+  for (std::size_t i = 0; i < kPlantCount; ++i) {
+    auto& a = sc.plants[i].assets;
+    if (a.rated_mw == 0.0) {  // absent plant: keep ratings defined
+      a.rated_mw = i == 0 ? a.wt.aerodynamics.rated_power_mw : i == 1 ? a.pv.rated_mw : a.es.rated_power_mw;
+    }
+  }
+  if (total_assets == 0) plants.Fail("", "the HPP has no assets (give plants.wpp/spp/ess.count)");
+
+  // Links.
+  if (const auto l = root.OptionalChild("links")) {
+    for (const auto& key : l->Keys()) {
+      const auto colon = key.find(':');
+      const std::string cls = key.substr(0, colon);
+      bool known = false;
+      for (const char* c : kLinkClasses) known = known || cls == c;
+      if (!known) l->Fail(key, "unknown link class '" + cls + "'");
+      try {
+        sc.links.Set(key, ReadLinkModel(l->Child(key)));
+      } catch (const std::invalid_argument& e) {
+        l->Fail(key, e.what());
+      }
+    }
+  }
+
+  // Events.
+  for (const auto& e : root.Sequence("events")) {
+    EventSpec ev;
+    const double at_s = e.Number("at_s", Range::NonNegative());
+    ev.at = SimTime::FromSeconds(at_s);
+    const std::string kind = e.Choice("kind", {"load_step", "agc_on", "agc_off", "frr_set", "unit_trip"});
+    if (kind == "load_step") {
+      ev.kind = EventKind::kLoadStep;
+      ev.value = e.Number("pu", Range::Closed(-1.0, 1.0));
+    } else if (kind == "agc_on") {
+      ev.kind = EventKind::kAgcOn;
+    } else if (kind == "agc_off") {
+      ev.kind = EventKind::kAgcOff;
+    } else if (kind == "frr_set") {
+      ev.kind = EventKind::kFrrSet;
+      ev.value = e.Number("p_mw", Range::Closed(-hpp.rating_mw, hpp.rating_mw));
+    } else {
+      ev.kind = EventKind::kUnitTrip;
+      ev.unit = e.Choice("unit", {"steam", "hydro"}) == "steam" ? GovernedUnit::kSteam : GovernedUnit::kHydro;
+      ev.value = e.Number("fraction", 1.0, {0.0, 1.0, true, false});
+    }
+    if (ev.at >= sc.timing.duration) e.Fail("at_s", "event lies at or after the end of the run (duration_s)");
+    sc.events.push_back(ev);
+  }
+
+  root.Finish();
+  sc.resolved_yaml = root.Dump();
+  return sc;
+}
+
+}  // namespace
+
+Scenario ParseScenario(const std::string& text, const std::string& source_name,
+                       const std::vector<std::string>& overrides) {
+  ConfigNode root = ConfigNode::LoadString(text, source_name);
+  for (const auto& o : overrides) root.ApplyOverride(o);
+  return ReadScenario(root, source_name);
+}
+
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  ConfigNode root = ConfigNode::LoadFile(path);
+  for (const auto& o : overrides) root.ApplyOverride(o);
+  return ReadScenario(root, path);
+}
+
+}  // namespace hpp

@@ -1,0 +1,180 @@
+#pragma once
+// A run's scenario (SPEC §8): plant composition and parameters, control strategy and mode, time
+// steps, link models, events. Loaded from YAML by LoadScenario with strict checking: every error
+// names file, line, field and what was expected (core/config/config_node.h), unknown keys are
+// refused, and cross-field rules (periods that are multiples of the base step, deadbands below
+// f_n, ...) are checked here once so that every node can trust the struct.
+//
+// Entity ids (keys of every DDS topic) are fixed by the scenario's composition:
+//   0 = the HPP (its PoC meter, the HPPC's diagnostics), 1 = WPP, 2 = SPP, 3 = ESS,
+//   assets 1000·plant + i (i = 1..count): WT 1001.., PV 2001.., ES 3001..,
+//   node ids for the lifecycle topic: assets and plants as above, grid 100, HPPC 101,
+//   recorder 102.
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bus/link_model.h"
+#include "core/config/config_node.h"
+#include "core/control/asset_controller.h"
+#include "core/lti/discretize.h"
+#include "core/physics/battery.h"
+#include "core/physics/frequency_meter.h"
+#include "core/physics/poc_meter.h"
+#include "core/physics/power_system.h"
+#include "core/physics/pv_block.h"
+#include "core/physics/wind/wind_turbine.h"
+#include "core/plant_control/reserve_dispatch.h"
+#include "core/time/sim_time.h"
+
+namespace hpp {
+
+inline constexpr std::uint32_t kHppId = 0;
+inline constexpr std::uint32_t kGridNodeId = 100;
+inline constexpr std::uint32_t kHppcNodeId = 101;
+inline constexpr std::uint32_t kRecorderNodeId = 102;
+inline constexpr std::uint32_t PlantEntityId(PlantId p) { return static_cast<std::uint32_t>(p) + 1; }
+inline constexpr std::uint32_t AssetEntityId(PlantId p, int index_from_1) {
+  return 1000u * PlantEntityId(p) + static_cast<std::uint32_t>(index_from_1);
+}
+// Plant of an asset id (1001 -> WPP ...).
+PlantId PlantOfAsset(std::uint32_t asset_id);
+
+enum class AssetKind { kWindTurbine, kPv, kBattery };
+const char* ToString(AssetKind k);  // "wt", "pv", "es"
+AssetKind AssetKindOf(PlantId p);
+
+enum class TimeModeSpec { kLockstep, kRealTime };
+enum class Architecture { kDistributed, kCentralized };
+enum class Strategy { kFrob, kOpenLoop, kModelBased, kNone };
+const char* ToString(Strategy s);
+const char* ToString(Architecture a);
+
+struct TimingSpec {
+  TimeModeSpec mode = TimeModeSpec::kLockstep;
+  double speed = 1.0;                       // real time: sim seconds per wall second
+  SimTime duration = SimTime::FromWholeSeconds(600);
+  SimTime base_step = kDefaultBaseStep;     // 10 ms
+  SimTime asset_period = SimTime::FromMilliseconds(20);  // grid <-> asset exchange
+  SimTime physics_substep = kOneMillisecond;             // device and grid integration
+  SimTime plant_period = SimTime::FromMilliseconds(100);
+  SimTime hppc_period = SimTime::FromMilliseconds(100);
+  double grace_s = 20.0;                    // lockstep: wall-clock grace for a missing input
+};
+
+struct PiSpec {
+  // Either explicit gains (kp, ki) or tuning targets on the nominal model.
+  std::optional<double> kp;
+  std::optional<double> ki;
+  double crossover_hz = 0.25;
+  double phase_margin_deg = 150.0;
+};
+
+struct FrobSpec {
+  int order = 3;
+  double omega_c_rad_s = 20.0;
+  DiscretizationMethod method = DiscretizationMethod::kTustin;
+};
+
+// FC settings the HPPC sends down (paper eqs. 1-6).
+struct FcSpec {
+  double ffr_deadband_hz = 0.3;
+  double fcr_deadband_hz = 0.1;
+  double fcr_full_activation_hz = 49.5;  // R_FCR such that the FCR reserve is fully active here
+  double ffr_rise_s = 1.0;
+  double ffr_duration_s = 5.0;
+  double ffr_fall_s = 5.0;
+  double ffr_rearm_s = 900.0;
+};
+
+struct AssetGroupSpec {
+  int count = 0;
+  double rated_mw = 0.0;                  // per asset (derived from the device params)
+  AssetControllerParams controller;       // C_A1, ramp, watchdog (fc filled by the plant)
+  WindTurbineParams wt;                   // kind wt
+  PvBlockParams pv;                       // kind pv
+  BatteryParams es;                       // kind es
+  // Environment: constant or a piecewise-linear series (t_s, value).
+  std::vector<std::pair<double, double>> wind_speed_m_s{{0.0, 12.0}};
+  std::vector<std::pair<double, double>> irradiance_w_m2{{0.0, 800.0}};
+  double ambient_c = 25.0;
+};
+
+struct PlantSpec {
+  bool present() const { return assets.count > 0; }
+  Strategy strategy = Strategy::kFrob;
+  PiSpec pi;
+  FrobSpec frob;
+  AssetGroupSpec assets;
+};
+
+struct HppSpec {
+  double rating_mw = 100.0;
+  double p_ref_mw = 84.0;
+  Reserve reserve_up{4.0, 4.0, 2.0};
+  Reserve reserve_down{};
+  Architecture architecture = Architecture::kDistributed;
+  Strategy strategy = Strategy::kFrob;
+  PiSpec pi{std::nullopt, std::nullopt, 0.05, 150.0};
+  FrobSpec frob;
+  double frr_full_activation_s = 300.0;
+  ReserveDispatchParams dispatch;
+};
+
+struct GridSpec {
+  PowerSystemParams power_system;   // events are filled from the scenario's events
+  PocMeterParams meter;             // rating is set per meter (plant / HPP rating)
+  FrequencyMeterParams pll;         // per asset
+};
+
+enum class EventKind { kLoadStep, kAgcOn, kAgcOff, kFrrSet, kUnitTrip };
+struct EventSpec {
+  SimTime at;
+  EventKind kind = EventKind::kLoadStep;
+  double value = 0.0;               // load_step: pu; frr_set: MW; unit_trip: fraction
+  GovernedUnit unit = GovernedUnit::kSteam;
+};
+
+struct AssetInfo {
+  std::uint32_t id = 0;
+  PlantId plant = PlantId::kWpp;
+  AssetKind kind = AssetKind::kWindTurbine;
+  int index = 0;          // 1-based within its plant
+  std::string name;       // "wt01"
+  double rated_mw = 0.0;
+};
+
+struct Scenario {
+  std::string name;
+  std::string source_path;          // file it was read from
+  std::uint64_t seed = 1;
+  TimingSpec timing;
+  GridSpec grid;
+  HppSpec hpp;
+  FcSpec fc;
+  std::array<PlantSpec, kPlantCount> plants;
+  LinkTable links;
+  std::vector<EventSpec> events;
+  std::string resolved_yaml;        // the tree after --set overrides, for the run folder
+
+  PlantSpec& plant(PlantId p) { return plants[static_cast<std::size_t>(p)]; }
+  const PlantSpec& plant(PlantId p) const { return plants[static_cast<std::size_t>(p)]; }
+  // All assets in id order.
+  std::vector<AssetInfo> Assets() const;
+  std::vector<AssetInfo> AssetsOf(PlantId p) const;
+  double PlantRatingMw(PlantId p) const;
+  // Power-system events (load steps, AGC, trips) for the grid node.
+  std::vector<PowerSystemEvent> GridEvents() const;
+};
+
+// Reads `path`, applies `overrides` ("a.b=value"), validates everything. Throws ConfigError.
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
+// Same from text (tests); `source_name` is used in messages.
+Scenario ParseScenario(const std::string& text, const std::string& source_name,
+                       const std::vector<std::string>& overrides = {});
+
+}  // namespace hpp

@@ -1,0 +1,118 @@
+#include "core/scenario/scenario.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace hpp {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kMinimal =
+    "name: t\n"
+    "hpp: {p_ref_mw: 10}\n"
+    "plants:\n"
+    "  wpp: {count: 2}\n"
+    "  ess: {count: 1}\n";
+
+std::string ErrorOf(const std::string& text, std::vector<std::string> overrides = {}) {
+  try {
+    ParseScenario(text, "s.yaml", overrides);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ScenarioTest, DefaultsFollowTheSpec) {
+  const Scenario dut = ParseScenario(kMinimal, "s.yaml");
+  EXPECT_EQ(dut.timing.base_step, SimTime::FromMilliseconds(10));
+  EXPECT_EQ(dut.timing.asset_period, SimTime::FromMilliseconds(20));
+  EXPECT_EQ(dut.timing.plant_period, SimTime::FromMilliseconds(100));
+  EXPECT_EQ(dut.timing.hppc_period, SimTime::FromMilliseconds(100));
+  EXPECT_DOUBLE_EQ(dut.grid.power_system.inertia_h_s, 4.0);
+  EXPECT_DOUBLE_EQ(dut.fc.ffr_deadband_hz, 0.3);
+  EXPECT_DOUBLE_EQ(dut.fc.fcr_deadband_hz, 0.1);
+  EXPECT_EQ(dut.hpp.strategy, Strategy::kFrob);
+  EXPECT_EQ(dut.plant(PlantId::kWpp).strategy, Strategy::kFrob);
+  EXPECT_EQ(dut.hpp.architecture, Architecture::kDistributed);
+}
+
+TEST(ScenarioTest, AssetIdsAndNamesAreExpandedFromCounts) {
+  const Scenario dut = ParseScenario(kMinimal, "s.yaml");
+  const auto assets = dut.Assets();
+  ASSERT_EQ(assets.size(), 3u);
+  EXPECT_EQ(assets[0].id, 1001u);
+  EXPECT_EQ(assets[0].name, "wt01");
+  EXPECT_EQ(assets[1].id, 1002u);
+  EXPECT_EQ(assets[2].id, 3001u);
+  EXPECT_EQ(assets[2].name, "es01");
+  EXPECT_EQ(PlantOfAsset(3001), PlantId::kEss);
+  EXPECT_DOUBLE_EQ(dut.PlantRatingMw(PlantId::kWpp), 6.0);
+  EXPECT_DOUBLE_EQ(dut.PlantRatingMw(PlantId::kEss), 5.0);
+  EXPECT_FALSE(dut.plant(PlantId::kSpp).present());
+}
+
+TEST(ScenarioTest, ShippedSmallBenchmarkLoads) {
+  const Scenario dut = LoadScenario(std::string(HPP_LAUNCH_DIR) + "/benchmark_wpp_ess_small.yaml");
+  EXPECT_EQ(dut.Assets().size(), 7u);
+  EXPECT_EQ(dut.events.size(), 3u);
+  EXPECT_EQ(dut.GridEvents().size(), 2u);  // load step and AGC; FRR goes to the HPPC
+  EXPECT_EQ(dut.hpp.dispatch.up_priority[1].size(), 2u);
+  EXPECT_DOUBLE_EQ(dut.hpp.dispatch.up_priority[1][0].cap_mw, 0.4);
+}
+
+TEST(ScenarioTest, OverridesApplyAndReachTheStruct) {
+  const Scenario dut = ParseScenario(kMinimal, "s.yaml",
+                                     {"hpp.strategy=none", "plants.wpp.count=5", "seed=42",
+                                      "links.plant->asset.delay_s=0.5"});
+  EXPECT_EQ(dut.hpp.strategy, Strategy::kNone);
+  EXPECT_EQ(dut.plant(PlantId::kWpp).assets.count, 5);
+  EXPECT_EQ(dut.seed, 42u);
+  EXPECT_EQ(dut.links.Resolve("plant->asset", 1001, 0).delay_ns, 500'000'000);
+  EXPECT_THAT(dut.resolved_yaml, HasSubstr("count: 5"));
+}
+
+TEST(ScenarioTest, TypoedKeyIsRefusedWithLineAndHint) {
+  const std::string msg = ErrorOf(kMinimal + "time: {plant_perod_s: 0.1}\n");
+  EXPECT_THAT(msg, HasSubstr("s.yaml:6:"));
+  EXPECT_THAT(msg, HasSubstr("time.plant_perod_s: unknown key"));
+  EXPECT_THAT(msg, HasSubstr("did you mean 'plant_period_s'"));
+}
+
+TEST(ScenarioTest, NonMultiplePeriodIsRefused) {
+  EXPECT_THAT(ErrorOf(kMinimal + "time: {plant_period_s: 0.105}\n"),
+              HasSubstr("time.plant_period_s: must be a whole multiple of time.base_step_s"));
+}
+
+TEST(ScenarioTest, DeadbandAtOrAboveNominalIsRefused) {
+  EXPECT_THAT(ErrorOf(kMinimal + "fc: {fcr_deadband_hz: 50}\n"),
+              HasSubstr("fc.fcr_deadband_hz: expected a number in [0, 50)"));
+}
+
+TEST(ScenarioTest, OutOfRangeValuesAreRefused) {
+  EXPECT_THAT(ErrorOf(kMinimal + "grid: {inertia_h_s: -4}\n"), HasSubstr("grid.inertia_h_s"));
+  EXPECT_THAT(ErrorOf(kMinimal, {"hpp.strategy=frobb"}), HasSubstr("expected one of {frob, open_loop, model_based, none}"));
+  EXPECT_THAT(ErrorOf(kMinimal, {"plants.ess.es.initial_soc=1.5"}), HasSubstr("plants.ess.es.initial_soc"));
+  EXPECT_THAT(ErrorOf(kMinimal, {"hpp.frob.omega_c_rad_s=40"}), HasSubstr("below pi/T_s"));
+  EXPECT_THAT(ErrorOf(kMinimal, {"links.plant->assets.delay_s=1"}), HasSubstr("unknown link class 'plant->assets'"));
+  EXPECT_THAT(ErrorOf(kMinimal, {"links.plant->asset.loss=2"}), HasSubstr("links.plant->asset.loss"));
+}
+
+TEST(ScenarioTest, EventsAreCheckedAgainstTheRun) {
+  EXPECT_THAT(ErrorOf(kMinimal + "duration_s: 100\nevents: [{at_s: 150, kind: load_step, pu: 0.05}]\n"),
+              HasSubstr("events[0].at_s: event lies at or after the end of the run"));
+  EXPECT_THAT(ErrorOf(kMinimal + "events: [{at_s: 1, kind: loadstep}]\n"), HasSubstr("events[0].kind"));
+}
+
+TEST(ScenarioTest, MissingRequiredPartsAreNamed) {
+  EXPECT_THAT(ErrorOf("name: t\nplants: {wpp: {count: 1}}\n"), HasSubstr("hpp: required section is missing"));
+  EXPECT_THAT(ErrorOf("name: t\nhpp: {p_ref_mw: 1}\nplants: {}\n"), HasSubstr("the HPP has no assets"));
+  EXPECT_THAT(ErrorOf("name: t\nhpp: {p_ref_mw: 1}\nplants: {wpp: {count: 1}}\n", {"plants.wpp.wt.t_cc_msc_s=-1"}),
+              HasSubstr("t_cc_msc_s"));
+}
+
+}  // namespace
+}  // namespace hpp
