@@ -116,3 +116,43 @@ TEST(ScenarioTest, MissingRequiredPartsAreNamed) {
 
 }  // namespace
 }  // namespace hpp
+
+#include "core/scenario/operating_point.h"
+
+namespace hpp {
+namespace {
+
+TEST(OperatingPointTest, SmallBenchmarkStartsBalancedWithReservesPlaced) {
+  const Scenario sc = LoadScenario(std::string(HPP_LAUNCH_DIR) + "/benchmark_wpp_ess_small.yaml");
+  const OperatingPoint dut = InitialOperatingPoint(sc);
+  ASSERT_EQ(dut.assets.size(), 7u);
+  // Setpoints add up to the HPP reference (no shortfall on this plant).
+  EXPECT_NEAR(dut.hpp.shortfall_mw, 0.0, 1e-9);
+  EXPECT_NEAR(dut.p_hpp_mw, sc.hpp.p_ref_mw, 1e-9);
+  // Reserves per asset add up to the plant's, and each plant's to the request.
+  Reserve up_sum;
+  for (const auto& a : dut.assets) {
+    up_sum.ffr_mw += a.reserve_up.ffr_mw;
+    up_sum.fcr_mw += a.reserve_up.fcr_mw;
+    up_sum.frr_mw += a.reserve_up.frr_mw;
+    EXPECT_LE(a.p_setpoint_mw + a.reserve_up.total_mw(), a.p_available_mw + 1e-9) << a.info.name;
+  }
+  EXPECT_NEAR(up_sum.ffr_mw, 0.8, 1e-12);
+  EXPECT_NEAR(up_sum.fcr_mw, 0.8, 1e-12);
+  EXPECT_NEAR(up_sum.frr_mw, 0.4, 1e-12);
+  // The WTs at 12 m/s are at rated (3 MW) and run derated by their FCR + FRR share.
+  const auto& wt = dut.asset(1001);
+  EXPECT_NEAR(wt.p_available_mw, 3.0, 1e-9);
+  EXPECT_NEAR(wt.p_setpoint_mw, 3.0 - (0.4 + 0.4) / 3.0, 1e-9);
+}
+
+TEST(OperatingPointTest, SplitConservesTotals) {
+  const auto dut = SplitProportionally(10.0, {1.0, 3.0, 0.0});
+  EXPECT_DOUBLE_EQ(dut[0] + dut[1] + dut[2], 10.0);
+  EXPECT_DOUBLE_EQ(dut[1], 7.5);
+  const auto equal = SplitProportionally(6.0, {0.0, 0.0, 0.0});
+  EXPECT_DOUBLE_EQ(equal[2], 2.0);
+}
+
+}  // namespace
+}  // namespace hpp

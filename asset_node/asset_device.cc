@@ -1,0 +1,82 @@
+#include "asset_node/asset_device.h"
+
+#include <algorithm>
+
+namespace hpp {
+namespace {
+
+template <class... F>
+struct Overloaded : F... {
+  using F::operator()...;
+};
+template <class... F>
+Overloaded(F...) -> Overloaded<F...>;
+
+}  // namespace
+
+AssetDevice::AssetDevice(AssetKind kind, const AssetGroupSpec& spec) : device_([&]() -> decltype(device_) {
+      switch (kind) {
+        case AssetKind::kWindTurbine:
+          return Wt{WindTurbine(spec.wt), WindSpeedSeries(spec.wind_speed_m_s), {}};
+        case AssetKind::kPv:
+          return Pv{PvBlock(spec.pv), WindSpeedSeries(spec.irradiance_w_m2), spec.ambient_c, {}};
+        case AssetKind::kBattery:
+          break;
+      }
+      return Es{Battery(spec.es), {}};
+    }()) {}
+
+double AssetDevice::AvailableAt(double t_s) const {
+  return std::visit(Overloaded{
+                        [&](const Wt& d) { return d.model.AvailablePowerMw(d.wind.At(t_s)); },
+                        [&](const Pv& d) {
+                          return d.model.StaticAvailablePowerMw(d.irradiance.At(t_s), d.ambient_c);
+                        },
+                        [&](const Es& d) { return d.model.DischargeLimitMw(d.state.soc); },
+                    },
+                    device_);
+}
+
+void AssetDevice::Initialise(double p_setpoint_mw) {
+  std::visit(Overloaded{
+                 [&](Wt& d) {
+                   const double v = d.wind.At(0.0);
+                   d.state = d.model.SteadyState(v, p_setpoint_mw);
+                   const auto o = d.model.Output(d.state, v);
+                   out_ = {o.p_mw, o.p_available_mw, 0.0, 0.0};
+                 },
+                 [&](Pv& d) {
+                   PvBlockInput in{p_setpoint_mw, d.irradiance.At(0.0), d.ambient_c};
+                   d.state = d.model.InitialState(in);
+                   const auto o = d.model.Step(d.state, in, 0.0);
+                   out_ = {o.p_mw, o.p_available_mw, 0.0, 0.0};
+                 },
+                 [&](Es& d) {
+                   d.state = d.model.InitialState(p_setpoint_mw);
+                   const auto o = d.model.Step(d.state, p_setpoint_mw, 0.0);
+                   out_ = {o.p_mw, o.p_discharge_available_mw, -o.p_charge_available_mw, o.soc};
+                 },
+             },
+             device_);
+}
+
+AssetDeviceOutput AssetDevice::Step(double p_order_mw, double t_s, double dt_s) {
+  std::visit(Overloaded{
+                 [&](Wt& d) {
+                   const auto o = d.model.Step(d.state, d.wind.At(t_s), p_order_mw, dt_s);
+                   out_ = {o.p_mw, o.p_available_mw, 0.0, 0.0};
+                 },
+                 [&](Pv& d) {
+                   const auto o = d.model.Step(d.state, {p_order_mw, d.irradiance.At(t_s), d.ambient_c}, dt_s);
+                   out_ = {o.p_mw, o.p_available_mw, 0.0, 0.0};
+                 },
+                 [&](Es& d) {
+                   const auto o = d.model.Step(d.state, p_order_mw, dt_s);
+                   out_ = {o.p_mw, o.p_discharge_available_mw, -o.p_charge_available_mw, o.soc};
+                 },
+             },
+             device_);
+  return out_;
+}
+
+}  // namespace hpp
