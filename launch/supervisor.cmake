@@ -1,0 +1,7 @@
+# Process supervisor and progress display of the launcher (hpp_launch). Included from
+# launch/CMakeLists.txt; paths are relative to this file so it works from any includer.
+add_library(hpp_supervisor STATIC
+  ${CMAKE_CURRENT_LIST_DIR}/process_supervisor.cc
+  ${CMAKE_CURRENT_LIST_DIR}/progress.cc)
+target_include_directories(hpp_supervisor PUBLIC ${CMAKE_CURRENT_LIST_DIR}/..)
+target_link_libraries(hpp_supervisor PUBLIC spdlog::spdlog PRIVATE hpp_warnings)
