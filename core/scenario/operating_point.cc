@@ -14,7 +14,7 @@ const AssetOperatingPoint& OperatingPoint::asset(std::uint32_t id) const {
   for (const auto& a : assets) {
     if (a.info.id == id) return a;
   }
-  throw std::out_of_range("OperatingPoint: no asset with id " + std::to_string(id));
+  throw std::invalid_argument("no asset with id " + std::to_string(id) + " in this scenario");
 }
 
 std::vector<double> SplitProportionally(double total, const std::vector<double>& weights) {

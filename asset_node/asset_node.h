@@ -1,0 +1,64 @@
+#pragma once
+// Asset node (paper Fig. 8): one asset controller and its device physics in one process.
+//
+// Every asset period (default 20 ms) at tick t:
+//   1. take the inputs visible at t: the grid frequency (grid->asset) and this asset's
+//      reference (plant->asset, paper eqs. 4-6); a new reference replaces the setpoint and,
+//      when they changed, the FC settings (reserves, T_FFR, deadbands, droop);
+//   2. publish the measurement (p, available, SOC, status, local f) and the diagnostics ground
+//      truth (P_d, P_FFR, P_FCR, malfunction; read only by the recorder, R-D3) of time t;
+//   3. integrate [t, t + period) in physics sub-steps (default 1 ms): PLL frequency meter on the
+//      held grid frequency, asset controller (P_order = C_A1(P*) + P_d, then C_A2) and device.
+// FFR/FCR use only the local frequency: no communication is involved. Without new references
+// the controller holds the last setpoint (or ramps to the safe one after its timeout).
+
+#include <memory>
+#include <string>
+
+#include "asset_node/asset_device.h"
+#include "bus/bus.h"
+#include "core/control/asset_controller.h"
+#include "core/physics/frequency_meter.h"
+#include "core/scenario/operating_point.h"
+#include "host/emulator_node.h"
+#include "host/topology.h"
+#include "idl/hpp_msgs.h"
+
+namespace hpp {
+
+class AssetNode final : public EmulatorNode {
+ public:
+  AssetNode(const Scenario& scenario, const OperatingPoint& start, std::uint32_t asset_id, Bus& bus);
+
+  std::string name() const override { return info_.name; }
+  std::uint32_t id() const override { return info_.id; }
+  NodeSchedule schedule() const override { return schedule_; }
+  std::vector<const ReaderBase*> gated_inputs() const override;
+  void Tick(SimTime t) override;
+
+ private:
+  AssetFcSettings SettingsFrom(const msg::AssetReference& ref) const;
+  void ApplyReference(const msg::AssetReference& ref);
+
+  const Scenario& scenario_;
+  AssetInfo info_;
+  NodeSchedule schedule_;
+  SimTime substep_;
+  AssetDevice device_;
+  AssetController controller_;
+  AssetControllerState controller_state_;
+  FrequencyMeter pll_;
+  FrequencyMeterState pll_state_;
+  double f_grid_hz_;
+  double f_local_hz_;
+  double setpoint_mw_;
+  bool new_setpoint_ = false;
+  AssetControllerOutput last_;
+
+  std::shared_ptr<Reader<msg::GridFrequency>> grid_frequency_;
+  std::shared_ptr<Reader<msg::AssetReference>> reference_;
+  Writer<msg::AssetMeasurement> measurement_;
+  Writer<msg::AssetDiagnostics> diagnostics_;
+};
+
+}  // namespace hpp

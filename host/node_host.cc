@@ -1,0 +1,128 @@
+#include "host/node_host.h"
+
+#include <chrono>
+#include <cstdio>
+#include <optional>
+
+#include <spdlog/spdlog.h>
+
+#include "bus/lifecycle.h"
+#include "bus/lockstep_gate.h"
+#include "bus/periodic_loop.h"
+#include "dds/dds_bus.h"
+#include "dds/domain_id.h"
+#include "host/topology.h"
+
+namespace hpp {
+
+BusConfig MakeBusConfig(const Scenario& sc) {
+  BusConfig c;
+  c.base_step = sc.timing.base_step;
+  c.seed = sc.seed;
+  c.mode = sc.timing.mode == TimeModeSpec::kLockstep ? TimeMode::kLockstep : TimeMode::kRealTime;
+  c.speed_factor = sc.timing.speed;
+  c.links = sc.links;
+  return c;
+}
+
+namespace {
+
+using std::chrono::milliseconds;
+
+int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNode& node) {
+  const Topology topo(sc);
+  LifecycleMember member(bus, node.id(), node.name());
+  std::optional<LifecycleMaster> master;
+  if (spec.lifecycle_master) master.emplace(bus, node.id());
+
+  if (!bus.WaitForMatched(milliseconds(60'000))) {
+    spdlog::error("{}: discovery incomplete after 60 s (some peer processes are missing)", node.name());
+    return 3;
+  }
+  SimTime end = sc.timing.duration;
+  if (master) {
+    if (!master->WaitForReady(topo.node_ids, milliseconds(120'000))) return 3;
+    master->Start(end);
+  } else {
+    member.AnnounceReady();
+    const auto run_end = member.WaitForStart(milliseconds(180'000));
+    if (!run_end) return 3;
+    end = *run_end;
+  }
+  spdlog::info("{}: started, run end {}", node.name(), end.ToString());
+
+  int rc = 0;
+  if (sc.timing.mode == TimeModeSpec::kLockstep) {
+    LockstepGate gate(bus.signal(), milliseconds(static_cast<std::int64_t>(sc.timing.grace_s * 1000)));
+    for (const ReaderBase* r : node.gated_inputs()) gate.Watch(*r);
+    const LockstepRunResult result = RunLockstep(node, gate, end);
+    if (result.failure) {
+      spdlog::error("{}: stopped at a missing input: {}", node.name(), result.failure->ToString());
+      rc = 3;
+    }
+  } else {
+    const PeriodicLoop loop({node.schedule().period, sc.timing.speed});
+    const PeriodicLoopStats stats = loop.Run(end, [&](SimTime t) {
+      node.Tick(t);
+      return true;
+    });
+    spdlog::info("{}: real time: {} ticks, {} overruns, worst start lateness {:.3f} ms", node.name(),
+                 stats.ticks, stats.overruns, static_cast<double>(stats.max_start_late_ns) * 1e-6);
+  }
+  node.Finish();
+  if (!bus.WaitForAcknowledgments(milliseconds(20'000))) {
+    spdlog::warn("{}: not every sample was acknowledged within 20 s", node.name());
+  }
+  member.AnnounceDone(rc == 0 ? "" : "failed");
+  if (master) master->WaitForDone(topo.node_ids, milliseconds(60'000));
+  return rc;
+}
+
+}  // namespace
+
+int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
+  CLI::App app{spec.description, spec.executable};
+  std::string scenario_path;
+  std::vector<std::string> overrides;
+  std::optional<int> domain;
+  std::string partition;
+  std::string log_level = "info";
+  app.add_option("--scenario", scenario_path, "scenario YAML file (launch/*.yaml)")->required()->check(CLI::ExistingFile);
+  app.add_option("--set", overrides, "override a scenario value, key.path=value (repeatable)");
+  app.add_option("--domain", domain, "DDS domain id 0..232 (default: env HPP_DOMAIN_ID, else 0)");
+  app.add_option("--partition", partition, "DDS partition isolating this run from others on the domain");
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+  if (spec.add_options) spec.add_options(app);
+  CLI11_PARSE(app, argc, argv);
+  spdlog::set_level(spdlog::level::from_str(log_level));
+  spdlog::set_pattern("[%H:%M:%S.%e] [" + spec.executable + "] [%l] %v");
+
+  std::optional<Scenario> sc;
+  std::unique_ptr<DdsBus> bus;
+  std::unique_ptr<EmulatorNode> node;
+  try {
+    sc.emplace(LoadScenario(scenario_path, overrides));
+    const OperatingPoint start = InitialOperatingPoint(*sc);
+    DdsBusOptions opts;
+    opts.domain_id = ResolveDomainId(domain);
+    opts.participant_name = spec.executable;
+    if (!partition.empty()) opts.partitions.push_back(partition);
+    bus = std::make_unique<DdsBus>(MakeBusConfig(*sc), opts);
+    node = spec.make_node(*sc, start, *bus);
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "%s: %s\n", spec.executable.c_str(), e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "%s: %s\n", spec.executable.c_str(), e.what());
+    return 2;
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "%s: %s\n", spec.executable.c_str(), e.what());
+    return 3;
+  }
+  const int rc = RunHosted(*sc, spec, *bus, *node);
+  node.reset();  // endpoints before the bus
+  return rc;
+}
+
+}  // namespace hpp

@@ -1,0 +1,39 @@
+#pragma once
+// Who talks to whom in a run (SPEC §2): used by every node to declare the producers it expects
+// (lockstep barrier) and the number of remote endpoints each of its endpoints must be matched
+// with before the run starts. One place, so that nodes cannot disagree.
+
+#include <cstdint>
+#include <vector>
+
+#include "bus/node_schedule.h"
+#include "core/scenario/scenario.h"
+
+namespace hpp {
+
+struct Topology {
+  explicit Topology(const Scenario& scenario);
+
+  int asset_count = 0;
+  int plant_count = 0;                 // plants with at least one asset
+  std::vector<PlantId> plants;         // present plants
+  std::vector<std::uint32_t> node_ids; // every node's lifecycle id (assets, plants, hppc, recorder; not grid)
+
+  NodeSchedule grid_schedule;
+  NodeSchedule asset_schedule;
+  NodeSchedule plant_schedule;
+  NodeSchedule hppc_schedule;
+
+  // Remote endpoints per topic (recorder included).
+  int readers_of_grid_frequency() const { return asset_count + 1; }
+  int readers_of_meter() const { return plant_count + 2; }           // plants, hppc, recorder
+  int readers_of_operator() const { return 2; }                      // hppc, recorder
+  int readers_of_asset_measurement() const { return plant_count + 2; }  // grid, plants, recorder
+  int readers_of_asset_diagnostics() const { return 1; }
+  int readers_of_asset_reference() const { return asset_count + 1; }
+  int readers_of_plant_reference() const { return plant_count + 1; }
+  int readers_of_plant_measurement() const { return 2; }             // hppc, recorder
+  int readers_of_plant_diagnostics() const { return 1; }
+};
+
+}  // namespace hpp
