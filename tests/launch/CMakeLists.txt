@@ -1,0 +1,20 @@
+# Tests of the launcher's process supervisor, progress display and plotting script.
+hpp_add_gtest(launch_supervisor_test
+  SOURCES process_supervisor_test.cc progress_test.cc
+  LIBS hpp_supervisor GTest::gmock)
+
+# plot_run.py runs on Debian's python3 (/usr/bin/python3 with python3-matplotlib), not on a
+# python3 that happens to be first on PATH. The test exits 77 (skipped) without matplotlib.
+find_program(HPP_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(HPP_SYSTEM_PYTHON3)
+  set(_plot_test ${CMAKE_CURRENT_SOURCE_DIR}/plot_run_test.py)
+  set(_plot_script ${CMAKE_CURRENT_SOURCE_DIR}/../../launch/plot_run.py)
+  foreach(_case full partial compare functions)
+    add_test(NAME plot_run_${_case}
+      COMMAND ${HPP_SYSTEM_PYTHON3} ${_plot_test} --case ${_case} --script ${_plot_script}
+              --work ${CMAKE_CURRENT_BINARY_DIR}/plot_run_${_case})
+    set_tests_properties(plot_run_${_case} PROPERTIES SKIP_RETURN_CODE 77 LABELS unit TIMEOUT 60)
+  endforeach()
+else()
+  message(STATUS "tests/launch: /usr/bin/python3 not found, plot_run tests not registered")
+endif()
