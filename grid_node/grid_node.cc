@@ -1,0 +1,89 @@
+#include "grid_node/grid_node.h"
+
+#include "core/physics/random.h"
+
+namespace hpp {
+namespace {
+
+PowerSystemParams WithEvents(const Scenario& sc) {
+  PowerSystemParams p = sc.grid.power_system;
+  p.events = sc.GridEvents();
+  return p;
+}
+
+PocMeterParams MeterParams(const Scenario& sc, double rating_mw) {
+  PocMeterParams p = sc.grid.meter;
+  p.rating_mw = rating_mw;
+  return p;
+}
+
+}  // namespace
+
+GridNode::GridNode(const Scenario& sc, const OperatingPoint& start, Bus& bus)
+    : scenario_(sc),
+      topology_(sc),
+      power_system_(WithEvents(sc)),
+      state_(power_system_.InitialState(start.p_hpp_mw)),
+      frequency_out_(bus.CreateWriter<msg::GridFrequency>(kTopicGridFrequency,
+                                                          {"", topology_.readers_of_grid_frequency()})),
+      meter_out_(bus.CreateWriter<msg::MeterSample>(kTopicMeterSample, {"", topology_.readers_of_meter()})),
+      operator_out_(bus.CreateWriter<msg::OperatorCommand>(kTopicOperatorCommand,
+                                                           {"", topology_.readers_of_operator()})) {
+  assets_in_ = bus.CreateReader<msg::AssetMeasurement>(kTopicAssetMeasurement, "asset->grid",
+                                                       {"", topology_.asset_count});
+  for (const auto& a : start.assets) {
+    assets_in_->ExpectProducer(a.info.id, topology_.asset_schedule);
+    asset_p_mw_[a.info.id] = a.p_setpoint_mw;
+  }
+  auto add_meter = [&](std::uint32_t id, double rating_mw) {
+    PocMeter meter(MeterParams(sc, rating_mw));
+    PocMeterState st = meter.InitialState(DeriveSeed(sc.seed, 0x6d657465720000ULL + id));
+    meters_.push_back({id, meter, st});
+  };
+  add_meter(kHppId, sc.hpp.rating_mw);
+  for (PlantId p : topology_.plants) add_meter(PlantEntityId(p), sc.PlantRatingMw(p));
+}
+
+void GridNode::Tick(SimTime t) {
+  // 1. Asset powers visible now.
+  for (const auto& item : assets_in_->Take(t)) asset_p_mw_[item.sample.id()] = item.sample.p_mw();
+
+  // Operator events due by t (the AGC itself is a scheduled event of the power system).
+  for (const auto& e : scenario_.events) {
+    if (e.at > t) continue;
+    if (e.kind == EventKind::kAgcOn) agc_on_ = true;
+    if (e.kind == EventKind::kAgcOff) agc_on_ = false;
+    if (e.kind == EventKind::kFrrSet) p_frr_set_mw_ = e.value;
+  }
+
+  // 2. Outputs of time t.
+  const PowerSystemOutput out = power_system_.Output(state_, state_.last_p_hpp_mw);
+  msg::GridFrequency f;
+  f.id(kHppId);
+  f.f_hz(out.f_hz);
+  frequency_out_.Write(f, t);
+
+  std::array<double, kPlantCount + 1> sums{};  // [0] HPP, [1..3] plants
+  for (const auto& [id, p] : asset_p_mw_) {
+    sums[0] += p;
+    sums[id / 1000u] += p;
+  }
+  const double dt_s = topology_.grid_schedule.period.seconds();
+  for (auto& m : meters_) {
+    msg::MeterSample s;
+    s.id(m.id);
+    s.p_mw(m.meter.Step(m.state, sums[m.id], dt_s));
+    s.f_hz(out.f_hz);
+    meter_out_.Write(s, t);
+  }
+  msg::OperatorCommand cmd;
+  cmd.id(kHppId);
+  cmd.agc_on(agc_on_);
+  cmd.p_frr_set_mw(p_frr_set_mw_);
+  operator_out_.Write(cmd, t);
+
+  // 3. Physics over [t, t + period).
+  power_system_.Step(state_, PowerSystemInput{sums[0]}, topology_.grid_schedule.period);
+}
+
+}  // namespace hpp

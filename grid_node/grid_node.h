@@ -1,0 +1,62 @@
+#pragma once
+// Grid node: the single-bus power system (swing, governors, AGC), the PoC meters of the three
+// plants and of the HPP, and the system operator's events. Lockstep time master (host/).
+//
+// Every exchange period (default 20 ms) at tick t:
+//   1. take the asset measurements visible at t (asset->grid, the physical coupling) and keep
+//      each asset's latest terminal power;
+//   2. publish the grid frequency of time t (to the assets, which measure it through their PLL),
+//      the PoC meter samples (plant sums and the HPP sum of the asset powers, plus seeded band-
+//      limited noise; id 0 = HPP, 1..3 = plants) and the operator command (AGC flag, P_FRR_set);
+//   3. integrate the power system over [t, t + period) with the HPP injection held (RK4 in
+//      sub-steps of at most 1 ms; load steps, AGC start and unit trips land on their exact time).
+
+#include <array>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bus/bus.h"
+#include "core/physics/poc_meter.h"
+#include "core/physics/power_system.h"
+#include "core/scenario/operating_point.h"
+#include "host/emulator_node.h"
+#include "host/topology.h"
+#include "idl/hpp_msgs.h"
+
+namespace hpp {
+
+class GridNode final : public EmulatorNode {
+ public:
+  GridNode(const Scenario& scenario, const OperatingPoint& start, Bus& bus);
+
+  std::string name() const override { return "grid"; }
+  std::uint32_t id() const override { return kGridNodeId; }
+  NodeSchedule schedule() const override { return topology_.grid_schedule; }
+  std::vector<const ReaderBase*> gated_inputs() const override { return {assets_in_.get()}; }
+  void Tick(SimTime t) override;
+
+ private:
+  struct Meter {
+    std::uint32_t id;
+    PocMeter meter;
+    PocMeterState state;
+  };
+
+  const Scenario& scenario_;
+  Topology topology_;
+  PowerSystem power_system_;
+  PowerSystemState state_;
+  std::map<std::uint32_t, double> asset_p_mw_;  // latest terminal power per asset
+  std::vector<Meter> meters_;                   // HPP first, then present plants
+  bool agc_on_ = false;
+  double p_frr_set_mw_ = 0.0;
+
+  std::shared_ptr<Reader<msg::AssetMeasurement>> assets_in_;
+  Writer<msg::GridFrequency> frequency_out_;
+  Writer<msg::MeterSample> meter_out_;
+  Writer<msg::OperatorCommand> operator_out_;
+};
+
+}  // namespace hpp
