@@ -18,6 +18,7 @@
 // node thread that owns the reader.
 
 #include <algorithm>
+#include <atomic>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -74,6 +75,9 @@ class ReaderBase {
 
   std::uint64_t arrived_count() const;
   std::uint64_t dropped_count() const { return dropped_; }
+  // Requested-deadline misses reported by the transport (DDS deadline QoS, real-time mode).
+  std::uint64_t deadline_missed_count() const { return deadline_missed_.load(); }
+  void NoteDeadlineMissed(std::uint64_t total) { deadline_missed_.store(total); }
 
   // Transport side: a copy of one sample of the reader's type (any thread).
   virtual void PushRaw(const void* sample, std::int64_t wall_arrival_ns) = 0;
@@ -89,6 +93,7 @@ class ReaderBase {
   std::unordered_map<std::uint32_t, std::int64_t> highest_;
   std::uint64_t arrived_ = 0;
   std::uint64_t dropped_ = 0;
+  std::atomic<std::uint64_t> deadline_missed_{0};
 };
 
 template <BusMessage T>
@@ -96,8 +101,9 @@ class Reader final : public ReaderBase {
  public:
   struct Item {
     T sample;
-    std::int64_t visible_ns;    // lockstep: sim ns; real-time: steady-clock ns
-    std::int64_t wall_recv_ns;  // wall clock at delivery by Take
+    std::int64_t visible_ns;       // lockstep: sim ns; real-time: steady-clock ns
+    std::int64_t wall_arrival_ns;  // wall clock when the transport handed the sample over
+    std::int64_t wall_recv_ns;     // wall clock at delivery to the node by Take (after any hold)
   };
 
   using ReaderBase::ReaderBase;
@@ -106,10 +112,9 @@ class Reader final : public ReaderBase {
     const T& s = *static_cast<const T*>(sample);
     {
       std::lock_guard lock(mutex_);
-      inbox_.push_back({s, SteadyNowNs()});
+      inbox_.push_back({s, SteadyNowNs(), wall_arrival_ns});
       NoteArrivalLocked(s.id(), s.stamp_ns());
     }
-    (void)wall_arrival_ns;
     if (context_.signal != nullptr) context_.signal->Notify();
   }
 
@@ -147,6 +152,7 @@ class Reader final : public ReaderBase {
   struct Arrival {
     T sample;
     std::int64_t steady_ns;
+    std::int64_t wall_ns;
   };
 
   void Drain() {
@@ -171,7 +177,7 @@ class Reader final : public ReaderBase {
         visible = a.steady_ns + static_cast<std::int64_t>(static_cast<double>(d.delay_ns) / context_.speed_factor);
       }
       visible = ApplyKeepOrder(model, link.order, visible);
-      pending_.push_back({std::move(a.sample), visible, 0});
+      pending_.push_back({std::move(a.sample), visible, a.wall_ns, 0});
     }
     scratch_.clear();
   }

@@ -97,6 +97,13 @@ class ForwardingListener final : public fdds::DataReaderListener {
       if (info.valid_data) target_->PushRaw(buffer_, WallNowNs());
     }
   }
+  void on_requested_deadline_missed(fdds::DataReader*, const fdds::RequestedDeadlineMissedStatus& status) override {
+    const auto total = static_cast<std::uint64_t>(status.total_count);
+    if (total == 1 || total % 100 == 0) {
+      spdlog::warn("dds: stale input on '{}': deadline missed {} time(s)", target_->topic(), total);
+    }
+    target_->NoteDeadlineMissed(total);
+  }
 
  private:
   std::mutex mutex_;

@@ -313,6 +313,8 @@ TEST_P(BusSuite, RealTimeInjectedDelayShowsInTheOneWayLatency) {
   PeriodicLoop loop({SimTime::FromMilliseconds(10), 1.0});
   const auto stats = loop.Run(SimTime::FromMilliseconds(400), [&](SimTime t) {
     for (const auto& item : reader->Take(t)) {
+      EXPECT_LE(item.sample.wall_send_ns(), item.wall_arrival_ns);
+      EXPECT_LE(item.wall_arrival_ns, item.wall_recv_ns);
       latency_ms.push_back(static_cast<double>(item.wall_recv_ns - item.sample.wall_send_ns()) * 1e-6);
     }
     if (t < SimTime::FromMilliseconds(300)) {

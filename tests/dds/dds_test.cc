@@ -96,6 +96,30 @@ TEST(QosProfiles, SetpointsAreTransientLocalForALateReader) {
   EXPECT_EQ(last, (std::map<std::uint32_t, double>{{1, 12.0}, {2, 22.0}}));
 }
 
+TEST(QosProfiles, ADeadlineMissIsCountedForAStaleInputInRealTimeMode) {
+  DdsBusOptions opt;
+  opt.domain_id = 153;
+  opt.partitions.push_back(UniquePartition("deadline"));
+  BusConfig config;
+  config.mode = TimeMode::kRealTime;
+  DdsBus dut(config, opt);
+  EndpointOptions o;
+  o.qos_profile = "hpp_measurement";  // deadline 0.5 s
+  o.min_matched = 1;
+  auto w = dut.CreateWriter<msg::AssetMeasurement>(kTopicAssetMeasurement, o);
+  auto r = dut.CreateReader<msg::AssetMeasurement>(kTopicAssetMeasurement, "asset->plant", o);
+  ASSERT_TRUE(dut.WaitForMatched(5s));
+  msg::AssetMeasurement m;
+  m.id(3);
+  w.Write(m, kZeroTime);
+  const auto deadline = std::chrono::steady_clock::now() + 3s;
+  while (r->deadline_missed_count() == 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(10ms);
+  }
+  EXPECT_GE(r->deadline_missed_count(), 1u) << "no sample for > 0.5 s must be reported as stale";
+  EXPECT_EQ(r->arrived_count(), 1u);
+}
+
 TEST(TwoProcesses, ExchangeKeyedSamplesOverDds) {
   const int domain = 152;
   const std::string partition = UniquePartition("two");
