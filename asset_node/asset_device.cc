@@ -16,11 +16,11 @@ Overloaded(F...) -> Overloaded<F...>;
 
 AssetDevice::AssetDevice(AssetKind kind, const AssetGroupSpec& spec) : device_([&]() -> decltype(device_) {
       switch (kind) {
-        case AssetKind::kWindTurbine:
+        case AssetKind::kWt:
           return Wt{WindTurbine(spec.wt), WindSpeedSeries(spec.wind_speed_m_s), {}};
         case AssetKind::kPv:
           return Pv{PvBlock(spec.pv), WindSpeedSeries(spec.irradiance_w_m2), spec.ambient_c, {}};
-        case AssetKind::kBattery:
+        case AssetKind::kEs:
           break;
       }
       return Es{Battery(spec.es), {}};

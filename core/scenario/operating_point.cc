@@ -43,13 +43,13 @@ OperatingPoint InitialOperatingPoint(const Scenario& sc) {
     a.info = info;
     const AssetGroupSpec& g = sc.plant(info.plant).assets;
     switch (info.kind) {
-      case AssetKind::kWindTurbine:
+      case AssetKind::kWt:
         a.p_available_mw = WindTurbine(g.wt).AvailablePowerMw(g.wind_speed_m_s.front().second);
         break;
       case AssetKind::kPv:
         a.p_available_mw = PvBlock(g.pv).StaticAvailablePowerMw(g.irradiance_w_m2.front().second, g.ambient_c);
         break;
-      case AssetKind::kBattery: {
+      case AssetKind::kEs: {
         const Battery b(g.es);
         a.p_available_mw = b.DischargeLimitMw(g.es.initial_soc);
         a.p_min_mw = -b.ChargeLimitMw(g.es.initial_soc);

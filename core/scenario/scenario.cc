@@ -236,22 +236,13 @@ void ReadEs(const ConfigNode& g, AssetGroupSpec& a) {
 
 }  // namespace
 
-const char* ToString(AssetKind k) {
-  switch (k) {
-    case AssetKind::kWindTurbine: return "wt";
-    case AssetKind::kPv: return "pv";
-    case AssetKind::kBattery: return "es";
-  }
-  return "?";
-}
-
 AssetKind AssetKindOf(PlantId p) {
   switch (p) {
-    case PlantId::kWpp: return AssetKind::kWindTurbine;
+    case PlantId::kWpp: return AssetKind::kWt;
     case PlantId::kSpp: return AssetKind::kPv;
-    case PlantId::kEss: return AssetKind::kBattery;
+    case PlantId::kEss: return AssetKind::kEs;
   }
-  return AssetKind::kBattery;
+  return AssetKind::kEs;
 }
 
 const char* ToString(Strategy s) { return kStrategyNames[static_cast<std::size_t>(s)].c_str(); }

@@ -28,6 +28,7 @@
 #include "core/physics/power_system.h"
 #include "core/physics/pv_block.h"
 #include "core/physics/wind/wind_turbine.h"
+#include "core/plant_control/nominal_models.h"
 #include "core/plant_control/reserve_dispatch.h"
 #include "core/time/sim_time.h"
 
@@ -44,8 +45,7 @@ inline constexpr std::uint32_t AssetEntityId(PlantId p, int index_from_1) {
 // Plant of an asset id (1001 -> WPP ...).
 PlantId PlantOfAsset(std::uint32_t asset_id);
 
-enum class AssetKind { kWindTurbine, kPv, kBattery };
-const char* ToString(AssetKind k);  // "wt", "pv", "es"
+// Asset kinds (AssetKind: kWt, kPv, kEs) come from core/plant_control/nominal_models.h.
 AssetKind AssetKindOf(PlantId p);
 
 enum class TimeModeSpec { kLockstep, kRealTime };
@@ -142,7 +142,7 @@ struct EventSpec {
 struct AssetInfo {
   std::uint32_t id = 0;
   PlantId plant = PlantId::kWpp;
-  AssetKind kind = AssetKind::kWindTurbine;
+  AssetKind kind = AssetKind::kWt;
   int index = 0;          // 1-based within its plant
   std::string name;       // "wt01"
   double rated_mw = 0.0;
