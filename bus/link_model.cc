@@ -174,24 +174,30 @@ void LinkTable::Set(const std::string& link, const LinkModelParams& model, SimTi
   }
 }
 
-const LinkModelParams& LinkTable::Resolve(const std::string& link_class, std::uint32_t key,
-                                          std::int64_t stamp_ns) const {
-  auto pick = [stamp_ns](const Schedule& s) -> const LinkModelParams* {
+LinkTable::LinkHandle LinkTable::Find(const std::string& link_class, std::uint32_t key) const {
+  LinkHandle h;
+  if (auto it = schedules_.find(LinkName(link_class, key)); it != schedules_.end()) h.single = &it->second;
+  if (auto it = schedules_.find(link_class); it != schedules_.end()) h.cls = &it->second;
+  return h;
+}
+
+const LinkModelParams& LinkTable::Resolve(const LinkHandle& link, std::int64_t stamp_ns) const {
+  auto pick = [stamp_ns](const Schedule* p) -> const LinkModelParams* {
+    if (p == nullptr) return nullptr;
     const LinkModelParams* m = nullptr;
-    for (const auto& [from, model] : s) {
+    for (const auto& [from, model] : *p) {
       if (from <= stamp_ns) m = &model;
     }
     return m;
   };
-  if (!schedules_.empty()) {
-    if (auto it = schedules_.find(LinkName(link_class, key)); it != schedules_.end()) {
-      if (const auto* m = pick(it->second)) return *m;
-    }
-    if (auto it = schedules_.find(link_class); it != schedules_.end()) {
-      if (const auto* m = pick(it->second)) return *m;
-    }
-  }
+  if (const auto* m = pick(link.single)) return *m;
+  if (const auto* m = pick(link.cls)) return *m;
   return default_model_;
+}
+
+const LinkModelParams& LinkTable::Resolve(const std::string& link_class, std::uint32_t key,
+                                          std::int64_t stamp_ns) const {
+  return Resolve(Find(link_class, key), stamp_ns);
 }
 
 std::string LinkTable::LinkName(const std::string& link_class, std::uint32_t key) {

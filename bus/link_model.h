@@ -95,11 +95,20 @@ class LinkTable {
   const LinkModelParams& Resolve(const std::string& link_class, std::uint32_t key,
                                  std::int64_t stamp_ns) const;
 
+  // The same in two steps, for a receiver that caches the lookup per link (no allocation per
+  // sample): Find once per (class, key), then Resolve per sample.
+  using Schedule = std::vector<std::pair<std::int64_t, LinkModelParams>>;  // (from_ns, model), sorted
+  struct LinkHandle {
+    const Schedule* single = nullptr;  // schedule of "<class>:<key>", if any
+    const Schedule* cls = nullptr;     // schedule of "<class>", if any
+  };
+  LinkHandle Find(const std::string& link_class, std::uint32_t key) const;
+  const LinkModelParams& Resolve(const LinkHandle& link, std::int64_t stamp_ns) const;
+
   // "<class>:<key>", the name hashed for the draws.
   static std::string LinkName(const std::string& link_class, std::uint32_t key);
 
  private:
-  using Schedule = std::vector<std::pair<std::int64_t, LinkModelParams>>;  // sorted by from
   std::map<std::string, Schedule, std::less<>> schedules_;
   LinkModelParams default_model_;
 };

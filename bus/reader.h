@@ -163,8 +163,11 @@ class Reader final : public ReaderBase {
     for (auto& a : scratch_) {
       const std::uint32_t key = a.sample.id();
       auto& link = links_[key];
-      if (link.hash == 0) link.hash = HashLinkName(LinkTable::LinkName(link_class_, key)) | 1u;
-      const LinkModelParams& model = context_.links->Resolve(link_class_, key, a.sample.stamp_ns());
+      if (link.hash == 0) {  // first sample of this link: hash its name, cache the model lookup
+        link.hash = HashLinkName(LinkTable::LinkName(link_class_, key)) | 1u;
+        link.models = context_.links->Find(link_class_, key);
+      }
+      const LinkModelParams& model = context_.links->Resolve(link.models, a.sample.stamp_ns());
       const LinkDecision d = DecideLink(model, context_.seed, link.hash, a.sample.stamp_ns(), a.sample.seq());
       if (!d.delivered) {
         ++dropped_;
@@ -183,7 +186,8 @@ class Reader final : public ReaderBase {
   }
 
   struct LinkSlot {
-    std::uint64_t hash = 0;
+    std::uint64_t hash = 0;  // hash of "<class>:<key>" (| 1: never 0)
+    LinkTable::LinkHandle models;
     LinkOrderState order;
   };
   std::vector<Arrival> inbox_;    // guarded by mutex_
