@@ -65,6 +65,18 @@ TransferFunction NominalPlantModel(AssetKind kind, const NominalAssetParams& par
   return NominalSetpointLag(params) * NominalAssetModel(kind, params);
 }
 
+TransferFunction ReducedAssetModel(AssetKind kind, const NominalAssetParams& params) {
+  if (kind != AssetKind::kWt) return NominalAssetModel(kind, params);
+  params.Validate();
+  const WtConverterParams& c = params.wt_converter;
+  return TransferFunction(Polynomial({c.ki_pc_msc, c.kp_pc_msc}),
+                          Polynomial({c.ki_pc_msc, 1.0 + c.kp_pc_msc, c.t_cc_msc_s}));
+}
+
+TransferFunction ReducedPlantModel(AssetKind kind, const NominalAssetParams& params) {
+  return NominalSetpointLag(params) * ReducedAssetModel(kind, params);
+}
+
 TransferFunction ClosedLoopPlantModel(const TransferFunction& g_n, double kp, double ki) {
   constexpr const char* kBlock = "ClosedLoopPlantModel";
   param_check::NonNegative(kBlock, "kp", kp);

@@ -14,6 +14,16 @@
 // u_i = w_i·u with Σ w_i = 1 (proportional_dispatch.h), so for N identical assets
 // Σ_i C_A1 C_A2 G_A u_i = C_A1 C_A2 G_A Σ_i w_i u = C_A1 G_A u: D sums back to 1 and
 //   G_n(s) = C_A1(s)·G_A(s)    of the plant's asset kind (DC gain 1).
+// Reduced models for the controllers (what the plant controller and the HPPC should use):
+//   G_A,WT,red(s) = P_msc/P_order = (δ2 s + δ3)/(δ1 s² + (1 + δ2) s + δ3)   (MSC power loop only;
+//                   nominal: exactly 10/(s + 10) since the PI zero cancels the −100 pole)
+//   The dropped DC-voltage loop has DC gain 1, a real pole at ≈ −10.07 almost cancelled by its
+//   zero at −10 and a pair at ≈ 387 rad/s, far above the Nyquist frequency π/T_s = 31.4 rad/s of
+//   a 0.1 s controller. Measured |G_n − G_n,red| <= 0.0025 for ω <= 31.4 rad/s (nominal δ).
+//   Why: with the exact order-6 G_n,WT, Q·G_n (order 9) and Q·G_yry (order 10) have companion
+//   matrices with ‖A‖ ≈ 1e14, and core/lti's Discretize rejects them ("Tustin undefined", LU
+//   rank test) — the full model cannot be discretised at all, so the controllers use this one.
+//   PV and ES reduced models are the exact ones (orders 2 and 3 are well conditioned).
 // Closed-loop plant model seen by the HPPC (eq. 10 with G_n = G, i.e. FROB ideal):
 //   G_yry(s) = C_p G_n / (1 + C_p G_n),  C_p(s) = (k_p s + k_i)/s,   G_yry(0) = 1 for k_i > 0.
 // All models are MW/MW (or pu/pu); frequencies in rad/s.
@@ -52,6 +62,9 @@ TransferFunction NominalAssetModel(AssetKind kind, const NominalAssetParams& par
 TransferFunction NominalSetpointLag(const NominalAssetParams& params = {});
 // G_n = C_A1·G_A (D = 1, C_A2 = 1, see the header comment).
 TransferFunction NominalPlantModel(AssetKind kind, const NominalAssetParams& params = {});
+// G_A,red and G_n,red = C_A1·G_A,red (see the header comment).
+TransferFunction ReducedAssetModel(AssetKind kind, const NominalAssetParams& params = {});
+TransferFunction ReducedPlantModel(AssetKind kind, const NominalAssetParams& params = {});
 // G_yry = C_p G_n/(1 + C_p G_n). Throws std::invalid_argument unless kp, ki >= 0 and not both 0.
 TransferFunction ClosedLoopPlantModel(const TransferFunction& g_n, double kp, double ki);
 

@@ -85,6 +85,27 @@ TEST(NominalModelsTest, TunedPlantGainsMeetCrossoverAndPhaseMargin) {
   }
 }
 
+TEST(NominalModelsTest, ReducedWindModelIsTheMscLoopAndCloseToTheFullOneBelowNyquist) {
+  // Nominal δ: the MSC loop is exactly 10/(s + 10).
+  const TransferFunction red = ReducedAssetModel(AssetKind::kWt);
+  for (double w : {0.1, 1.0, 10.0, 100.0}) {
+    const std::complex<double> expected = 10.0 / (std::complex<double>(0.0, w) + 10.0);
+    EXPECT_NEAR(std::abs(red.FreqResponse(w) - expected), 0.0, 1e-12) << w;
+  }
+  // Dropping the DC-voltage loop changes G_n by less than 0.005 up to π/T_s (T_s = 0.1 s).
+  const TransferFunction full = NominalPlantModel(AssetKind::kWt);
+  const TransferFunction dut = ReducedPlantModel(AssetKind::kWt);
+  double worst = 0.0;
+  for (double w : LogSpace(0.01, kPi / 0.1, 200)) worst = std::max(worst, std::abs(full.FreqResponse(w) - dut.FreqResponse(w)));
+  EXPECT_LT(worst, 0.005);
+  EXPECT_GT(worst, 0.0);
+  EXPECT_NEAR(dut.DcGain(), 1.0, 1e-12);
+  // PV and ES reduced models are the exact ones.
+  EXPECT_EQ(ReducedPlantModel(AssetKind::kEs).order(), NominalPlantModel(AssetKind::kEs).order());
+  EXPECT_NEAR(std::abs(ReducedPlantModel(AssetKind::kPv).FreqResponse(3.0) -
+                       NominalPlantModel(AssetKind::kPv).FreqResponse(3.0)), 0.0, 1e-15);
+}
+
 TEST(NominalModelsTest, BadParametersThrowWithTheirNames) {
   NominalAssetParams p;
   p.setpoint_lag_s = -0.2;

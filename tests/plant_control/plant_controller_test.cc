@@ -288,6 +288,26 @@ TEST(PlantControllerTest, StepDoesNotAllocate) {
   EXPECT_EQ(plant_control_alloc::g_new_calls.load(), before);
 }
 
+TEST(PlantControllerTest, BuildsOnTheReducedModelOfEveryAssetKind) {
+  for (AssetKind kind : {AssetKind::kWt, AssetKind::kPv, AssetKind::kEs}) {
+    PlantControllerParams p;
+    p.nominal_model = ReducedPlantModel(kind);
+    const PlantController dut(p);
+    EXPECT_TRUE(dut.tuning().feasible) << ToString(kind);
+    // Steady state with no FC response: the FROB estimate is 0 and the command holds.
+    PlantControllerState st;
+    dut.Reset(st, 3.0, 3.0);
+    PlantControllerInput in;
+    in.p_ref_mw = 3.0;
+    in.y_m_mw = 3.0;
+    in.u_max_mw = 10.0;
+    PlantControllerOutput o;
+    for (int k = 0; k < 20; ++k) o = dut.Step(st, in);
+    EXPECT_NEAR(o.frob_estimate_mw, 0.0, 1e-9) << ToString(kind);
+    EXPECT_NEAR(o.u_mw, 3.0, 1e-9) << ToString(kind);
+  }
+}
+
 TEST(PlantControllerTest, BadParametersThrowWithTheirNames) {
   PlantControllerParams p;
   p.period_s = -0.1;

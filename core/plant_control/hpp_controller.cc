@@ -1,0 +1,223 @@
+#include "core/plant_control/hpp_controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <span>
+#include <stdexcept>
+#include <string>
+
+#include "core/control/param_check.h"
+
+namespace hpp {
+namespace {
+
+constexpr const char* kBlock = "HppControllerParams";
+constexpr std::size_t kEss = static_cast<std::size_t>(PlantId::kEss);
+
+const HppControllerParams& Validated(const HppControllerParams& p) {
+  p.Validate();
+  return p;
+}
+
+PiTuningResult TuneIfAsked(const HppControllerParams& p) {
+  if (!p.auto_tune) return {};
+  PiTuningResult r = TunedHppGains(p.plant_models[kEss], p.tuning_targets);
+  if (!r.feasible) {
+    throw std::invalid_argument("HppController: auto_tune found no feasible PI gains: " + r.message);
+  }
+  return r;
+}
+
+PiControllerParams MakePiParams(const HppControllerParams& p, const PiTuningResult& t) {
+  PiControllerParams pi;
+  pi.kp = p.auto_tune ? t.kp : p.kp;
+  pi.ki = p.auto_tune ? t.ki : p.ki;
+  pi.anti_windup = p.anti_windup;
+  return pi;
+}
+
+FrobParams MakeFrobParams(const HppControllerParams& p) {
+  FrobParams f;
+  f.order = p.frob_order;
+  f.omega_c_rad_s = p.frob_omega_c_rad_s;
+  f.period_s = p.period_s;
+  f.method = p.frob_method;
+  f.prewarp_rad_s = p.frob_prewarp_rad_s;
+  f.nominal_models.assign(p.plant_models.begin(), p.plant_models.end());
+  return f;
+}
+
+// Splits `total` over the plants in proportion to `weight[i]`; everything on the ESS when no
+// plant has a weight.
+std::array<double, kPlantCount> SplitByReserve(double total, const std::array<double, kPlantCount>& weight) {
+  std::array<double, kPlantCount> out{};
+  double sum = 0.0;
+  for (double w : weight) sum += w;
+  if (!(sum > 0.0)) {
+    out[kEss] = total;
+    return out;
+  }
+  for (std::size_t i = 0; i < kPlantCount; ++i) out[i] = total * weight[i] / sum;
+  return out;
+}
+
+}  // namespace
+
+std::array<TransferFunction, kPlantCount> DefaultPlantClosedLoopModels() {
+  auto closed = [](AssetKind kind) {
+    const TransferFunction g = ReducedPlantModel(kind);
+    const PiTuningResult r = TunedPlantGains(g);
+    return ClosedLoopPlantModel(g, r.kp, r.ki);
+  };
+  // Index order of PlantId: WPP, SPP, ESS.
+  return {closed(AssetKind::kWt), closed(AssetKind::kPv), closed(AssetKind::kEs)};
+}
+
+PiTuningTargets HppPiTargets() {
+  PiTuningTargets t;
+  t.bandwidth_hz = 0.05;
+  t.phase_margin_deg = 150.0;
+  t.definition = BandwidthDefinition::kCrossover;
+  return t;
+}
+
+PiTuningResult TunedHppGains(const TransferFunction& g_yry_ess, const PiTuningTargets& targets) {
+  return TunePi(g_yry_ess, targets);
+}
+
+void HppControllerParams::Validate() const {
+  param_check::Positive(kBlock, "period_s", period_s);
+  param_check::Finite(kBlock, "period_s", period_s);
+  if (!auto_tune) {
+    param_check::NonNegative(kBlock, "kp", kp);
+    param_check::Finite(kBlock, "kp", kp);
+    param_check::NonNegative(kBlock, "ki", ki);
+    param_check::Finite(kBlock, "ki", ki);
+  } else {
+    tuning_targets.Validate();
+  }
+  param_check::Positive(kBlock, "frr_full_activation_s", frr_full_activation_s);
+  param_check::Finite(kBlock, "frr_full_activation_s", frr_full_activation_s);
+  dispatch.Validate();
+  if (centralized) centralized_fc.Validate();
+  MakeFrobParams(*this).Validate();
+}
+
+HppController::HppController(HppControllerParams params)
+    : params_(Validated(params)),
+      tuning_(TuneIfAsked(params_)),
+      pi_(MakePiParams(params_, tuning_)),
+      frob_(MakeFrobParams(params_)),
+      dispatcher_(params_.dispatch),
+      central_fc_(params_.centralized_fc) {
+  for (std::size_t i = 0; i < kPlantCount; ++i) dc_gain_[i] = params_.plant_models[i].DcGain();
+}
+
+HppControllerOutput HppController::Step(HppControllerState& state, const HppControllerInput& in) const {
+  HppControllerOutput out;
+  const double dt = params_.period_s;
+
+  // FRR ramp towards the (clamped) operator request.
+  const double frr_up = state.frr_up_allocated_mw >= 0.0 ? state.frr_up_allocated_mw : in.request_up.frr_mw;
+  const double frr_down =
+      state.frr_down_allocated_mw >= 0.0 ? state.frr_down_allocated_mw : in.request_down.frr_mw;
+  const double target = in.agc_active ? std::clamp(in.p_frr_set_mw, -frr_down, frr_up) : 0.0;
+  const double max_step = std::max(frr_up, frr_down) / params_.frr_full_activation_s * dt;
+  if (max_step > 0.0) {
+    state.p_frr_mw += std::clamp(target - state.p_frr_mw, -max_step, max_step);
+  } else {
+    state.p_frr_mw = target;  // no FRR reserve at all: nothing to ramp
+  }
+  out.p_frr_mw = state.p_frr_mw;
+  out.r_mw = in.p_hpp_ref_mw + state.p_frr_mw;
+
+  // FROB on (y_m[k], u_i[k−1]).
+  out.frob_estimate_mw = frob_.Step(state.frob, in.y_m_mw, std::span<const double>(state.u_prev_mw));
+  switch (params_.strategy) {
+    case CompensationStrategy::kFrob: out.y_d_hat_mw = out.frob_estimate_mw; break;
+    case CompensationStrategy::kModelBased: out.y_d_hat_mw = in.y_d_model_mw; break;
+    case CompensationStrategy::kNone:
+    case CompensationStrategy::kOpenLoop: out.y_d_hat_mw = 0.0; break;
+  }
+  out.feedback_mw = in.y_m_mw - out.y_d_hat_mw;
+  out.error_mw = out.r_mw - out.feedback_mw;
+
+  const double frr_activated = std::max(state.p_frr_mw, 0.0);
+  HppDispatch dispatch;
+  if (params_.strategy == CompensationStrategy::kOpenLoop) {
+    out.u_hpp_mw = out.r_mw;
+    dispatch = dispatcher_.Dispatch(out.u_hpp_mw, in.request_up, in.request_down, in.capability, frr_activated);
+  } else {
+    // Physical range of the plants, then what the dispatcher can actually place.
+    double hi = 0.0, lo = 0.0;
+    for (std::size_t i = 0; i < kPlantCount; ++i) {
+      if (!in.capability[i].present) continue;
+      hi += in.capability[i].p_available_mw;
+      if (i == kEss) lo -= in.capability[i].p_charge_max_mw;
+    }
+    lo = std::min(lo, hi);
+    const double u_try = std::clamp(pi_.params().kp * out.error_mw + state.pi.integral, lo, hi);
+    dispatch = dispatcher_.Dispatch(u_try, in.request_up, in.request_down, in.capability, frr_activated);
+    if (dispatch.shortfall_mw > 0.0) hi = std::max(lo, u_try - dispatch.shortfall_mw);
+    if (dispatch.shortfall_mw < 0.0) lo = std::min(hi, u_try - dispatch.shortfall_mw);
+    const PiControllerOutput pi = pi_.StepWithLimits(state.pi, out.error_mw, dt, lo, hi);
+    out.u_hpp_mw = pi.u;
+    out.saturated = pi.saturated;
+    if (pi.u != u_try) {
+      dispatch = dispatcher_.Dispatch(pi.u, in.request_up, in.request_down, in.capability, frr_activated);
+    }
+  }
+  out.shortfall_mw = dispatch.shortfall_mw;
+  out.unallocated_up = dispatch.unallocated_up;
+  out.unallocated_down = dispatch.unallocated_down;
+
+  // Centralized FFR + FCR offsets (not part of u_i).
+  std::array<double, kPlantCount> offset{};
+  if (params_.centralized) {
+    const AssetFcOutput fc = central_fc_.Step(state.central_fc, in.f_hz, dt);
+    out.p_ffr_central_mw = fc.p_ffr_mw;
+    out.p_fcr_central_mw = fc.p_fcr_mw;
+    std::array<double, kPlantCount> w_ffr{}, w_fcr{};
+    for (std::size_t i = 0; i < kPlantCount; ++i) {
+      w_ffr[i] = fc.p_ffr_mw >= 0.0 ? dispatch.plant[i].up.ffr_mw : dispatch.plant[i].down.ffr_mw;
+      w_fcr[i] = fc.p_fcr_mw >= 0.0 ? dispatch.plant[i].up.fcr_mw : dispatch.plant[i].down.fcr_mw;
+    }
+    const auto s_ffr = SplitByReserve(fc.p_ffr_mw, w_ffr);
+    const auto s_fcr = SplitByReserve(fc.p_fcr_mw, w_fcr);
+    for (std::size_t i = 0; i < kPlantCount; ++i) offset[i] = s_ffr[i] + s_fcr[i];
+  }
+
+  double frr_held_up = frr_activated, frr_held_down = 0.0;
+  for (std::size_t i = 0; i < kPlantCount; ++i) {
+    HppPlantCommand& c = out.plant[i];
+    c.p_ref_mw = dispatch.plant[i].p_ref_mw;
+    c.up = dispatch.plant[i].up;
+    c.down = dispatch.plant[i].down;
+    c.p_offset_mw = offset[i];
+    state.u_prev_mw[i] = c.p_ref_mw;  // FROB input: references without the offsets
+    frr_held_up += c.up.frr_mw;
+    frr_held_down += c.down.frr_mw;
+  }
+  state.frr_up_allocated_mw = frr_held_up;
+  state.frr_down_allocated_mw = frr_held_down;
+  return out;
+}
+
+void HppController::Reset(HppControllerState& state, double y_m_mw,
+                          const std::array<double, kPlantCount>& p_ref_now_mw,
+                          double p_frr_now_mw) const {
+  state = HppControllerState{};
+  state.u_prev_mw = p_ref_now_mw;
+  frob_.Reset(state.frob, y_m_mw, std::span<const double>(state.u_prev_mw));
+  state.p_frr_mw = p_frr_now_mw;
+  double u_now = 0.0, model_now = 0.0;
+  for (std::size_t i = 0; i < kPlantCount; ++i) {
+    u_now += p_ref_now_mw[i];
+    model_now += dc_gain_[i] * p_ref_now_mw[i];
+  }
+  // Error the first Step sees when r = y_m: e = ŷ_d.
+  const double e_now = params_.strategy == CompensationStrategy::kFrob ? y_m_mw - model_now : 0.0;
+  pi_.Reset(state.pi, u_now, e_now);
+}
+
+}  // namespace hpp
