@@ -37,8 +37,7 @@
 // settings to the assets); the dispatched reserve vectors are still reported (they shape the
 // derating and the offset split).
 // Inputs (HppControllerInput): MW, Hz. Outputs (HppControllerOutput): MW.
-// Step does not allocate (the dispatcher's own work aside: it returns by value; see the
-// report of the plantctl helper for what was measured).
+// Step does not allocate (tested with a counting operator new, centralized mode included).
 
 #include <array>
 #include <string>

@@ -34,6 +34,8 @@
 // The FROB estimate is computed in every strategy (diagnostics: frob_estimate_mw); only kFrob
 // uses it.
 //
+// Nominal model: use ReducedPlantModel(kind) (nominal_models.h); the exact order-6 wind model
+// cannot be discretised by core/lti (see there).
 // Gains: params.kp/ki, or (auto_tune) TunePi(G_n, 0.25 Hz crossover, 150°) via
 // TunedPlantGains (nominal_models.h); tuning() reports the result.
 // Inputs (PlantControllerInput, MW): P*_plant, offset, y_m (PoC meter), ŷ_d,model, output range

@@ -140,7 +140,7 @@ TEST(HppControllerTest, FrobKeepsThePlantFcResponseAtThePoc) {
   for (std::size_t i = 0; i < s.t_s.size(); ++i) {
     if (s.t_s[i] >= 10.25) worst = std::max(worst, std::abs(s.y_m[i] - s.r[i] - s.d[i]));
   }
-  EXPECT_LT(worst, 0.05 * 2.0);
+  EXPECT_LT(worst, 0.025 * 2.0);  // measured 0.0235 MW
 }
 
 TEST(HppControllerTest, NoCompensationRemovesThePlantFcResponse) {
@@ -154,7 +154,11 @@ TEST(HppControllerTest, NoCompensationRemovesThePlantFcResponse) {
   const double e_frob = ResponseEnergy(a, 10.0, 40.0);
   const double e_none = ResponseEnergy(b, 10.0, 40.0);
   EXPECT_NEAR(e_frob, 2.0 * 30.0, 0.05 * 60.0);
-  EXPECT_LT(e_none, 0.75 * e_frob);
+  EXPECT_LT(e_none, 0.4 * e_frob);  // measured 14.6 vs 60.0 MWs
+  // kFrob is within 2 % of the open-loop (strategy #1) response energy.
+  const HppController open(FirstOrderParams(CompensationStrategy::kOpenLoop));
+  const double e_open = ResponseEnergy(Simulate(open, 2.0, false, 60.0), 10.0, 40.0);
+  EXPECT_NEAR(e_frob, e_open, 0.02 * e_open);
 }
 
 TEST(HppControllerTest, CentralizedOffsetsEqualTheDroopClosedForm) {
@@ -163,6 +167,8 @@ TEST(HppControllerTest, CentralizedOffsetsEqualTheDroopClosedForm) {
   p.centralized_fc.p_rated_mw = 40.0;
   p.centralized_fc.reserve_up = {1.0, 4.0, 0.0};
   p.centralized_fc.reserve_down = {1.0, 4.0, 0.0};
+  // ESS holds at most 2.5 MW of FCR, the rest goes to the WPP: a non-trivial offset split.
+  p.dispatch.up_priority[static_cast<std::size_t>(Product::kFcr)] = {{PlantId::kEss, 2.5}, {PlantId::kWpp}, {PlantId::kSpp}};
   const HppController dut(p);
   const HppSim s = Simulate(dut, 0.0, true, 300.0);
   // SPEC §6 droop, full activation at 49.5 Hz, DB 0.1: P_FCR = 4·(0.2 − 0.1)/(0.5 − 0.1) = 1 MW.
@@ -176,6 +182,9 @@ TEST(HppControllerTest, CentralizedOffsetsEqualTheDroopClosedForm) {
     sum_fcr += o.plant[i].up.fcr_mw;
   }
   EXPECT_NEAR(sum_off, p_fcr, 1e-12);
+  EXPECT_NEAR(o.plant[kE].up.fcr_mw, 2.5, 1e-9);
+  EXPECT_NEAR(o.plant[kW].up.fcr_mw, 1.5, 1e-9);
+  EXPECT_NEAR(o.plant[kE].p_offset_mw, p_fcr * 2.5 / 4.0, 1e-9);
   for (std::size_t i = 0; i < kPlantCount; ++i) {
     EXPECT_NEAR(o.plant[i].p_offset_mw, p_fcr * o.plant[i].up.fcr_mw / sum_fcr, 1e-12) << i;
   }

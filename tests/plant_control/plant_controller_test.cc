@@ -84,7 +84,7 @@ TEST(PlantControllerTest, FrobKeepsTheFcResponse) {
   const SimResult s = SimulateFirstOrder(dut, 2.0, 5.0, 5.0, 0.0);
   // After ~5/ω_c = 0.25 s the PoC output carries d: y_m − r stays near d = 2 MW.
   const double dev = MaxDeviationFromRPlusD(s, 10.0 + 5.0 / 20.0);
-  EXPECT_LT(dev, 0.1 * 2.0);
+  EXPECT_LT(dev, 0.04 * 2.0);  // measured 0.062 MW
   // Exact steady state: ŷ_d → d, y_m − r → d.
   EXPECT_NEAR(s.y_d_hat.back(), 2.0, 1e-6);
   EXPECT_NEAR(s.y_m.back() - s.r.back(), 2.0, 1e-6);
