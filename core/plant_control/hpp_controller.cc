@@ -109,7 +109,7 @@ HppController::HppController(HppControllerParams params)
       pi_(MakePiParams(params_, tuning_)),
       frob_(MakeFrobParams(params_)),
       dispatcher_(params_.dispatch),
-      central_fc_(params_.centralized_fc) {
+      central_fc_(params_.centralized ? params_.centralized_fc : AssetFcSettings{}) {
   for (std::size_t i = 0; i < kPlantCount; ++i) dc_gain_[i] = params_.plant_models[i].DcGain();
 }
 
