@@ -48,14 +48,14 @@ AssetNode::AssetNode(const Scenario& sc, const OperatingPoint& start, std::uint3
       f_local_hz_(f_grid_hz_),
       setpoint_mw_(start.asset(asset_id).p_setpoint_mw),
       measurement_(bus.CreateWriter<msg::AssetMeasurement>(
-          kTopicAssetMeasurement, {"", Topology(sc).readers_of_asset_measurement()})),
+          kTopicAssetMeasurement, Peers(Topology(sc).readers_of_asset_measurement()))),
       diagnostics_(bus.CreateWriter<msg::AssetDiagnostics>(
-          kTopicAssetDiagnostics, {"", Topology(sc).readers_of_asset_diagnostics()})) {
+          kTopicAssetDiagnostics, Peers(Topology(sc).readers_of_asset_diagnostics()))) {
   const Topology topo(sc);
-  grid_frequency_ = bus.CreateReader<msg::GridFrequency>(kTopicGridFrequency, "grid->asset", {"", 1});
+  grid_frequency_ = bus.CreateReader<msg::GridFrequency>(kTopicGridFrequency, "grid->asset", Peers(1));
   grid_frequency_->ExpectProducer(kHppId, topo.grid_schedule);
   reference_ = bus.CreateReader<msg::AssetReference>(kTopicAssetReference, "plant->asset",
-                                                     {"", topo.plant_count});
+                                                     Peers(topo.plant_count, {info_.id}));
   reference_->ExpectProducer(info_.id, topo.plant_schedule);
 
   device_.Initialise(setpoint_mw_);
@@ -111,6 +111,7 @@ void AssetNode::Tick(SimTime t) {
   m.id(info_.id);
   m.p_mw(dev.p_mw);
   m.p_available_mw(dev.p_available_mw);
+  m.p_min_mw(dev.p_min_mw);
   m.soc_pu(dev.soc_pu);
   m.status(StatusOf(last_, dev));
   m.status_code(last_.watchdog_tripped ? 1u : 0u);

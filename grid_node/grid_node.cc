@@ -25,12 +25,12 @@ GridNode::GridNode(const Scenario& sc, const OperatingPoint& start, Bus& bus)
       power_system_(WithEvents(sc)),
       state_(power_system_.InitialState(start.p_hpp_mw)),
       frequency_out_(bus.CreateWriter<msg::GridFrequency>(kTopicGridFrequency,
-                                                          {"", topology_.readers_of_grid_frequency()})),
-      meter_out_(bus.CreateWriter<msg::MeterSample>(kTopicMeterSample, {"", topology_.readers_of_meter()})),
+                                                          Peers(topology_.readers_of_grid_frequency()))),
+      meter_out_(bus.CreateWriter<msg::MeterSample>(kTopicMeterSample, Peers(topology_.readers_of_meter()))),
       operator_out_(bus.CreateWriter<msg::OperatorCommand>(kTopicOperatorCommand,
-                                                           {"", topology_.readers_of_operator()})) {
+                                                           Peers(topology_.readers_of_operator()))) {
   assets_in_ = bus.CreateReader<msg::AssetMeasurement>(kTopicAssetMeasurement, "asset->grid",
-                                                       {"", topology_.asset_count});
+                                                       Peers(topology_.asset_count));
   for (const auto& a : start.assets) {
     assets_in_->ExpectProducer(a.info.id, topology_.asset_schedule);
     asset_p_mw_[a.info.id] = a.p_setpoint_mw;

@@ -15,15 +15,6 @@
 
 namespace hpp {
 
-BusConfig MakeBusConfig(const Scenario& sc) {
-  BusConfig c;
-  c.base_step = sc.timing.base_step;
-  c.seed = sc.seed;
-  c.mode = sc.timing.mode == TimeModeSpec::kLockstep ? TimeMode::kLockstep : TimeMode::kRealTime;
-  c.speed_factor = sc.timing.speed;
-  c.links = sc.links;
-  return c;
-}
 
 namespace {
 

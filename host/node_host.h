@@ -34,7 +34,4 @@ struct NodeMainSpec {
 
 int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec);
 
-// Bus configuration of a run (base step, seed, mode, links) from the scenario.
-BusConfig MakeBusConfig(const Scenario& scenario);
-
 }  // namespace hpp

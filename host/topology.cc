@@ -22,4 +22,14 @@ Topology::Topology(const Scenario& sc) {
   hppc_schedule = {sc.timing.hppc_period, kZeroTime};
 }
 
+BusConfig MakeBusConfig(const Scenario& sc) {
+  BusConfig c;
+  c.base_step = sc.timing.base_step;
+  c.seed = sc.seed;
+  c.mode = sc.timing.mode == TimeModeSpec::kLockstep ? TimeMode::kLockstep : TimeMode::kRealTime;
+  c.speed_factor = sc.timing.speed;
+  c.links = sc.links;
+  return c;
+}
+
 }  // namespace hpp

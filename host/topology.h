@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "bus/bus.h"
 #include "bus/node_schedule.h"
 #include "core/scenario/scenario.h"
 
@@ -35,5 +36,17 @@ struct Topology {
   int readers_of_plant_measurement() const { return 2; }             // hppc, recorder
   int readers_of_plant_diagnostics() const { return 1; }
 };
+
+// Endpoint options: the default QoS profile of the mode, `min_matched` remote peers, and (readers)
+// an optional key filter so a node receives only the keys it uses.
+inline EndpointOptions Peers(int min_matched, std::vector<std::uint32_t> keys = {}) {
+  EndpointOptions o;
+  o.min_matched = min_matched;
+  o.keys = std::move(keys);
+  return o;
+}
+
+// Bus configuration of a run (base step, seed, mode, links) from the scenario.
+BusConfig MakeBusConfig(const Scenario& scenario);
 
 }  // namespace hpp

@@ -1,0 +1,78 @@
+#include "host/controller_config.h"
+
+namespace hpp {
+
+TransferFunction PlantNominalModel(const Scenario& sc, PlantId plant) {
+  NominalAssetParams nominal;
+  nominal.setpoint_lag_s = sc.plant(plant).assets.controller.setpoint_lag_s;
+  // Reduced model: for the WT only the MSC power loop (the DC-voltage loop is much faster and
+  // its order-6 realisation cannot be discretised with the FROB filter; nominal_models.h).
+  return ReducedPlantModel(AssetKindOf(plant), nominal);
+}
+
+PlantControllerParams PlantControllerParamsFor(const Scenario& sc, PlantId plant) {
+  const PlantSpec& ps = sc.plant(plant);
+  PlantControllerParams p;
+  p.period_s = sc.timing.plant_period.seconds();
+  p.strategy = sc.hpp.architecture == Architecture::kCentralized ? CompensationStrategy::kNone : ps.strategy;
+  p.nominal_model = PlantNominalModel(sc, plant);
+  if (ps.pi.kp) {
+    p.auto_tune = false;
+    p.kp = *ps.pi.kp;
+    p.ki = *ps.pi.ki;
+  } else {
+    // Tune for the scenario's targets (default: the paper's 0.25 Hz crossover, 150°).
+    PiTuningTargets t;
+    t.bandwidth_hz = ps.pi.crossover_hz;
+    t.phase_margin_deg = ps.pi.phase_margin_deg;
+    t.definition = BandwidthDefinition::kCrossover;
+    const PiTuningResult r = TunePi(p.nominal_model, t);
+    if (!r.feasible) throw std::invalid_argument(std::string("plants.") + PlantName(plant) + ".pi: " + r.message);
+    p.auto_tune = false;
+    p.kp = r.kp;
+    p.ki = r.ki;
+  }
+  p.frob_order = ps.frob.order;
+  p.frob_omega_c_rad_s = ps.frob.omega_c_rad_s;
+  p.frob_method = ps.frob.method;
+  return p;
+}
+
+HppControllerParams HppControllerParamsFor(const Scenario& sc) {
+  HppControllerParams p;
+  p.period_s = sc.timing.hppc_period.seconds();
+  p.strategy = sc.hpp.strategy;
+  for (std::size_t i = 0; i < kPlantCount; ++i) {
+    const auto id = static_cast<PlantId>(i);
+    const PlantControllerParams pc = PlantControllerParamsFor(sc, id);
+    p.plant_models[i] = ClosedLoopPlantModel(pc.nominal_model, pc.kp, pc.ki);
+  }
+  if (sc.hpp.pi.kp) {
+    p.auto_tune = false;
+    p.kp = *sc.hpp.pi.kp;
+    p.ki = *sc.hpp.pi.ki;
+  } else {
+    p.tuning_targets.bandwidth_hz = sc.hpp.pi.crossover_hz;
+    p.tuning_targets.phase_margin_deg = sc.hpp.pi.phase_margin_deg;
+    p.tuning_targets.definition = BandwidthDefinition::kCrossover;
+  }
+  p.frob_order = sc.hpp.frob.order;
+  p.frob_omega_c_rad_s = sc.hpp.frob.omega_c_rad_s;
+  p.frob_method = sc.hpp.frob.method;
+  p.dispatch = sc.hpp.dispatch;
+  p.frr_full_activation_s = sc.hpp.frr_full_activation_s;
+  p.centralized = sc.hpp.architecture == Architecture::kCentralized;
+  AssetFcSettings& fc = p.centralized_fc;
+  fc.f_nominal_hz = sc.grid.power_system.f_nominal_hz;
+  fc.p_rated_mw = sc.hpp.rating_mw;
+  fc.ffr_rearm_s = sc.fc.ffr_rearm_s;
+  fc.fcr_full_activation_hz = sc.fc.fcr_full_activation_hz;
+  fc.reserve_up = {sc.hpp.reserve_up.ffr_mw, sc.hpp.reserve_up.fcr_mw, sc.hpp.reserve_up.frr_mw};
+  fc.reserve_down = {sc.hpp.reserve_down.ffr_mw, sc.hpp.reserve_down.fcr_mw, sc.hpp.reserve_down.frr_mw};
+  fc.t_ffr = {sc.fc.ffr_rise_s, sc.fc.ffr_duration_s, sc.fc.ffr_fall_s};
+  fc.ffr_deadband_hz = sc.fc.ffr_deadband_hz;
+  fc.fcr_deadband_hz = sc.fc.fcr_deadband_hz;
+  return p;
+}
+
+}  // namespace hpp

@@ -1,0 +1,27 @@
+#pragma once
+// The whole HPP in one process over the in-process bus (SPEC R-P2): the same node objects as the
+// node executables, ticked by one deterministic scheduler, with the same recorder. With the same
+// scenario and seed the record equals the multi-process lockstep run's, wall_* columns aside.
+
+#include <functional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/scenario/scenario.h"
+#include "launch/recorder.h"
+
+namespace hpp {
+
+struct InProcessRunResult {
+  RecordManifest manifest;
+  nlohmann::json summary;
+  std::int64_t node_ticks = 0;
+};
+
+// Runs the scenario, writes DIR/record/*.csv and DIR/summary.json. `progress(sim_t_s)` is called
+// every 10 s of simulated time (may be empty).
+InProcessRunResult RunInProcess(const Scenario& scenario, const std::string& out_dir,
+                                const std::function<void(double)>& progress = {});
+
+}  // namespace hpp

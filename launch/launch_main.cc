@@ -1,0 +1,246 @@
+// hpp_launch: validates a scenario, starts every node of the HPP as its own process on a fresh
+// DDS domain (or all of them in one process with --inprocess), supervises them, and writes the
+// run folder: the resolved scenario, the record (CSV), summary.json, logs and PNG plots.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <thread>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "bus/bus.h"
+#include "core/scenario/scenario.h"
+#include "dds/dds_bus.h"
+#include "dds/domain_id.h"
+#include "host/topology.h"
+#include "launch/inprocess_run.h"
+#include "launch/process_supervisor.h"
+#include "launch/progress.h"
+#include "launch/run_summary.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+double WallSeconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+std::string DefaultOutDir(const std::string& name) {
+  char stamp[32];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
+  return "runs/" + name + "-" + stamp;
+}
+
+// Executables sit next to hpp_launch (build/bin).
+std::string BinDir(const char* argv0) {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  return (ec ? fs::path(argv0) : self).parent_path().string();
+}
+
+int RunPlots(const std::string& out_dir) {
+  const std::string script = std::string(HPP_SOURCE_DIR) + "/launch/plot_run.py";
+  if (!fs::exists("/usr/bin/python3") || !fs::exists(script)) {
+    std::fprintf(stderr, "hpp_launch: plots skipped (/usr/bin/python3 or %s missing)\n", script.c_str());
+    return 1;
+  }
+  const std::string cmd = "/usr/bin/python3 '" + script + "' '" + out_dir + "' > '" + out_dir + "/logs/plots.log' 2>&1";
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) std::fprintf(stderr, "hpp_launch: plotting failed, see %s/logs/plots.log\n", out_dir.c_str());
+  return rc;
+}
+
+struct MultiProcessOutcome {
+  bool ok = true;
+  std::string failure;
+  nlohmann::json processes = nlohmann::json::array();
+};
+
+MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& scenario_file,
+                                    const std::string& out_dir, const std::string& bin_dir, int domain,
+                                    hpp::ProgressBar& progress) {
+  using namespace std::chrono_literals;
+  MultiProcessOutcome outcome;
+  const std::string partition = "hpp-run-" + std::to_string(::getpid());
+  const std::string logs = out_dir + "/logs";
+  fs::create_directories(logs);
+  auto spec = [&](const std::string& name, const std::string& exe, std::vector<std::string> extra) {
+    hpp::ProcessSpec s;
+    s.name = name;
+    s.argv = {bin_dir + "/" + exe, "--scenario", scenario_file, "--domain", std::to_string(domain), "--partition",
+              partition};
+    s.argv.insert(s.argv.end(), extra.begin(), extra.end());
+    s.log_path = logs + "/" + name + ".log";
+    return s;
+  };
+  hpp::ProcessSupervisor sup;
+  const hpp::Topology topo(sc);
+  std::vector<hpp::ProcessSpec> specs;
+  specs.push_back(spec("recorder", "hpp_recorder", {"--out", out_dir}));
+  specs.push_back(spec("grid", "grid_node", {}));
+  specs.push_back(spec("hppc", "hppc_node", {}));
+  for (hpp::PlantId p : topo.plants) specs.push_back(spec(hpp::PlantName(p), "plant_node", {"--plant", hpp::PlantName(p)}));
+  for (const auto& a : sc.Assets()) {
+    specs.push_back(spec(a.name, "asset_node", {"--id", std::to_string(a.id), "--kind", hpp::ToString(a.kind)}));
+  }
+
+  // The launcher watches the grid frequency for the progress bar (a passive participant).
+  hpp::DdsBusOptions opts;
+  opts.domain_id = domain;
+  opts.participant_name = "hpp_launch";
+  opts.partitions = {partition};
+  hpp::DdsBus bus(hpp::MakeBusConfig(sc), opts);
+  auto freq = bus.CreateReader<hpp::msg::GridFrequency>(hpp::kTopicGridFrequency, "recorder", hpp::Peers(0));
+
+  for (const auto& s : specs) sup.Start(s);
+  std::size_t finished = 0;
+  double sim_t = 0.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (finished < specs.size()) {
+    if (hpp::StopRequested()) {
+      outcome.ok = false;
+      outcome.failure = "stopped by signal " + std::to_string(hpp::StopSignal());
+      break;
+    }
+    for (const auto& e : sup.Poll()) {
+      ++finished;
+      if (e.exit_code != 0) {
+        outcome.ok = false;
+        outcome.failure = "node '" + e.name + "' (pid " + std::to_string(e.pid) + ") ended with " +
+                          hpp::DescribeExit(e.exit_code, e.signal) + "; see " + logs + "/" + e.name + ".log";
+      }
+    }
+    if (!outcome.ok) break;
+    for (auto& s : freq->TakeArrivedRaw()) sim_t = std::max(sim_t, static_cast<double>(s.stamp_ns()) * 1e-9);
+    progress.Update(sim_t, WallSeconds(t0));
+    std::this_thread::sleep_for(100ms);
+  }
+  if (!outcome.ok) {
+    spdlog::error("{}", outcome.failure);
+    // Let the recorder write what it has: it flushes on SIGTERM.
+    sup.StopAll(std::chrono::milliseconds(5000));
+  }
+  for (const auto& r : sup.History()) {
+    outcome.processes.push_back({{"name", r.name}, {"pid", r.pid}, {"exit_code", r.exit_code}, {"signal", r.signal},
+                                 {"log", r.log_path}});
+  }
+  return outcome;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Launch a hybrid power plant emulation: every node as its own process over DDS (default) "
+               "or all in one process (--inprocess); writes a run folder with record, summary and plots.",
+               "hpp_launch"};
+  std::string scenario_path, out_dir;
+  std::vector<std::string> overrides;
+  bool inprocess = false, realtime = false, no_plots = false;
+  std::optional<double> speed;
+  std::optional<int> domain;
+  app.add_option("scenario", scenario_path, "scenario YAML (launch/*.yaml)")->required()->check(CLI::ExistingFile);
+  app.add_option("--out", out_dir, "run folder (default runs/<name>-<time>)");
+  app.add_flag("--inprocess", inprocess, "run every node in this process over the in-process bus (R-P2)");
+  app.add_flag("--realtime", realtime, "pace on the wall clock (time.mode=realtime)");
+  app.add_option("--speed", speed, "real-time speed factor (sim s per wall s)")->check(CLI::PositiveNumber);
+  app.add_option("--set", overrides, "override a scenario value, key.path=value (repeatable)");
+  app.add_option("--domain", domain, "DDS domain id 0..232 (default: a fresh one from the process id)");
+  app.add_flag("--no-plots", no_plots, "do not draw the PNG plots");
+  CLI11_PARSE(app, argc, argv);
+  spdlog::set_pattern("[%H:%M:%S.%e] [hpp_launch] [%l] %v");
+
+  if (realtime) overrides.push_back("time.mode=realtime");
+  if (speed) overrides.push_back("time.speed=" + std::to_string(*speed));
+  std::optional<hpp::Scenario> sc;
+  try {
+    sc.emplace(hpp::LoadScenario(scenario_path, overrides));
+    if (inprocess && sc->timing.mode == hpp::TimeModeSpec::kRealTime) {
+      throw hpp::ConfigError("--inprocess runs in lockstep only (drop --realtime / time.mode)");
+    }
+    if (domain) hpp::ResolveDomainId(domain);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hpp_launch: %s\n", e.what());
+    return 2;
+  }
+  if (out_dir.empty()) out_dir = DefaultOutDir(sc->name);
+  fs::create_directories(out_dir + "/logs");
+  const std::string resolved = out_dir + "/scenario.resolved.yaml";
+  {
+    std::ofstream f(resolved);
+    f << "# Resolved from " << scenario_path << " with " << overrides.size() << " override(s)\n" << sc->resolved_yaml << "\n";
+  }
+  hpp::InstallStopSignalHandlers();
+  hpp::ProgressBar progress(sc->timing.duration.seconds(), std::cerr, hpp::ProgressBar::IsTerminal(2));
+  const auto t0 = std::chrono::steady_clock::now();
+
+  nlohmann::json summary;
+  bool ok = true;
+  std::string failure;
+  if (inprocess) {
+    try {
+      const auto r = hpp::RunInProcess(*sc, out_dir, [&](double t) { progress.Update(t, WallSeconds(t0)); });
+      summary = r.summary;
+      summary["processes"] = nlohmann::json::array({{{"name", "hpp_launch --inprocess"}, {"pid", ::getpid()}}});
+    } catch (const std::exception& e) {
+      ok = false;
+      failure = e.what();
+    }
+  } else {
+    const int d = domain ? *domain : static_cast<int>(1 + ::getpid() % hpp::kMaxDomainId);
+    const auto outcome = RunMultiProcess(*sc, resolved, out_dir, BinDir(argv[0]), d, progress);
+    ok = outcome.ok;
+    failure = outcome.failure;
+    std::ifstream in(out_dir + "/summary.json");
+    if (in) {
+      try {
+        in >> summary;
+      } catch (const std::exception&) {
+        summary = nlohmann::json::object();
+      }
+    }
+    summary["processes"] = outcome.processes;
+    summary["domain_id"] = d;
+  }
+  progress.Finish();
+  const double wall_s = WallSeconds(t0);
+  summary["mode"] = inprocess ? "inprocess" : (sc->timing.mode == hpp::TimeModeSpec::kLockstep ? "lockstep" : "realtime");
+  summary["wall_time_s"] = wall_s;
+  summary["real_time_factor"] = sc->timing.duration.seconds() / wall_s;
+  if (!ok) {
+    summary["complete"] = false;
+    summary["failure"] = failure;
+  }
+  if (!summary.contains("complete")) summary["complete"] = false;
+  hpp::WriteJson(out_dir + "/summary.json", summary);
+  if (!no_plots) RunPlots(out_dir);
+
+  const bool complete = summary["complete"].get<bool>();
+  std::printf("run folder: %s\n", out_dir.c_str());
+  if (summary.contains("nadir_hz")) {
+    std::printf("nadir %.4f Hz, RoCoF %.3f Hz/s, rise time %s s, lost samples %s, wall %.1f s (RTF %.1fx)\n",
+                summary["nadir_hz"].get<double>(), summary["rocof_max_hz_per_s"].get<double>(),
+                summary["rise_time_s"].is_number() ? std::to_string(summary["rise_time_s"].get<double>()).c_str() : "n/a",
+                summary.contains("lost_samples") ? summary["lost_samples"].dump().c_str() : "?", wall_s,
+                sc->timing.duration.seconds() / wall_s);
+  }
+  if (!ok) {
+    std::fprintf(stderr, "hpp_launch: run failed: %s (record marked incomplete)\n", failure.c_str());
+    return 3;
+  }
+  if (!complete) {
+    std::fprintf(stderr, "hpp_launch: the record is incomplete (see summary.json 'record')\n");
+    return 4;
+  }
+  return 0;
+}

@@ -1,0 +1,277 @@
+#include "launch/recorder.h"
+
+#include <algorithm>
+#include <cinttypes>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <stdexcept>
+
+namespace hpp {
+namespace {
+
+// ---- CSV row formatting ------------------------------------------------------------------------
+
+class Row {
+ public:
+  explicit Row(std::string& out) : out_(out) {}
+  Row& Num(double v) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, ",%.17g", v);
+    out_ += buf;
+    return *this;
+  }
+  Row& Int(std::int64_t v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, ",%" PRId64, v);
+    out_ += buf;
+    return *this;
+  }
+  Row& Bool(bool v) {
+    out_ += v ? ",1" : ",0";
+    return *this;
+  }
+  Row& Reserve(const msg::ReserveVector& r) { return Num(r.ffr_mw()).Num(r.fcr_mw()).Num(r.frr_mw()); }
+  Row& Timing(const msg::FfrTiming& t) { return Num(t.rise_s()).Num(t.duration_s()).Num(t.fall_s()); }
+
+ private:
+  std::string& out_;
+};
+
+std::string ReserveColumns(const std::string& prefix) {
+  return "," + prefix + "_ffr_mw," + prefix + "_fcr_mw," + prefix + "_frr_mw";
+}
+
+// Message-specific columns (between "stamp_ns,t_s,id,seq" and "wall_send_ns,wall_recv_ns").
+std::string Columns(const msg::GridFrequency*) { return ",f_hz"; }
+void Fields(Row& r, const msg::GridFrequency& m) { r.Num(m.f_hz()); }
+std::string Columns(const msg::MeterSample*) { return ",p_mw,f_hz"; }
+void Fields(Row& r, const msg::MeterSample& m) { r.Num(m.p_mw()).Num(m.f_hz()); }
+std::string Columns(const msg::OperatorCommand*) { return ",agc_on,p_frr_set_mw"; }
+void Fields(Row& r, const msg::OperatorCommand& m) { r.Bool(m.agc_on()).Num(m.p_frr_set_mw()); }
+std::string Columns(const msg::AssetMeasurement*) { return ",p_mw,p_available_mw,p_min_mw,soc_pu,status,status_code,f_hz"; }
+void Fields(Row& r, const msg::AssetMeasurement& m) {
+  r.Num(m.p_mw()).Num(m.p_available_mw()).Num(m.p_min_mw()).Num(m.soc_pu()).Int(static_cast<std::int64_t>(m.status()));
+  r.Int(m.status_code()).Num(m.f_hz());
+}
+std::string Columns(const msg::AssetDiagnostics*) { return ",p_d_mw,p_ffr_mw,p_fcr_mw,malfunction"; }
+void Fields(Row& r, const msg::AssetDiagnostics& m) {
+  r.Num(m.p_d_mw()).Num(m.p_ffr_mw()).Num(m.p_fcr_mw()).Bool(m.malfunction());
+}
+std::string Columns(const msg::AssetReference*) {
+  return ",p_ref_mw" + ReserveColumns("reserve_up") + ReserveColumns("reserve_down") +
+         ",t_ffr_rise_s,t_ffr_duration_s,t_ffr_fall_s,db_ffr_hz,db_fcr_hz,r_fcr_pu";
+}
+void Fields(Row& r, const msg::AssetReference& m) {
+  r.Num(m.p_ref_mw()).Reserve(m.reserve_up()).Reserve(m.reserve_down()).Timing(m.t_ffr());
+  r.Num(m.db_ffr_hz()).Num(m.db_fcr_hz()).Num(m.r_fcr_pu());
+}
+std::string Columns(const msg::PlantReference*) {
+  return ",p_ref_mw" + ReserveColumns("reserve_up") + ReserveColumns("reserve_down") +
+         ",t_ffr_rise_s,t_ffr_duration_s,t_ffr_fall_s,db_ffr_hz,db_fcr_hz,r_fcr_pu,p_offset_mw";
+}
+void Fields(Row& r, const msg::PlantReference& m) {
+  r.Num(m.p_ref_mw()).Reserve(m.reserve_up()).Reserve(m.reserve_down()).Timing(m.t_ffr());
+  r.Num(m.db_ffr_hz()).Num(m.db_fcr_hz()).Num(m.r_fcr_pu()).Num(m.p_offset_mw());
+}
+std::string Columns(const msg::PlantMeasurement*) {
+  return ",p_mw,p_available_mw,p_min_mw" + ReserveColumns("reserve_capability_up") +
+         ReserveColumns("reserve_capability_down") + ",y_d_hat_mw";
+}
+void Fields(Row& r, const msg::PlantMeasurement& m) {
+  r.Num(m.p_mw()).Num(m.p_available_mw()).Num(m.p_min_mw()).Reserve(m.reserve_capability_up());
+  r.Reserve(m.reserve_capability_down()).Num(m.y_d_hat_mw());
+}
+std::string Columns(const msg::PlantDiagnostics*) {
+  return ",y_d_hat_mw,p_ref_mw,u_mw,frob_estimate_mw,y_d_model_mw,p_frr_mw";
+}
+void Fields(Row& r, const msg::PlantDiagnostics& m) {
+  r.Num(m.y_d_hat_mw()).Num(m.p_ref_mw()).Num(m.u_mw()).Num(m.frob_estimate_mw()).Num(m.y_d_model_mw());
+  r.Num(m.p_frr_mw());
+}
+
+template <class T>
+void SortSamples(std::vector<Recorded<T>>& v) {
+  std::stable_sort(v.begin(), v.end(), [](const Recorded<T>& a, const Recorded<T>& b) {
+    if (a.sample.stamp_ns() != b.sample.stamp_ns()) return a.sample.stamp_ns() < b.sample.stamp_ns();
+    if (a.sample.id() != b.sample.id()) return a.sample.id() < b.sample.id();
+    return a.sample.seq() < b.sample.seq();
+  });
+}
+
+template <class T>
+void WriteCsv(const std::filesystem::path& path, const std::vector<Recorded<T>>& v) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw std::runtime_error("recorder: cannot write " + path.string());
+  out << "stamp_ns,t_s,id,seq" << Columns(static_cast<const T*>(nullptr)) << ",wall_send_ns,wall_recv_ns\n";
+  std::string line;
+  for (const auto& rec : v) {
+    const T& m = rec.sample;
+    line.clear();
+    char head[96];
+    // t_s from the integer stamp, exact to the nanosecond.
+    const std::int64_t ns = m.stamp_ns();
+    std::snprintf(head, sizeof head, "%" PRId64 ",%" PRId64 ".%09" PRId64 ",%u,%" PRIu64, ns, ns / 1'000'000'000,
+                  ns % 1'000'000'000, static_cast<unsigned>(m.id()), static_cast<std::uint64_t>(m.seq()));
+    line += head;
+    Row row(line);
+    Fields(row, m);
+    row.Int(m.wall_send_ns()).Int(rec.wall_recv_ns);
+    line += '\n';
+    out << line;
+  }
+  if (!out.flush()) throw std::runtime_error("recorder: write failed for " + path.string());
+}
+
+template <class T>
+void Pull(Reader<T>& reader, std::vector<Recorded<T>>& into) {
+  const std::int64_t now = WallNowNs();
+  for (auto& s : reader.TakeArrivedRaw()) into.push_back({std::move(s), now});
+}
+
+template <class T>
+TopicCompleteness CheckTopic(const std::string& topic, const std::vector<Recorded<T>>& v,
+                             const std::vector<std::uint32_t>& keys, std::uint64_t per_key) {
+  TopicCompleteness c;
+  c.topic = topic;
+  c.expected = keys.size() * per_key;
+  c.received = v.size();
+  std::map<std::uint32_t, std::set<std::uint64_t>> seen;
+  const std::set<std::uint32_t> key_set(keys.begin(), keys.end());
+  for (const auto& r : v) {
+    const std::uint32_t key = r.sample.id();
+    if (key_set.count(key) == 0 || r.sample.seq() >= per_key) {
+      ++c.unexpected;
+      continue;
+    }
+    if (!seen[key].insert(r.sample.seq()).second) ++c.duplicates;
+  }
+  std::uint64_t got = 0;
+  for (const auto& [k, s] : seen) got += s.size();
+  c.lost = c.expected - got;
+  return c;
+}
+
+std::uint64_t TicksBefore(SimTime end, SimTime period) {
+  return static_cast<std::uint64_t>((end.ns() + period.ns() - 1) / period.ns());
+}
+
+}  // namespace
+
+Recorder::Recorder(const Scenario& sc, Bus& bus) : scenario_(sc), topology_(sc) {
+  const EndpointOptions one = Peers(1);
+  const EndpointOptions assets = Peers(topology_.asset_count);
+  const EndpointOptions plants = Peers(topology_.plant_count);
+  const EndpointOptions plants_and_hppc = Peers(topology_.plant_count + 1);
+  grid_frequency_in_ = bus.CreateReader<msg::GridFrequency>(kTopicGridFrequency, "recorder", one);
+  meter_in_ = bus.CreateReader<msg::MeterSample>(kTopicMeterSample, "recorder", one);
+  operator_in_ = bus.CreateReader<msg::OperatorCommand>(kTopicOperatorCommand, "recorder", one);
+  asset_measurement_in_ = bus.CreateReader<msg::AssetMeasurement>(kTopicAssetMeasurement, "recorder", assets);
+  asset_diagnostics_in_ = bus.CreateReader<msg::AssetDiagnostics>(kTopicAssetDiagnostics, "recorder", assets);
+  asset_reference_in_ = bus.CreateReader<msg::AssetReference>(kTopicAssetReference, "recorder", plants);
+  plant_reference_in_ = bus.CreateReader<msg::PlantReference>(kTopicPlantReference, "recorder", one);
+  plant_measurement_in_ = bus.CreateReader<msg::PlantMeasurement>(kTopicPlantMeasurement, "recorder", plants);
+  plant_diagnostics_in_ = bus.CreateReader<msg::PlantDiagnostics>(kTopicPlantDiagnostics, "recorder", plants_and_hppc);
+
+  const SimTime end = sc.timing.duration;
+  const std::uint64_t n_grid = TicksBefore(end, topology_.grid_schedule.period);
+  const std::uint64_t n_asset = TicksBefore(end, topology_.asset_schedule.period);
+  const std::uint64_t n_plant = TicksBefore(end, topology_.plant_schedule.period);
+  const std::uint64_t n_hppc = TicksBefore(end, topology_.hppc_schedule.period);
+  std::vector<std::uint32_t> asset_ids, plant_ids, meter_ids{kHppId};
+  for (const auto& a : sc.Assets()) asset_ids.push_back(a.id);
+  for (PlantId p : topology_.plants) {
+    plant_ids.push_back(PlantEntityId(p));
+    meter_ids.push_back(PlantEntityId(p));
+  }
+  expected_["grid_frequency"] = {{kHppId}, n_grid};
+  expected_["meter_sample"] = {meter_ids, n_grid};
+  expected_["operator_command"] = {{kHppId}, n_grid};
+  expected_["asset_measurement"] = {asset_ids, n_asset};
+  expected_["asset_diagnostics"] = {asset_ids, n_asset};
+  expected_["asset_reference"] = {asset_ids, n_plant};
+  expected_["plant_reference"] = {plant_ids, n_hppc};
+  expected_["plant_measurement"] = {plant_ids, n_plant};
+  expected_["plant_diagnostics_plants"] = {plant_ids, n_plant};
+  expected_["plant_diagnostics_hppc"] = {{kHppId}, n_hppc};
+  for (const auto& [name, e] : expected_) expected_total_ += e.keys.size() * e.per_key;
+}
+
+void Recorder::Drain() {
+  Pull(*grid_frequency_in_, grid_frequency_);
+  Pull(*meter_in_, meter_);
+  Pull(*operator_in_, operator_);
+  Pull(*asset_measurement_in_, asset_measurement_);
+  Pull(*asset_diagnostics_in_, asset_diagnostics_);
+  Pull(*asset_reference_in_, asset_reference_);
+  Pull(*plant_reference_in_, plant_reference_);
+  Pull(*plant_measurement_in_, plant_measurement_);
+  Pull(*plant_diagnostics_in_, plant_diagnostics_);
+}
+
+std::uint64_t Recorder::total_samples() const {
+  return grid_frequency_.size() + meter_.size() + operator_.size() + asset_measurement_.size() +
+         asset_diagnostics_.size() + asset_reference_.size() + plant_reference_.size() +
+         plant_measurement_.size() + plant_diagnostics_.size();
+}
+
+RecordManifest Recorder::Check() const {
+  RecordManifest m;
+  auto add = [&](const std::string& topic, const auto& v, const Expectation& e) {
+    m.topics.push_back(CheckTopic(topic, v, e.keys, e.per_key));
+  };
+  add("grid_frequency", grid_frequency_, expected_.at("grid_frequency"));
+  add("meter_sample", meter_, expected_.at("meter_sample"));
+  add("operator_command", operator_, expected_.at("operator_command"));
+  add("asset_measurement", asset_measurement_, expected_.at("asset_measurement"));
+  add("asset_diagnostics", asset_diagnostics_, expected_.at("asset_diagnostics"));
+  add("asset_reference", asset_reference_, expected_.at("asset_reference"));
+  add("plant_reference", plant_reference_, expected_.at("plant_reference"));
+  add("plant_measurement", plant_measurement_, expected_.at("plant_measurement"));
+  // Plant diagnostics come from two producer kinds with different periods.
+  std::vector<Recorded<msg::PlantDiagnostics>> plants, hppc;
+  for (const auto& r : plant_diagnostics_) (r.sample.id() == kHppId ? hppc : plants).push_back(r);
+  add("plant_diagnostics", plants, expected_.at("plant_diagnostics_plants"));
+  add("plant_diagnostics(hppc)", hppc, expected_.at("plant_diagnostics_hppc"));
+  for (const auto& t : m.topics) {
+    m.lost_samples += t.lost;
+    if (t.lost != 0 || t.duplicates != 0 || t.unexpected != 0) m.complete = false;
+  }
+  return m;
+}
+
+bool Recorder::HasEverything() const {
+  if (total_samples() < expected_total_) return false;  // cheap test first
+  return Check().complete;
+}
+
+void Recorder::SortAll() {
+  SortSamples(grid_frequency_);
+  SortSamples(meter_);
+  SortSamples(operator_);
+  SortSamples(asset_measurement_);
+  SortSamples(asset_diagnostics_);
+  SortSamples(asset_reference_);
+  SortSamples(plant_reference_);
+  SortSamples(plant_measurement_);
+  SortSamples(plant_diagnostics_);
+}
+
+RecordManifest Recorder::Write(const std::string& dir) {
+  SortAll();
+  const std::filesystem::path rec = std::filesystem::path(dir) / "record";
+  std::filesystem::create_directories(rec);
+  WriteCsv(rec / "grid_frequency.csv", grid_frequency_);
+  WriteCsv(rec / "meter_sample.csv", meter_);
+  WriteCsv(rec / "operator_command.csv", operator_);
+  WriteCsv(rec / "asset_measurement.csv", asset_measurement_);
+  WriteCsv(rec / "asset_diagnostics.csv", asset_diagnostics_);
+  WriteCsv(rec / "asset_reference.csv", asset_reference_);
+  WriteCsv(rec / "plant_reference.csv", plant_reference_);
+  WriteCsv(rec / "plant_measurement.csv", plant_measurement_);
+  WriteCsv(rec / "plant_diagnostics.csv", plant_diagnostics_);
+  return Check();
+}
+
+}  // namespace hpp

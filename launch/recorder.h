@@ -1,0 +1,105 @@
+#pragma once
+// The run recorder (like a bag recorder): subscribes to every topic and keeps every sample as it
+// arrived, bypassing the link models (the record is the ground truth of what was sent). At the
+// end it writes one CSV per topic, rows sorted by (stamp_ns, id, seq), and a manifest that says
+// whether the record is complete: for every expected (topic, key) the number of samples is the
+// number of producer ticks in [0, end), and the sequence numbers are 0, 1, 2, ... without gaps
+// or repeats. Missing samples are counted per topic ("lost"), never papered over.
+//
+// CSV columns: stamp_ns, t_s, id, seq, the message fields (nested structs flattened with "_"),
+// wall_send_ns, wall_recv_ns. Numbers are printed with 17 significant digits, so two runs with
+// the same values give the same bytes; wall-clock values live only in wall_* columns (R-T2).
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bus/bus.h"
+#include "core/scenario/scenario.h"
+#include "host/topology.h"
+#include "idl/hpp_msgs.h"
+
+namespace hpp {
+
+template <class T>
+struct Recorded {
+  T sample;
+  std::int64_t wall_recv_ns = 0;
+};
+
+struct TopicCompleteness {
+  std::string topic;
+  std::uint64_t expected = 0;
+  std::uint64_t received = 0;
+  std::uint64_t lost = 0;        // expected (key, seq) never received
+  std::uint64_t duplicates = 0;  // a (key, seq) received twice
+  std::uint64_t unexpected = 0;  // samples of keys nobody should produce, or stamps past the end
+};
+
+struct RecordManifest {
+  bool complete = true;
+  std::uint64_t lost_samples = 0;
+  std::vector<TopicCompleteness> topics;
+};
+
+class Recorder {
+ public:
+  Recorder(const Scenario& scenario, Bus& bus);
+
+  // Moves every arrived sample into the recorder (node thread; cheap, call often).
+  void Drain();
+  // True when every expected sample has arrived.
+  bool HasEverything() const;
+  RecordManifest Check() const;
+  // Writes DIR/record/<topic>.csv and returns the manifest (also written as
+  // DIR/record/manifest.json by the caller that owns the JSON summary).
+  RecordManifest Write(const std::string& dir);
+
+  // Sorted typed data for metrics (valid after Write or SortAll).
+  void SortAll();
+  const std::vector<Recorded<msg::GridFrequency>>& grid_frequency() const { return grid_frequency_; }
+  const std::vector<Recorded<msg::MeterSample>>& meter() const { return meter_; }
+  const std::vector<Recorded<msg::OperatorCommand>>& operator_command() const { return operator_; }
+  const std::vector<Recorded<msg::AssetMeasurement>>& asset_measurement() const { return asset_measurement_; }
+  const std::vector<Recorded<msg::AssetDiagnostics>>& asset_diagnostics() const { return asset_diagnostics_; }
+  const std::vector<Recorded<msg::AssetReference>>& asset_reference() const { return asset_reference_; }
+  const std::vector<Recorded<msg::PlantReference>>& plant_reference() const { return plant_reference_; }
+  const std::vector<Recorded<msg::PlantMeasurement>>& plant_measurement() const { return plant_measurement_; }
+  const std::vector<Recorded<msg::PlantDiagnostics>>& plant_diagnostics() const { return plant_diagnostics_; }
+  std::uint64_t total_samples() const;
+
+ private:
+  struct Expectation {
+    std::vector<std::uint32_t> keys;
+    std::uint64_t per_key = 0;
+  };
+
+  const Scenario& scenario_;
+  Topology topology_;
+  std::map<std::string, Expectation> expected_;
+  std::uint64_t expected_total_ = 0;
+
+  std::shared_ptr<Reader<msg::GridFrequency>> grid_frequency_in_;
+  std::shared_ptr<Reader<msg::MeterSample>> meter_in_;
+  std::shared_ptr<Reader<msg::OperatorCommand>> operator_in_;
+  std::shared_ptr<Reader<msg::AssetMeasurement>> asset_measurement_in_;
+  std::shared_ptr<Reader<msg::AssetDiagnostics>> asset_diagnostics_in_;
+  std::shared_ptr<Reader<msg::AssetReference>> asset_reference_in_;
+  std::shared_ptr<Reader<msg::PlantReference>> plant_reference_in_;
+  std::shared_ptr<Reader<msg::PlantMeasurement>> plant_measurement_in_;
+  std::shared_ptr<Reader<msg::PlantDiagnostics>> plant_diagnostics_in_;
+
+  std::vector<Recorded<msg::GridFrequency>> grid_frequency_;
+  std::vector<Recorded<msg::MeterSample>> meter_;
+  std::vector<Recorded<msg::OperatorCommand>> operator_;
+  std::vector<Recorded<msg::AssetMeasurement>> asset_measurement_;
+  std::vector<Recorded<msg::AssetDiagnostics>> asset_diagnostics_;
+  std::vector<Recorded<msg::AssetReference>> asset_reference_;
+  std::vector<Recorded<msg::PlantReference>> plant_reference_;
+  std::vector<Recorded<msg::PlantMeasurement>> plant_measurement_;
+  std::vector<Recorded<msg::PlantDiagnostics>> plant_diagnostics_;
+};
+
+}  // namespace hpp

@@ -1,0 +1,205 @@
+#include "plant_node/plant_node.h"
+
+#include "core/control/fcr_droop.h"
+#include "host/controller_config.h"
+
+namespace hpp {
+namespace {
+
+msg::ReserveVector ToMsg(const Reserve& r) {
+  msg::ReserveVector m;
+  m.ffr_mw(r.ffr_mw);
+  m.fcr_mw(r.fcr_mw);
+  m.frr_mw(r.frr_mw);
+  return m;
+}
+
+Reserve FromMsg(const msg::ReserveVector& m) { return {m.ffr_mw(), m.fcr_mw(), m.frr_mw()}; }
+
+}  // namespace
+
+msg::PlantReference InitialPlantReference(const Scenario& sc, const OperatingPoint& start, PlantId plant) {
+  const PlantDispatch& d = start.plant[static_cast<std::size_t>(plant)].dispatch;
+  msg::PlantReference r;
+  r.id(PlantEntityId(plant));
+  r.p_ref_mw(d.p_ref_mw);
+  r.reserve_up(ToMsg(d.up));
+  r.reserve_down(ToMsg(d.down));
+  msg::FfrTiming t;
+  t.rise_s(sc.fc.ffr_rise_s);
+  t.duration_s(sc.fc.ffr_duration_s);
+  t.fall_s(sc.fc.ffr_fall_s);
+  r.t_ffr(t);
+  r.db_ffr_hz(sc.fc.ffr_deadband_hz);
+  r.db_fcr_hz(sc.fc.fcr_deadband_hz);
+  const double rating = sc.PlantRatingMw(plant);
+  r.r_fcr_pu(d.up.fcr_mw > 0.0 ? FcrDroop::DroopForFullActivation(sc.grid.power_system.f_nominal_hz,
+                                                                   sc.fc.fcr_deadband_hz, rating, d.up.fcr_mw,
+                                                                   sc.fc.fcr_full_activation_hz)
+                               : 0.0);
+  r.p_offset_mw(0.0);
+  return r;
+}
+
+PlantNode::PlantNode(const Scenario& sc, const OperatingPoint& start, PlantId plant, Bus& bus)
+    : scenario_(sc),
+      plant_(plant),
+      topology_(sc),
+      assets_(sc.AssetsOf(plant)),
+      controller_(PlantControllerParamsFor(sc, plant)),
+      reference_(InitialPlantReference(sc, start, plant)),
+      asset_reference_out_(bus.CreateWriter<msg::AssetReference>(kTopicAssetReference,
+                                                                 Peers(topology_.readers_of_asset_reference()))),
+      measurement_out_(bus.CreateWriter<msg::PlantMeasurement>(kTopicPlantMeasurement,
+                                                               Peers(topology_.readers_of_plant_measurement()))),
+      diagnostics_out_(bus.CreateWriter<msg::PlantDiagnostics>(kTopicPlantDiagnostics,
+                                                               Peers(topology_.readers_of_plant_diagnostics()))) {
+  if (assets_.empty()) throw std::invalid_argument(std::string("plant ") + PlantName(plant) + " has no assets");
+  meter_in_ = bus.CreateReader<msg::MeterSample>(kTopicMeterSample, "meter->plant", Peers(1, {id()}));
+  meter_in_->ExpectProducer(id(), topology_.grid_schedule);
+  assets_in_ = bus.CreateReader<msg::AssetMeasurement>(kTopicAssetMeasurement, "asset->plant",
+                                                       Peers(topology_.asset_count, [&] {
+                                                         std::vector<std::uint32_t> ids;
+                                                         for (const auto& a : assets_) ids.push_back(a.id);
+                                                         return ids;
+                                                       }()));
+  reference_in_ = bus.CreateReader<msg::PlantReference>(kTopicPlantReference, "hppc->plant", Peers(1, {id()}));
+  reference_in_->ExpectProducer(id(), topology_.hppc_schedule);
+
+  double y0 = 0.0;
+  for (const AssetInfo& a : assets_) {
+    assets_in_->ExpectProducer(a.id, topology_.asset_schedule);
+    const AssetOperatingPoint& op = start.asset(a.id);
+    capability_.push_back({op.p_available_mw, -op.p_min_mw});
+    y0 += op.p_setpoint_mw;
+  }
+  dispatch_.resize(assets_.size());
+  y_m_mw_ = y0;
+  f_poc_hz_ = sc.grid.power_system.f_nominal_hz;
+
+  // The model-based estimator (#2) knows the FC settings the plant sends (never the assets'
+  // malfunction flags).
+  DispatchProportional(reference_.p_ref_mw(), FromMsg(reference_.reserve_up()), FromMsg(reference_.reserve_down()),
+                       capability_, dispatch_);
+  estimator_.emplace(EstimatorParams());
+  estimator_->Reset(estimator_state_);
+  controller_.Reset(state_, y0, y0);
+}
+
+ModelBasedEstimatorParams PlantNode::EstimatorParams() const {
+  ModelBasedEstimatorParams p;
+  p.period_s = scenario_.timing.plant_period.seconds();
+  p.asset_model = ReducedAssetModel(AssetKindOf(plant_));
+  for (std::size_t i = 0; i < assets_.size(); ++i) p.asset_fc.push_back(SettingsForAsset(i));
+  return p;
+}
+
+AssetFcSettings PlantNode::SettingsForAsset(std::size_t i) const {
+  AssetFcSettings s;
+  s.f_nominal_hz = scenario_.grid.power_system.f_nominal_hz;
+  s.p_rated_mw = assets_[i].rated_mw;
+  s.ffr_rearm_s = scenario_.fc.ffr_rearm_s;
+  s.fcr_full_activation_hz = scenario_.fc.fcr_full_activation_hz;
+  s.reserve_up = dispatch_[i].reserve_up;
+  s.reserve_down = dispatch_[i].reserve_down;
+  s.t_ffr = {reference_.t_ffr().rise_s(), reference_.t_ffr().duration_s(), reference_.t_ffr().fall_s()};
+  s.ffr_deadband_hz = reference_.db_ffr_hz();
+  s.fcr_deadband_hz = reference_.db_fcr_hz();
+  if (scenario_.hpp.architecture == Architecture::kCentralized) {
+    s.reserve_up = {};
+    s.reserve_down = {};
+  }
+  return s;
+}
+
+std::vector<const ReaderBase*> PlantNode::gated_inputs() const {
+  return {meter_in_.get(), assets_in_.get(), reference_in_.get()};
+}
+
+void PlantNode::Tick(SimTime t) {
+  // 1. Inputs visible now.
+  if (const auto* m = LatestOf(meter_in_->Take(t), id())) {
+    y_m_mw_ = m->p_mw();
+    f_poc_hz_ = m->f_hz();
+  }
+  const auto& measurements = assets_in_->Take(t);
+  for (std::size_t i = 0; i < assets_.size(); ++i) {
+    if (const auto* a = LatestOf(measurements, assets_[i].id)) {
+      capability_[i] = {a->p_available_mw(), -a->p_min_mw()};
+    }
+  }
+  bool settings_changed = false;
+  if (const auto* r = LatestOf(reference_in_->Take(t), id())) {
+    settings_changed = r->reserve_up().ffr_mw() != reference_.reserve_up().ffr_mw() ||
+                       r->reserve_up().fcr_mw() != reference_.reserve_up().fcr_mw() ||
+                       r->reserve_down().ffr_mw() != reference_.reserve_down().ffr_mw() ||
+                       r->reserve_down().fcr_mw() != reference_.reserve_down().fcr_mw() ||
+                       r->db_ffr_hz() != reference_.db_ffr_hz() || r->db_fcr_hz() != reference_.db_fcr_hz();
+    reference_ = *r;
+  }
+
+  // 2. Controller.
+  const double dt_s = topology_.plant_schedule.period.seconds();
+  const ModelBasedEstimate est = estimator_->Step(estimator_state_, f_poc_hz_, dt_s);
+  PlantControllerInput in;
+  in.p_ref_mw = reference_.p_ref_mw();
+  in.p_offset_mw = reference_.p_offset_mw();
+  in.y_m_mw = y_m_mw_;
+  in.y_d_model_mw = est.y_d_model_mw;
+  for (const auto& c : capability_) {
+    in.u_max_mw += c.p_available_mw;
+    in.u_min_mw -= c.p_charge_max_mw;
+  }
+  const PlantControllerOutput out = controller_.Step(state_, in);
+
+  // 3. Dispatch to the assets.
+  DispatchProportional(out.u_mw, FromMsg(reference_.reserve_up()), FromMsg(reference_.reserve_down()),
+                       capability_, dispatch_);
+  const double f_n = scenario_.grid.power_system.f_nominal_hz;
+  for (std::size_t i = 0; i < assets_.size(); ++i) {
+    const AssetDispatch& d = dispatch_[i];
+    msg::AssetReference r;
+    r.id(assets_[i].id);
+    r.p_ref_mw(d.p_setpoint_mw);
+    const bool central = scenario_.hpp.architecture == Architecture::kCentralized;
+    r.reserve_up(central ? msg::ReserveVector{} : ToMsg({d.reserve_up.ffr_mw, d.reserve_up.fcr_mw, d.reserve_up.frr_mw}));
+    r.reserve_down(central ? msg::ReserveVector{}
+                           : ToMsg({d.reserve_down.ffr_mw, d.reserve_down.fcr_mw, d.reserve_down.frr_mw}));
+    r.t_ffr(reference_.t_ffr());
+    r.db_ffr_hz(reference_.db_ffr_hz());
+    r.db_fcr_hz(reference_.db_fcr_hz());
+    r.r_fcr_pu(!central && d.reserve_up.fcr_mw > 0.0
+                   ? FcrDroop::DroopForFullActivation(f_n, reference_.db_fcr_hz(), assets_[i].rated_mw,
+                                                      d.reserve_up.fcr_mw, scenario_.fc.fcr_full_activation_hz)
+                   : 0.0);
+    asset_reference_out_.Write(r, t);
+  }
+  if (settings_changed) {
+    // New FC settings reach the model-based estimator too (restart its FFR shots unarmed-safe).
+    estimator_.emplace(EstimatorParams());
+    estimator_->Reset(estimator_state_);
+  }
+
+  // 4. Report and diagnostics.
+  msg::PlantMeasurement pm;
+  pm.id(id());
+  pm.p_mw(y_m_mw_);
+  pm.p_available_mw(in.u_max_mw);
+  pm.p_min_mw(in.u_min_mw);
+  pm.reserve_capability_up(reference_.reserve_up());
+  pm.reserve_capability_down(reference_.reserve_down());
+  pm.y_d_hat_mw(out.frob_estimate_mw);
+  measurement_out_.Write(pm, t);
+
+  msg::PlantDiagnostics diag;
+  diag.id(id());
+  diag.y_d_hat_mw(out.y_d_hat_mw);
+  diag.p_ref_mw(out.reference_mw);
+  diag.u_mw(out.u_mw);
+  diag.frob_estimate_mw(out.frob_estimate_mw);
+  diag.y_d_model_mw(est.y_d_model_mw);
+  diag.p_frr_mw(0.0);
+  diagnostics_out_.Write(diag, t);
+}
+
+}  // namespace hpp
