@@ -1,6 +1,6 @@
 // bus_bench: speed of the lockstep runtime and real-time latency over shared memory (issue #3).
 //
-//   bus_bench [--end-s 20] [--repeat 3] [--latency-samples 2000] [--rate-hz 100] [--domain 200]
+//   bus_bench [--end-s 20] [--repeat 3] [--plants 1 10] [--latency-samples 2000] [--rate-hz 100] [--domain 200]
 //
 // 1. Lockstep ticks/s of the 3-node toy loop (tests/dds/toy_loop.h): in-process (one process,
 //    InProcessBus + InProcessScheduler) vs multi-process (3 toy_node processes over DDS, this
@@ -30,15 +30,18 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
-double InProcessRun(hpp::SimTime end) {
+double InProcessRun(hpp::SimTime end, std::uint32_t plants) {
   hpp::InProcessBus bus(hpp::toy::ToyBusConfig(3));
   std::FILE* log = std::fopen("/dev/null", "w");
   std::vector<std::unique_ptr<hpp::toy::ToyNode>> nodes;
   hpp::InProcessScheduler sched(bus.config().base_step);
-  for (auto role : {hpp::toy::Role::kOperator, hpp::toy::Role::kController, hpp::toy::Role::kPlant}) {
-    nodes.push_back(std::make_unique<hpp::toy::ToyNode>(role, bus, log, std::chrono::milliseconds(1000)));
-    sched.Add(*nodes.back(), &nodes.back()->gate());
+  const auto grace = std::chrono::milliseconds(1000);
+  nodes.push_back(std::make_unique<hpp::toy::ToyNode>(hpp::toy::Role::kOperator, bus, log, grace));
+  nodes.push_back(std::make_unique<hpp::toy::ToyNode>(hpp::toy::Role::kController, bus, log, grace, 0, plants));
+  for (std::uint32_t k = 0; k < plants; ++k) {
+    nodes.push_back(std::make_unique<hpp::toy::ToyNode>(hpp::toy::Role::kPlant, bus, log, grace, k, plants));
   }
+  for (auto& n : nodes) sched.Add(*n, &n->gate());
   const auto t0 = Clock::now();
   sched.Run(end);
   const double s = Seconds(t0, Clock::now());
@@ -51,7 +54,7 @@ struct MultiResult {
   bool ok = false;
 };
 
-MultiResult MultiProcessRun(hpp::SimTime end, int domain, int index) {
+MultiResult MultiProcessRun(hpp::SimTime end, int domain, int index, std::uint32_t plants) {
   MultiResult r;
   const std::string partition = "bus_bench_" + std::to_string(getpid()) + "_" + std::to_string(index);
   hpp::DdsBusOptions opt;
@@ -62,16 +65,24 @@ MultiResult MultiProcessRun(hpp::SimTime end, int domain, int index) {
   hpp::LifecycleMaster master(bus, hpp::toy::kMasterId);
   std::vector<pid_t> pids;
   const auto t0 = Clock::now();
-  for (const char* role : {"operator", "controller", "plant"}) {
-    pids.push_back(hpp::testing::Spawn(HPP_TOY_NODE_PATH, {"--role", role, "--domain", std::to_string(domain),
-                                                           "--partition", partition, "--seed", "3", "--log",
-                                                           "/dev/null"}));
+  std::vector<std::uint32_t> ids{1, 2};
+  auto spawn = [&](const char* role, std::uint32_t key) {
+    pids.push_back(hpp::testing::Spawn(HPP_TOY_NODE_PATH,
+                                       {"--role", role, "--domain", std::to_string(domain), "--partition", partition,
+                                        "--seed", "3", "--log", "/dev/null", "--key", std::to_string(key),
+                                        "--plants", std::to_string(plants), "--grace-ms", "20000"}));
+  };
+  spawn("operator", 0);
+  spawn("controller", 0);
+  for (std::uint32_t k = 0; k < plants; ++k) {
+    spawn("plant", k);
+    ids.push_back(hpp::toy::MemberId(hpp::toy::Role::kPlant, k));
   }
-  bool ok = master.WaitForReady({1, 2, 3}, std::chrono::seconds(20));
+  bool ok = master.WaitForReady(ids, std::chrono::seconds(60));
   const auto t1 = Clock::now();
   if (ok) {
     master.Start(end);
-    ok = master.WaitForDone({1, 2, 3}, std::chrono::seconds(600));
+    ok = master.WaitForDone(ids, std::chrono::seconds(600));
   }
   const auto t2 = Clock::now();
   for (pid_t p : pids) ok = hpp::testing::WaitExit(p, std::chrono::seconds(10)) == 0 && ok;
@@ -155,10 +166,12 @@ int main(int argc, char** argv) {
   CLI::App app{"Lockstep ticks/s (in-process vs multi-process) and real-time DDS latency"};
   double end_s = 20.0;
   int repeat = 3, samples = 2000, domain = 200;
+  std::vector<std::uint32_t> plant_counts{1};
   double rate_hz = 100.0;
   bool rt_writer = false;
   std::string partition;
   app.add_option("--end-s", end_s, "sim seconds of each toy-loop run");
+  app.add_option("--plants", plant_counts, "plant counts to run (processes = plants + 2), e.g. --plants 1 10 38");
   app.add_option("--repeat", repeat, "runs per configuration (best and median are printed)");
   app.add_option("--latency-samples", samples, "samples of the real-time latency test (0: skip)");
   app.add_option("--rate-hz", rate_hz, "publication rate of the latency test");
@@ -170,24 +183,28 @@ int main(int argc, char** argv) {
   if (rt_writer) return LatencyWriterChild(domain, partition, samples, rate_hz);
   const hpp::SimTime end = hpp::SimTime::FromSeconds(end_s);
   const double base_ticks = static_cast<double>(end.DivFloor(hpp::kDefaultBaseStep));
-  std::printf("toy loop (operator 100 ms, controller 20 ms, plant 10 ms; base step 10 ms), %.0f sim s = %.0f base ticks\n",
-              end_s, base_ticks);
-  std::vector<double> in, multi;
-  for (int i = 0; i < repeat; ++i) in.push_back(InProcessRun(end));
-  for (int i = 0; i < repeat; ++i) {
-    const auto r = MultiProcessRun(end, domain, i);
-    if (!r.ok) std::printf("  multi-process run %d FAILED\n", i);
-    std::printf("  multi-process run %d: handshake (spawn+discovery) %.3f s, run %.3f s\n", i, r.handshake_s, r.run_s);
-    multi.push_back(r.run_s);
+  for (std::uint32_t plants : plant_counts) {
+    std::printf("toy loop with %u plant(s) = %u processes (operator 100 ms, controller 20 ms, plants 10 ms; "
+                "base step 10 ms), %.0f sim s = %.0f base ticks\n",
+                plants, plants + 2, end_s, base_ticks);
+    std::vector<double> in, multi;
+    for (int i = 0; i < repeat; ++i) in.push_back(InProcessRun(end, plants));
+    for (int i = 0; i < repeat; ++i) {
+      const auto r = MultiProcessRun(end, domain, i, plants);
+      if (!r.ok) std::printf("  multi-process run %d FAILED\n", i);
+      std::printf("  multi-process run %d: handshake (spawn+discovery) %.3f s, run %.3f s\n", i, r.handshake_s, r.run_s);
+      multi.push_back(r.run_s);
+    }
+    std::sort(in.begin(), in.end());
+    std::sort(multi.begin(), multi.end());
+    auto report = [&](const char* what, const std::vector<double>& v) {
+      std::printf("  %-14s best %.4f s (%.0f base ticks/s, real-time factor %.0fx), median %.4f s (%.0f base ticks/s)\n",
+                  what, v.front(), base_ticks / v.front(), end_s / v.front(), v[v.size() / 2],
+                  base_ticks / v[v.size() / 2]);
+    };
+    report("in-process:", in);
+    report("multi-process:", multi);
   }
-  std::sort(in.begin(), in.end());
-  std::sort(multi.begin(), multi.end());
-  auto report = [&](const char* what, const std::vector<double>& v) {
-    std::printf("  %-14s best %.4f s (%.0f base ticks/s, real-time factor %.0fx), median %.4f s (%.0f base ticks/s)\n",
-                what, v.front(), base_ticks / v.front(), end_s / v.front(), v[v.size() / 2], base_ticks / v[v.size() / 2]);
-  };
-  report("in-process:", in);
-  report("multi-process:", multi);
   if (samples > 0) LatencyBench(domain + 1, samples, rate_hz);
   return 0;
 }

@@ -15,6 +15,7 @@
 #include <string>
 #include <typeindex>
 #include <utility>
+#include <vector>
 
 #include "bus/input_signal.h"
 #include "bus/link_model.h"
@@ -52,6 +53,10 @@ struct EndpointOptions {
   std::string qos_profile;
   // Remote endpoints this one must be matched with before WaitForMatched returns true.
   int min_matched = 0;
+  // Readers only: receive only samples with these keys (empty = all keys). Over DDS this is a
+  // content filter ("id = k1 OR id = k2 ..."), evaluated by the writers, so an asset does not
+  // receive the references of every other asset; the reader checks it again on arrival.
+  std::vector<std::uint32_t> keys;
 };
 
 class Bus {
@@ -71,6 +76,7 @@ class Bus {
   std::shared_ptr<Reader<T>> CreateReader(const std::string& topic, const std::string& link_class,
                                           const EndpointOptions& options = {}) {
     auto reader = std::make_shared<Reader<T>>(topic, link_class, reader_context());
+    reader->SetKeyFilter(options.keys);
     AttachReader(EndpointSpec{topic, std::type_index(typeid(T)), options}, reader);
     return reader;
   }

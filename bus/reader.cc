@@ -1,5 +1,6 @@
 #include "bus/reader.h"
 
+#include <algorithm>
 #include <utility>
 
 namespace hpp {
@@ -15,6 +16,12 @@ std::string MissingInput::ToString() const {
 
 ReaderBase::ReaderBase(std::string topic, std::string link_class, ReaderContext context)
     : topic_(std::move(topic)), link_class_(std::move(link_class)), context_(context) {}
+
+void ReaderBase::SetKeyFilter(std::vector<std::uint32_t> keys) {
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  key_filter_ = std::move(keys);
+}
 
 void ReaderBase::ExpectProducer(std::uint32_t key, const NodeSchedule& schedule) {
   schedule.Validate(context_.base_step);

@@ -67,6 +67,12 @@ class ReaderBase {
   const std::string& topic() const { return topic_; }
   const std::string& link_class() const { return link_class_; }
 
+  // Only samples with these keys are accepted (empty: all). Call before samples flow.
+  void SetKeyFilter(std::vector<std::uint32_t> keys);
+  bool Accepts(std::uint32_t key) const {
+    return key_filter_.empty() || std::binary_search(key_filter_.begin(), key_filter_.end(), key);
+  }
+
   // Declares that the producer of `key` writes one sample at each tick of `schedule`.
   void ExpectProducer(std::uint32_t key, const NodeSchedule& schedule);
   // First expected sample due at tick t (stamp <= t - base_step) that has not arrived yet.
@@ -75,6 +81,8 @@ class ReaderBase {
 
   std::uint64_t arrived_count() const;
   std::uint64_t dropped_count() const { return dropped_; }
+  // Samples that reached this reader with a key outside its filter (0 when the transport filters).
+  std::uint64_t filtered_out_count() const { return filtered_out_.load(); }
   // Requested-deadline misses reported by the transport (DDS deadline QoS, real-time mode).
   std::uint64_t deadline_missed_count() const { return deadline_missed_.load(); }
   void NoteDeadlineMissed(std::uint64_t total) { deadline_missed_.store(total); }
@@ -89,11 +97,13 @@ class ReaderBase {
   std::string link_class_;
   ReaderContext context_;
   std::vector<std::pair<std::uint32_t, NodeSchedule>> expected_;
+  std::vector<std::uint32_t> key_filter_;  // sorted
   mutable std::mutex mutex_;  // guards the inbox of the derived class and highest_, arrived_
   std::unordered_map<std::uint32_t, std::int64_t> highest_;
   std::uint64_t arrived_ = 0;
   std::uint64_t dropped_ = 0;
   std::atomic<std::uint64_t> deadline_missed_{0};
+  std::atomic<std::uint64_t> filtered_out_{0};
 };
 
 template <BusMessage T>
@@ -110,6 +120,10 @@ class Reader final : public ReaderBase {
 
   void PushRaw(const void* sample, std::int64_t wall_arrival_ns) override {
     const T& s = *static_cast<const T*>(sample);
+    if (!Accepts(s.id())) {
+      filtered_out_.fetch_add(1);
+      return;
+    }
     {
       std::lock_guard lock(mutex_);
       inbox_.push_back({s, SteadyNowNs(), wall_arrival_ns});

@@ -270,6 +270,30 @@ TEST_P(BusSuite, ManyKeysOnOneTopicAllArrive) {
   for (const auto& [k, n] : per_key) EXPECT_EQ(n, 9) << "key " << k;
 }
 
+TEST_P(BusSuite, AKeyFilterDeliversOnlyTheChosenKeys) {
+  BusConfig config;
+  config.base_step = kStep;
+  auto bus = GetParam().make(config);
+  ProducerNode producer(*bus, {1, 2, 3, 4}, Every(10));
+  EndpointOptions only;
+  only.keys = {4, 2};
+  auto reader = bus->CreateReader<msg::MeterSample>(kTopicMeterSample, "meter->plant", only);
+  reader->ExpectProducer(2, Every(10));
+  reader->ExpectProducer(4, Every(10));
+  LockstepGate gate(bus->signal(), std::chrono::milliseconds(5000));
+  gate.Watch(*reader);
+  ASSERT_TRUE(bus->WaitForMatched(std::chrono::milliseconds(5000)));
+  std::map<std::uint32_t, int> per_key;
+  for (int k = 0; k < 10; ++k) {
+    const SimTime t = kStep * k;
+    producer.Tick(t);
+    ASSERT_FALSE(gate.WaitForInputs(t).has_value());
+    for (const auto& i : reader->Take(t)) ++per_key[i.sample.id()];
+  }
+  EXPECT_EQ(per_key, (std::map<std::uint32_t, int>{{2, 9}, {4, 9}}));
+  EXPECT_EQ(reader->arrived_count(), 18u + reader->pending_count());
+}
+
 TEST_P(BusSuite, NodeOrderWithinATickDoesNotMatter) {
   LinkModelParams p;
   p.delay_kind = DelayKind::kUniform;

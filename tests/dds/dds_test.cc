@@ -120,6 +120,38 @@ TEST(QosProfiles, ADeadlineMissIsCountedForAStaleInputInRealTimeMode) {
   EXPECT_EQ(r->arrived_count(), 1u);
 }
 
+TEST(KeyFilter, TheWriterFiltersSoOtherKeysNeverReachTheReader) {
+  DdsBusOptions opt;
+  opt.domain_id = 154;
+  opt.partitions.push_back(UniquePartition("keyfilter"));
+  DdsBus writer_bus(BusConfig{}, opt);
+  opt.participant_name = "filtered_reader";
+  DdsBus reader_bus(BusConfig{}, opt);
+  EndpointOptions one;
+  one.min_matched = 1;
+  auto w = writer_bus.CreateWriter<msg::AssetReference>(kTopicAssetReference, one);
+  EndpointOptions mine = one;
+  mine.keys = {7, 70000};
+  auto r = reader_bus.CreateReader<msg::AssetReference>(kTopicAssetReference, "plant->asset", mine);
+  ASSERT_TRUE(writer_bus.WaitForMatched(5s));
+  ASSERT_TRUE(reader_bus.WaitForMatched(5s));
+  for (std::uint32_t key : {1u, 7u, 8u, 70000u, 70001u}) {
+    msg::AssetReference m;
+    m.id(key);
+    m.p_ref_mw(key);
+    w.Write(m, kZeroTime);
+  }
+  ASSERT_TRUE(writer_bus.WaitForAcknowledgments(5s));
+  std::set<std::uint32_t> got;
+  const auto deadline = std::chrono::steady_clock::now() + 3s;
+  while (got.size() < 2 && std::chrono::steady_clock::now() < deadline) {
+    for (const auto& i : r->Take(SimTime::FromWholeSeconds(1))) got.insert(i.sample.id());
+    std::this_thread::sleep_for(2ms);
+  }
+  EXPECT_EQ(got, (std::set<std::uint32_t>{7, 70000}));
+  EXPECT_EQ(r->filtered_out_count(), 0u) << "other keys must be filtered by DDS, not on arrival";
+}
+
 TEST(TwoProcesses, ExchangeKeyedSamplesOverDds) {
   const int domain = 152;
   const std::string partition = UniquePartition("two");
@@ -182,10 +214,13 @@ std::vector<std::string> RunToyMultiProcess(int domain, const std::string& tag, 
                                              partition, "--seed", std::to_string(seed), "--log", logs.back()}));
   }
   const auto t0 = std::chrono::steady_clock::now();
-  EXPECT_TRUE(master.WaitForReady({1, 2, 3}, 20s));
+  const bool ready = master.WaitForReady({1, 2, 3}, 20s);
+  EXPECT_TRUE(ready);
   const auto t1 = std::chrono::steady_clock::now();
-  master.Start(end);
-  EXPECT_TRUE(master.WaitForDone({1, 2, 3}, 60s));
+  if (ready) {
+    master.Start(end);
+    EXPECT_TRUE(master.WaitForDone({1, 2, 3}, 30s));
+  }
   const auto t2 = std::chrono::steady_clock::now();
   for (pid_t p : pids) EXPECT_EQ(WaitExit(p, 10s), 0);
   const auto t3 = std::chrono::steady_clock::now();

@@ -19,9 +19,9 @@ NodeSchedule ScheduleOf(Role role) {
   return {};
 }
 
-EndpointOptions OnePeer() {
+EndpointOptions Peers(std::uint32_t n = 1) {
   EndpointOptions o;
-  o.min_matched = 1;
+  o.min_matched = static_cast<int>(n);
   return o;
 }
 
@@ -43,6 +43,10 @@ std::string RoleName(Role role) {
   return "?";
 }
 
+std::uint32_t MemberId(Role role, std::uint32_t plant_key) {
+  return role == Role::kPlant ? 3 + plant_key : static_cast<std::uint32_t>(role);
+}
+
 BusConfig ToyBusConfig(std::uint64_t seed) {
   BusConfig c;
   c.seed = seed;
@@ -62,28 +66,33 @@ BusConfig ToyBusConfig(std::uint64_t seed) {
   return c;
 }
 
-ToyNode::ToyNode(Role role, Bus& bus, std::FILE* log, std::chrono::milliseconds grace)
-    : role_(role), log_(log), gate_(bus.signal(), grace) {
+ToyNode::ToyNode(Role role, Bus& bus, std::FILE* log, std::chrono::milliseconds grace, std::uint32_t plant_key,
+                 std::uint32_t n_plants)
+    : role_(role), log_(log), gate_(bus.signal(), grace), plant_key_(plant_key), n_plants_(n_plants),
+      y_by_key_(n_plants, 0.0) {
+  if (n_plants == 0) throw std::invalid_argument("toy: n_plants must be >= 1, got 0");
   switch (role) {
     case Role::kOperator:
       op_writer_ = std::make_unique<Writer<msg::OperatorCommand>>(
-          bus.CreateWriter<msg::OperatorCommand>(kTopicOperatorCommand, OnePeer()));
+          bus.CreateWriter<msg::OperatorCommand>(kTopicOperatorCommand, Peers()));
       break;
     case Role::kController:
       ref_writer_ = std::make_unique<Writer<msg::PlantReference>>(
-          bus.CreateWriter<msg::PlantReference>(kTopicPlantReference, OnePeer()));
-      op_reader_ = bus.CreateReader<msg::OperatorCommand>(kTopicOperatorCommand, "operator->hppc", OnePeer());
-      meas_reader_ = bus.CreateReader<msg::PlantMeasurement>(kTopicPlantMeasurement, "plant->hppc", OnePeer());
+          bus.CreateWriter<msg::PlantReference>(kTopicPlantReference, Peers(n_plants_)));
+      op_reader_ = bus.CreateReader<msg::OperatorCommand>(kTopicOperatorCommand, "operator->hppc", Peers());
+      meas_reader_ = bus.CreateReader<msg::PlantMeasurement>(kTopicPlantMeasurement, "plant->hppc", Peers(n_plants_));
       op_reader_->ExpectProducer(kToyKey, ScheduleOf(Role::kOperator));
-      meas_reader_->ExpectProducer(kToyKey, ScheduleOf(Role::kPlant));
+      for (std::uint32_t k = 0; k < n_plants_; ++k) meas_reader_->ExpectProducer(k, ScheduleOf(Role::kPlant));
       gate_.Watch(*op_reader_);
       gate_.Watch(*meas_reader_);
       break;
     case Role::kPlant:
       meas_writer_ = std::make_unique<Writer<msg::PlantMeasurement>>(
-          bus.CreateWriter<msg::PlantMeasurement>(kTopicPlantMeasurement, OnePeer()));
-      ref_reader_ = bus.CreateReader<msg::PlantReference>(kTopicPlantReference, "hppc->plant", OnePeer());
-      ref_reader_->ExpectProducer(kToyKey, ScheduleOf(Role::kController));
+          bus.CreateWriter<msg::PlantMeasurement>(kTopicPlantMeasurement, Peers()));
+      EndpointOptions own = Peers();
+      own.keys = {plant_key_};  // only this plant's references
+      ref_reader_ = bus.CreateReader<msg::PlantReference>(kTopicPlantReference, "hppc->plant", own);
+      ref_reader_->ExpectProducer(plant_key_, ScheduleOf(Role::kController));
       gate_.Watch(*ref_reader_);
       break;
   }
@@ -116,26 +125,34 @@ void ToyNode::Tick(SimTime t) {
         Log(t, "recv_r", i.sample.id(), i.sample.stamp_ns(), i.sample.seq(), r_, i.sample.wall_send_ns(), i.wall_recv_ns);
       }
       for (const auto& i : meas_reader_->Take(t)) {
-        y_ = i.sample.p_mw();
-        Log(t, "recv_y", i.sample.id(), i.sample.stamp_ns(), i.sample.seq(), y_, i.sample.wall_send_ns(), i.wall_recv_ns);
+        if (i.sample.id() >= n_plants_) continue;
+        y_by_key_[i.sample.id()] = i.sample.p_mw();
+        Log(t, "recv_y", i.sample.id(), i.sample.stamp_ns(), i.sample.seq(), i.sample.p_mw(), i.sample.wall_send_ns(),
+            i.wall_recv_ns);
       }
+      double y_sum = 0.0;
+      for (double y : y_by_key_) y_sum += y;
+      y_ = y_sum / static_cast<double>(n_plants_);
       const double e = r_ - y_;
       integral_ += e * schedule().period.seconds();
-      msg::PlantReference m;
-      m.id(kToyKey);
-      m.p_ref_mw(kKp * e + kKi * integral_);
-      ref_writer_->Write(m, t);
-      Log(t, "send_u", m.id(), m.stamp_ns(), m.seq(), m.p_ref_mw(), m.wall_send_ns(), 0);
+      for (std::uint32_t k = 0; k < n_plants_; ++k) {
+        msg::PlantReference m;
+        m.id(k);
+        m.p_ref_mw(kKp * e + kKi * integral_);
+        ref_writer_->Write(m, t);
+        Log(t, "send_u", m.id(), m.stamp_ns(), m.seq(), m.p_ref_mw(), m.wall_send_ns(), 0);
+      }
       break;
     }
     case Role::kPlant: {
       for (const auto& i : ref_reader_->Take(t)) {
+        if (i.sample.id() != plant_key_) continue;
         u_ = i.sample.p_ref_mw();
         Log(t, "recv_u", i.sample.id(), i.sample.stamp_ns(), i.sample.seq(), u_, i.sample.wall_send_ns(), i.wall_recv_ns);
       }
       y_ += u_ * schedule().period.seconds();
       msg::PlantMeasurement m;
-      m.id(kToyKey);
+      m.id(plant_key_);
       m.p_mw(y_);
       meas_writer_->Write(m, t);
       Log(t, "send_y", m.id(), m.stamp_ns(), m.seq(), m.p_mw(), m.wall_send_ns(), 0);

@@ -6,6 +6,8 @@
 // Links: operator->hppc constant 20 ms; hppc->plant uniform [10, 60) ms, keep_order off;
 // plant->hppc constant 30 ms with 10 % loss. Each node writes a CSV log of every sample it
 // receives and sends; the wall_ columns are the only ones that may differ between runs.
+// Scaled variant (bench): n_plants plants with keys 0..n-1; the controller uses the mean of
+// their measurements and sends the same u to every key; each plant keeps only its own key.
 
 #include <cstdio>
 #include <memory>
@@ -24,13 +26,16 @@ std::string RoleName(Role role);
 
 inline constexpr std::uint32_t kMasterId = 0;
 inline constexpr std::uint32_t kToyKey = 0;
+// Lifecycle member id of a node: operator 1, controller 2, plant with key k: 3 + k.
+std::uint32_t MemberId(Role role, std::uint32_t plant_key);
 
 BusConfig ToyBusConfig(std::uint64_t seed);
 
 // One toy node; logs to `log` (owned by the caller, may be shared by several nodes).
 class ToyNode final : public LockstepNode {
  public:
-  ToyNode(Role role, Bus& bus, std::FILE* log, std::chrono::milliseconds grace);
+  ToyNode(Role role, Bus& bus, std::FILE* log, std::chrono::milliseconds grace, std::uint32_t plant_key = kToyKey,
+          std::uint32_t n_plants = 1);
   std::string name() const override { return RoleName(role_); }
   NodeSchedule schedule() const override;
   void Tick(SimTime t) override;
@@ -49,6 +54,9 @@ class ToyNode final : public LockstepNode {
   std::shared_ptr<Reader<msg::OperatorCommand>> op_reader_;
   std::shared_ptr<Reader<msg::PlantReference>> ref_reader_;
   std::shared_ptr<Reader<msg::PlantMeasurement>> meas_reader_;
+  std::uint32_t plant_key_;
+  std::uint32_t n_plants_;
+  std::vector<double> y_by_key_;
   double r_ = 0.0, y_ = 0.0, u_ = 0.0, integral_ = 0.0;
 };
 

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   std::int64_t end_ms = 2000;
   int grace_ms = 5000;
+  std::uint32_t key = 0, plants = 1;
   app.add_option("--role", role_name, "operator | controller | plant")->required();
   app.add_option("--domain", domain, "DDS domain id 0..232 (default: env HPP_DOMAIN_ID or 0)");
   app.add_option("--partition", partition, "DDS partition isolating this run");
@@ -26,18 +27,20 @@ int main(int argc, char** argv) {
   app.add_option("--end-ms", end_ms, "run end in ms of sim time (the master's START overrides)");
   app.add_option("--grace-ms", grace_ms, "wall-clock grace of the lockstep input wait");
   app.add_option("--log", log_path, "CSV log file")->required();
+  app.add_option("--key", key, "plant key (plant role)");
+  app.add_option("--plants", plants, "number of plants (controller role)");
   CLI11_PARSE(app, argc, argv);
   try {
     const auto role = hpp::toy::ParseRole(role_name);
     hpp::DdsBusOptions opt;
     opt.domain_id = hpp::ResolveDomainId(domain);
-    opt.participant_name = "toy_" + role_name;
+    opt.participant_name = "toy_" + role_name + (role == hpp::toy::Role::kPlant ? std::to_string(key) : "");
     if (!partition.empty()) opt.partitions.push_back(partition);
     hpp::DdsBus bus(hpp::toy::ToyBusConfig(seed), opt);
     std::FILE* log = std::fopen(log_path.c_str(), "w");
     if (log == nullptr) throw std::runtime_error("cannot write " + log_path);
-    hpp::toy::ToyNode node(role, bus, log, std::chrono::milliseconds(grace_ms));
-    hpp::LifecycleMember member(bus, static_cast<std::uint32_t>(role), role_name);
+    hpp::toy::ToyNode node(role, bus, log, std::chrono::milliseconds(grace_ms), key, plants);
+    hpp::LifecycleMember member(bus, hpp::toy::MemberId(role, key), role_name);
     if (!bus.WaitForMatched(std::chrono::seconds(10))) return 3;
     member.AnnounceReady();
     const auto end = member.WaitForStart(std::chrono::seconds(20));
