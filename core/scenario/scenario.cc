@@ -14,12 +14,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 const std::vector<std::string> kStrategyNames = {"frob", "open_loop", "model_based", "none"};
 
-Strategy ParseStrategy(const std::string& s) {
-  if (s == "frob") return Strategy::kFrob;
-  if (s == "open_loop") return Strategy::kOpenLoop;
-  if (s == "model_based") return Strategy::kModelBased;
-  return Strategy::kNone;
-}
+Strategy ParseStrategy(const std::string& s) { return ParseCompensationStrategy(s); }
 
 // A SimTime from seconds that must be a positive multiple of `step` (if given).
 SimTime ReadPeriod(const ConfigNode& n, std::string_view key, SimTime fallback,
@@ -245,7 +240,6 @@ AssetKind AssetKindOf(PlantId p) {
   return AssetKind::kEs;
 }
 
-const char* ToString(Strategy s) { return kStrategyNames[static_cast<std::size_t>(s)].c_str(); }
 const char* ToString(Architecture a) { return a == Architecture::kDistributed ? "distributed" : "centralized"; }
 
 PlantId PlantOfAsset(std::uint32_t asset_id) {

@@ -29,6 +29,7 @@
 #include "core/physics/pv_block.h"
 #include "core/physics/wind/wind_turbine.h"
 #include "core/plant_control/nominal_models.h"
+#include "core/plant_control/plant_controller.h"
 #include "core/plant_control/reserve_dispatch.h"
 #include "core/time/sim_time.h"
 
@@ -50,8 +51,8 @@ AssetKind AssetKindOf(PlantId p);
 
 enum class TimeModeSpec { kLockstep, kRealTime };
 enum class Architecture { kDistributed, kCentralized };
-enum class Strategy { kFrob, kOpenLoop, kModelBased, kNone };
-const char* ToString(Strategy s);
+// Compensation strategies: CompensationStrategy (core/plant_control/plant_controller.h).
+using Strategy = CompensationStrategy;
 const char* ToString(Architecture a);
 
 struct TimingSpec {
@@ -119,7 +120,11 @@ struct HppSpec {
   Reserve reserve_down{};
   Architecture architecture = Architecture::kDistributed;
   Strategy strategy = Strategy::kFrob;
-  PiSpec pi{std::nullopt, std::nullopt, 0.05, 150.0};
+  // The HPPC is the outer loop of a cascade over the plants' closed loops (0.25 Hz crossover)
+  // with two to three samples of delay between them: a crossover about 12x slower and a mostly
+  // integral PI (80° margin) keep the cascade stable; 0.05 Hz with 150° (kp 1.3) oscillated at
+  // the Nyquist frequency of the 100 ms period in our runs.
+  PiSpec pi{std::nullopt, std::nullopt, 0.02, 80.0};
   FrobSpec frob;
   double frr_full_activation_s = 300.0;
   ReserveDispatchParams dispatch;

@@ -1,0 +1,2 @@
+hpp_add_gtest(nodes_test SOURCES asset_device_test.cc asset_node_test.cc LIBS hpp_asset_node GTest::gmock)
+target_compile_definitions(nodes_test PRIVATE HPP_LAUNCH_DIR="${PROJECT_SOURCE_DIR}/launch")
