@@ -53,9 +53,8 @@ struct EndpointOptions {
   std::string qos_profile;
   // Remote endpoints this one must be matched with before WaitForMatched returns true.
   int min_matched = 0;
-  // Readers only: receive only samples with these keys (empty = all keys). Over DDS this is a
-  // content filter ("id = k1 OR id = k2 ..."), evaluated by the writers, so an asset does not
-  // receive the references of every other asset; the reader checks it again on arrival.
+  // Readers only: receive only samples with these keys (empty = all keys). Applied on arrival by
+  // the Reader (over DDS the other keys still cross the wire; see dds_bus.cc).
   std::vector<std::uint32_t> keys;
 };
 

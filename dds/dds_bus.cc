@@ -12,9 +12,6 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
-#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
-#include <fastdds/dds/topic/IContentFilter.hpp>
-#include <fastdds/dds/topic/IContentFilterFactory.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <spdlog/spdlog.h>
@@ -117,71 +114,6 @@ class ForwardingListener final : public fdds::DataReaderListener {
   void* buffer_;
 };
 
-// Content filter on the key: every hpp::msg topic type starts with `@key unsigned long id`, so
-// the key is the first 4 bytes after the 4-byte CDR encapsulation header. The expression is our
-// own: a comma-separated list of keys ("2,4"). Registered on every DdsBus participant, so writers
-// filter for our readers (writer-side filtering) and nobody needs TypeObjects.
-constexpr const char* kKeyFilterClass = "HPP_KEYS";
-
-class KeyFilter final : public fdds::IContentFilter {
- public:
-  explicit KeyFilter(std::vector<std::uint32_t> keys) : keys_(std::move(keys)) {}
-  bool evaluate(const SerializedPayload& payload, const FilterSampleInfo&, const GUID_t&) const override {
-    if (payload.length < 8 || payload.data == nullptr) return true;
-    const auto* d = payload.data;
-    const bool little = (d[1] & 0x01) != 0;
-    const std::uint32_t id = little ? (std::uint32_t{d[4]} | std::uint32_t{d[5]} << 8 | std::uint32_t{d[6]} << 16 |
-                                       std::uint32_t{d[7]} << 24)
-                                    : (std::uint32_t{d[7]} | std::uint32_t{d[6]} << 8 | std::uint32_t{d[5]} << 16 |
-                                       std::uint32_t{d[4]} << 24);
-    return std::binary_search(keys_.begin(), keys_.end(), id);
-  }
-  std::vector<std::uint32_t> keys_;
-};
-
-std::optional<std::vector<std::uint32_t>> ParseKeyList(const char* text) {
-  std::vector<std::uint32_t> keys;
-  std::string item;
-  const std::string all = std::string(text == nullptr ? "" : text) + ",";
-  for (char c : all) {
-    if (c == ',') {
-      if (item.empty() || item.size() > 10 || item.find_first_not_of("0123456789") != std::string::npos) {
-        return std::nullopt;
-      }
-      keys.push_back(static_cast<std::uint32_t>(std::stoull(item)));
-      item.clear();
-    } else if (c != ' ') {
-      item += c;
-    }
-  }
-  std::sort(keys.begin(), keys.end());
-  return keys;
-}
-
-class KeyFilterFactory final : public fdds::IContentFilterFactory {
- public:
-  ReturnCode_t create_content_filter(const char*, const char*, const fdds::TopicDataType*, const char* expression,
-                                     const ParameterSeq&, fdds::IContentFilter*& filter) override {
-    auto keys = ParseKeyList(expression);
-    if (!keys) return ReturnCode_t::RETCODE_BAD_PARAMETER;
-    if (filter != nullptr) {
-      static_cast<KeyFilter*>(filter)->keys_ = std::move(*keys);
-    } else {
-      filter = new KeyFilter(std::move(*keys));
-    }
-    return ReturnCode_t::RETCODE_OK;
-  }
-  ReturnCode_t delete_content_filter(const char*, fdds::IContentFilter* filter) override {
-    delete static_cast<KeyFilter*>(filter);
-    return ReturnCode_t::RETCODE_OK;
-  }
-};
-
-KeyFilterFactory& TheKeyFilterFactory() {
-  static KeyFilterFactory factory;
-  return factory;
-}
-
 }  // namespace
 
 void DdsBusOptions::Validate() const {
@@ -276,10 +208,6 @@ DdsBus::DdsBus(BusConfig config, DdsBusOptions options) : Bus(std::move(config))
   if (impl_->participant == nullptr) {
     throw std::runtime_error("DdsBus: cannot create participant on domain " + std::to_string(options.domain_id));
   }
-  if (impl_->participant->register_content_filter_factory(kKeyFilterClass, &TheKeyFilterFactory()) !=
-      ReturnCode_t::RETCODE_OK) {
-    spdlog::warn("dds: cannot register the key filter; keyed readers filter on arrival only");
-  }
   fdds::PublisherQos pub_qos = fdds::PUBLISHER_QOS_DEFAULT;
   fdds::SubscriberQos sub_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
   for (const auto& p : options.partitions) {
@@ -333,23 +261,11 @@ void DdsBus::AttachReader(const EndpointSpec& spec, std::shared_ptr<ReaderBase> 
   if (impl_->subscriber->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
     throw std::invalid_argument("DdsBus: unknown reader QoS profile '" + profile + "' in " + impl_->qos_file);
   }
-  fdds::TopicDescription* source = topic;
-  if (!spec.options.keys.empty()) {
-    std::string expr;
-    for (auto k : spec.options.keys) {
-      if (!expr.empty()) expr += ',';
-      expr += std::to_string(k);
-    }
-    const std::string name = spec.topic + "/keys_" + std::to_string(impl_->readers.size());
-    fdds::ContentFilteredTopic* filtered =
-        impl_->participant->create_contentfilteredtopic(name, topic, expr, {}, kKeyFilterClass);
-    if (filtered == nullptr) {
-      throw std::runtime_error("DdsBus: cannot create content filter '" + expr + "' on '" + spec.topic + "'");
-    }
-    source = filtered;
-  }
+  // Key filters (EndpointOptions::keys) are applied on arrival by the Reader. A DDS content filter
+  // would save the traffic, but writer-side filtering in Fast DDS 2.9 livelocked in GAP processing
+  // with 10 filtered readers of one KEEP_ALL writer (measured with bus_bench --plants 10).
   auto listener = std::make_unique<ForwardingListener>(std::move(reader), impl_->types.at(spec.type).get());
-  fdds::DataReader* r = impl_->subscriber->create_datareader(source, qos, listener.get());
+  fdds::DataReader* r = impl_->subscriber->create_datareader(topic, qos, listener.get());
   if (r == nullptr) throw std::runtime_error("DdsBus: cannot create reader on '" + spec.topic + "' (" + profile + ")");
   impl_->readers.push_back({r, spec.options.min_matched, spec.topic, std::move(listener)});
 }
