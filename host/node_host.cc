@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <optional>
 
 #include <spdlog/spdlog.h>
@@ -46,7 +47,11 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
   if (sc.timing.mode == TimeModeSpec::kLockstep) {
     LockstepGate gate(bus.signal(), milliseconds(static_cast<std::int64_t>(sc.timing.grace_s * 1000)));
     for (const ReaderBase* r : node.gated_inputs()) gate.Watch(*r);
+    const auto wall0 = std::chrono::steady_clock::now();
     const LockstepRunResult result = RunLockstep(node, gate, end);
+    spdlog::info("{}: {} ticks in {:.3f} s wall, {} blocking waits", node.name(), result.ticks,
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(),
+                 gate.blocking_waits());
     if (result.failure) {
       spdlog::error("{}: stopped at a missing input: {}", node.name(), result.failure->ToString());
       rc = 3;
@@ -61,10 +66,16 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
                  stats.ticks, stats.overruns, static_cast<double>(stats.max_start_late_ns) * 1e-6);
   }
   node.Finish();
-  if (!bus.WaitForAcknowledgments(milliseconds(20'000))) {
+  const auto ack0 = std::chrono::steady_clock::now();
+  const bool acked = bus.WaitForAcknowledgments(milliseconds(20'000));
+  spdlog::info("{}: acknowledgments {} after {:.3f} s", node.name(), acked ? "complete" : "incomplete",
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - ack0).count());
+  if (!acked) {
     spdlog::warn("{}: not every sample was acknowledged within 20 s", node.name());
   }
   member.AnnounceDone(rc == 0 ? "" : "failed");
+  // The DONE sample must reach the master before this participant goes away.
+  bus.WaitForAcknowledgments(milliseconds(5'000));
   if (master) master->WaitForDone(topo.node_ids, milliseconds(60'000));
   return rc;
 }
@@ -99,6 +110,9 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
     opts.domain_id = ResolveDomainId(domain);
     opts.participant_name = spec.executable;
     if (!partition.empty()) opts.partitions.push_back(partition);
+    if (const char* hb = std::getenv("HPP_HEARTBEAT_PIGGYBACK"); hb != nullptr && std::string(hb) == "1") {
+      opts.disable_heartbeat_piggyback = false;
+    }
     bus = std::make_unique<DdsBus>(MakeBusConfig(*sc), opts);
     node = spec.make_node(*sc, start, *bus);
   } catch (const ConfigError& e) {

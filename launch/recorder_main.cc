@@ -64,6 +64,7 @@ int main(int argc, char** argv) {
     spdlog::info("{} samples written, complete: {}, lost: {}", rec.total_samples(), manifest.complete,
                  manifest.lost_samples);
     member.AnnounceDone(manifest.complete ? "" : "incomplete");
+    bus.WaitForAcknowledgments(5s);  // DONE must reach the master before the participant goes
     return 0;
   } catch (const hpp::ConfigError& e) {
     std::fprintf(stderr, "hpp_recorder: %s\n", e.what());
