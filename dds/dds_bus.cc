@@ -8,6 +8,7 @@
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/core/LoanableSequence.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
@@ -86,17 +87,23 @@ class DdsRawWriter final : public RawWriter {
   std::string topic_;
 };
 
-// Copies every valid sample into the bus reader's mailbox (no node state touched here).
+// Copies every valid sample into the bus reader's mailbox (no node state touched here). Takes
+// everything available in one loaned batch: taking sample by sample (take_next_sample) cost a
+// scan of the reader history per sample, which made a recorder (every topic) fall behind.
+template <class T>
 class ForwardingListener final : public fdds::DataReaderListener {
  public:
-  ForwardingListener(std::shared_ptr<ReaderBase> target, fdds::TopicDataType* type)
-      : target_(std::move(target)), type_(type), buffer_(type->createData()) {}
-  ~ForwardingListener() override { type_->deleteData(buffer_); }
+  explicit ForwardingListener(std::shared_ptr<ReaderBase> target) : target_(std::move(target)) {}
   void on_data_available(fdds::DataReader* reader) override {
     std::lock_guard lock(mutex_);
-    fdds::SampleInfo info;
-    while (reader->take_next_sample(buffer_, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) target_->PushRaw(buffer_, WallNowNs());
+    fdds::LoanableSequence<T> data;
+    fdds::SampleInfoSeq infos;
+    while (reader->take(data, infos) == ReturnCode_t::RETCODE_OK) {
+      const std::int64_t now = WallNowNs();
+      for (fdds::LoanableCollection::size_type i = 0; i < infos.length(); ++i) {
+        if (infos[i].valid_data) target_->PushRaw(&data[i], now);
+      }
+      reader->return_loan(data, infos);
     }
   }
   void on_requested_deadline_missed(fdds::DataReader*, const fdds::RequestedDeadlineMissedStatus& status) override {
@@ -110,9 +117,33 @@ class ForwardingListener final : public fdds::DataReaderListener {
  private:
   std::mutex mutex_;
   std::shared_ptr<ReaderBase> target_;
-  fdds::TopicDataType* type_;
-  void* buffer_;
 };
+
+using ListenerFactory = std::function<std::unique_ptr<fdds::DataReaderListener>(std::shared_ptr<ReaderBase>)>;
+
+// The typed listener of every message type.
+const std::unordered_map<std::type_index, ListenerFactory>& ListenerTable() {
+  static const std::unordered_map<std::type_index, ListenerFactory> table = [] {
+    std::unordered_map<std::type_index, ListenerFactory> t;
+    auto add = [&t]<class T>() {
+      t.emplace(std::type_index(typeid(T)), [](std::shared_ptr<ReaderBase> r) -> std::unique_ptr<fdds::DataReaderListener> {
+        return std::make_unique<ForwardingListener<T>>(std::move(r));
+      });
+    };
+    add.operator()<msg::PlantReference>();
+    add.operator()<msg::AssetReference>();
+    add.operator()<msg::AssetMeasurement>();
+    add.operator()<msg::PlantMeasurement>();
+    add.operator()<msg::MeterSample>();
+    add.operator()<msg::GridFrequency>();
+    add.operator()<msg::OperatorCommand>();
+    add.operator()<msg::AssetDiagnostics>();
+    add.operator()<msg::PlantDiagnostics>();
+    add.operator()<msg::Lifecycle>();
+    return t;
+  }();
+  return table;
+}
 
 }  // namespace
 
@@ -156,7 +187,7 @@ struct DdsBus::Impl {
     fdds::DataReader* reader;
     int min_matched;
     std::string topic;
-    std::unique_ptr<ForwardingListener> listener;
+    std::unique_ptr<fdds::DataReaderListener> listener;
   };
   std::vector<WriterSlot> writers;
   std::vector<ReaderSlot> readers;
@@ -264,7 +295,7 @@ void DdsBus::AttachReader(const EndpointSpec& spec, std::shared_ptr<ReaderBase> 
   // Key filters (EndpointOptions::keys) are applied on arrival by the Reader. A DDS content filter
   // would save the traffic, but writer-side filtering in Fast DDS 2.9 livelocked in GAP processing
   // with 10 filtered readers of one KEEP_ALL writer (measured with bus_bench --plants 10).
-  auto listener = std::make_unique<ForwardingListener>(std::move(reader), impl_->types.at(spec.type).get());
+  auto listener = ListenerTable().at(spec.type)(std::move(reader));
   fdds::DataReader* r = impl_->subscriber->create_datareader(topic, qos, listener.get());
   if (r == nullptr) throw std::runtime_error("DdsBus: cannot create reader on '" + spec.topic + "' (" + profile + ")");
   impl_->readers.push_back({r, spec.options.min_matched, spec.topic, std::move(listener)});

@@ -1,0 +1,59 @@
+"""Helpers shared by the end-to-end tests: read a run's record, compare two records."""
+import csv
+import json
+import os
+
+
+def read_topic(run_dir, topic):
+    """Rows of record/<topic>.csv as a list of dicts with float values (id, seq as int)."""
+    path = os.path.join(run_dir, "record", topic + ".csv")
+    out = []
+    with open(path, newline="") as f:
+        for row in csv.DictReader(f):
+            r = {}
+            for k, v in row.items():
+                if k in ("id", "seq", "stamp_ns"):
+                    r[k] = int(v)
+                else:
+                    try:
+                        r[k] = float(v)
+                    except ValueError:
+                        r[k] = v
+            out.append(r)
+    return out
+
+
+def summary(run_dir):
+    with open(os.path.join(run_dir, "summary.json")) as f:
+        return json.load(f)
+
+
+def stripped_lines(path):
+    """Lines of a CSV with every column whose name starts with wall_ removed."""
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    keep = [i for i, name in enumerate(rows[0]) if not name.startswith("wall_")]
+    return [",".join(row[i] for i in keep) for row in rows]
+
+
+def compare_records(run_a, run_b):
+    """Returns a list of differences (empty when the records are identical apart from wall_ columns)."""
+    diffs = []
+    dir_a, dir_b = os.path.join(run_a, "record"), os.path.join(run_b, "record")
+    files = sorted(set(os.listdir(dir_a)) | set(os.listdir(dir_b)))
+    for name in files:
+        if not name.endswith(".csv"):
+            continue
+        pa, pb = os.path.join(dir_a, name), os.path.join(dir_b, name)
+        if not (os.path.exists(pa) and os.path.exists(pb)):
+            diffs.append(f"{name}: only in one run")
+            continue
+        la, lb = stripped_lines(pa), stripped_lines(pb)
+        if la == lb:
+            continue
+        if len(la) != len(lb):
+            diffs.append(f"{name}: {len(la)} vs {len(lb)} lines")
+            continue
+        first = next(i for i in range(len(la)) if la[i] != lb[i])
+        diffs.append(f"{name}: first difference at line {first + 1}: {la[first][:120]} | {lb[first][:120]}")
+    return diffs
