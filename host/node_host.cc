@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <optional>
 
 #include <spdlog/spdlog.h>
@@ -110,9 +109,6 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
     opts.domain_id = ResolveDomainId(domain);
     opts.participant_name = spec.executable;
     if (!partition.empty()) opts.partitions.push_back(partition);
-    if (const char* hb = std::getenv("HPP_HEARTBEAT_PIGGYBACK"); hb != nullptr && std::string(hb) == "1") {
-      opts.disable_heartbeat_piggyback = false;
-    }
     bus = std::make_unique<DdsBus>(MakeBusConfig(*sc), opts);
     node = spec.make_node(*sc, start, *bus);
   } catch (const ConfigError& e) {

@@ -107,7 +107,19 @@ std::string ConfigNode::Where(std::string_view key) const {
 }
 
 void ConfigNode::Fail(std::string_view key, const std::string& what) const {
-  throw ConfigError(Where(key) + ": " + what);
+  std::string hint;
+  // A missing key with a near-namesake here is most likely a typo of it: say so.
+  if (!key.empty() && node_.IsMap() && !node_[std::string(key)].IsDefined()) {
+    for (const auto& kv : node_) {
+      const std::string other = kv.first.as<std::string>();
+      if (other != key && EditDistance(other, std::string(key)) <= 2) {
+        hint = " (this section has '" + other + "' at line " + std::to_string(kv.first.Mark().line + 1) +
+               ": a typo?)";
+        break;
+      }
+    }
+  }
+  throw ConfigError(Where(key) + ": " + what + hint);
 }
 
 YAML::Node ConfigNode::Get(std::string_view key) const {

@@ -68,6 +68,12 @@ TEST(ConfigNodeTest, UnknownKeyIsReportedWithHint) {
   EXPECT_THAT(msg, HasSubstr("did you mean 'damping_pu'"));
 }
 
+TEST(ConfigNodeTest, MissingRequiredKeyPointsAtItsTypo) {
+  const auto dut = ConfigNode::LoadString("hpp:\n  p_ref_mv: 16\n", "t.yaml");
+  EXPECT_THAT(ErrorOf([&] { dut.Child("hpp").Number("p_ref_mw"); }),
+              HasSubstr("hpp.p_ref_mw: required number is missing (expected finite) (this section has 'p_ref_mv' at line 2: a typo?)"));
+}
+
 TEST(ConfigNodeTest, UnknownKeyInsideSequenceItem) {
   const auto dut = ConfigNode::LoadString("events:\n  - at_s: 1\n    lod_step_pu: 0.1\n", "e.yaml");
   for (const auto& ev : dut.Sequence("events")) {

@@ -1,0 +1,166 @@
+#!/usr/bin/env python3
+"""End-to-end tests of hpp_launch on the small benchmark (issue #5). One case per ctest entry:
+
+  e2e_test.py --bin BUILD/bin --launch LAUNCH_DIR --work DIR --case NAME
+
+Cases: inprocess_physics, strategies, multiprocess_identical, bad_input, node_killed.
+Only the Python standard library is used (no numpy), so any python3 runs it.
+"""
+import argparse
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import record_tools as rt  # noqa: E402
+
+EVENT_ONLY = "events=[{at_s: 150, kind: load_step, pu: 0.05}]"
+
+
+def launch(args, out, extra=(), check=True, timeout=900):
+    cmd = [os.path.join(args.bin, "hpp_launch"), os.path.join(args.launch, "benchmark_wpp_ess_small.yaml"),
+           "--out", out, "--no-plots"] + list(extra)
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"{' '.join(cmd)} failed with {proc.returncode}:\n{proc.stdout}\n{proc.stderr}")
+    return proc
+
+
+def expect(cond, what):
+    if not cond:
+        raise AssertionError(what)
+    print("ok:", what)
+
+
+def sums_by_stamp(rows, field, keep):
+    out = {}
+    for r in rows:
+        if keep(r["id"]):
+            out[r["stamp_ns"]] = out.get(r["stamp_ns"], 0.0) + r[field]
+    return out
+
+
+def case_inprocess_physics(args):
+    out = os.path.join(args.work, "physics")
+    launch(args, out, ["--inprocess"])
+    s = rt.summary(out)
+    expect(s["complete"] and s["lost_samples"] == 0, "record complete, nothing lost")
+    f = {r["stamp_ns"]: r["f_hz"] for r in rt.read_topic(out, "grid_frequency")}
+    diag = rt.read_topic(out, "asset_diagnostics")
+    ess = lambda i: i // 1000 == 3  # noqa: E731
+    ffr = sums_by_stamp(diag, "p_ffr_mw", ess)
+    fcr_all = sums_by_stamp(diag, "p_fcr_mw", lambda i: True)
+    # FFR fires on the ESS only after f crosses 49.7 Hz, with its full reserve (0.8 MW).
+    t_cross = min(t for t, v in f.items() if v < 49.7)
+    t_ffr = min(t for t, v in ffr.items() if v > 1e-6)
+    expect(t_cross <= t_ffr <= t_cross + 60_000_000, f"FFR starts within 60 ms of f < 49.7 Hz (crossing {t_cross * 1e-9:.2f} s)")
+    expect(abs(max(ffr.values()) - 0.8) < 1e-6, f"ESS FFR reaches its 0.8 MW reserve (got {max(ffr.values()):.4f})")
+    expect(max(v for t, v in sums_by_stamp(diag, "p_ffr_mw", lambda i: not ess(i)).items()) == 0.0, "no FFR outside the ESS")
+    # FCR follows the droop: at 300 s (quasi-steady) sum P_FCR = R_up * (|df| - DB) / (0.5 - DB), computed
+    # from the frequency each asset measured (its PLL) -> use the bus frequency 40 ms earlier.
+    t300 = 300_000_000_000
+    df = abs(f[t300] - 50.0)
+    expected = 0.8 * (df - 0.1) / 0.4
+    expect(abs(fcr_all[t300] - expected) < 0.01, f"FCR follows the droop at 300 s: {fcr_all[t300]:.4f} vs {expected:.4f} MW")
+    # HPP PoC power rises by FFR + FCR within the FFR rise time (1 s) + measurement lag.
+    meter = [r for r in rt.read_topic(out, "meter_sample") if r["id"] == 0]
+    pre = sum(r["p_mw"] for r in meter if 145e9 <= r["stamp_ns"] < 150e9) / 250
+    t_rise = t_ffr + 1_300_000_000
+    post = [r["p_mw"] for r in meter if t_rise <= r["stamp_ns"] < t_rise + 200_000_000]
+    gain = sum(post) / len(post) - pre
+    want = 0.8 + fcr_all[max(t for t in fcr_all if t <= t_rise)]
+    expect(gain > 0.85 * want, f"HPP PoC up by {gain:.3f} MW within 1.3 s of FFR start (FFR + FCR = {want:.3f} MW)")
+    # FCR dies away after AGC restores 50 Hz; FRR follows P_FRR_set with its ramp.
+    expect(abs(fcr_all[max(fcr_all)]) < 0.01, f"FCR back to ~0 at the end ({fcr_all[max(fcr_all)]:.4f} MW)")
+    hppc = [r for r in rt.read_topic(out, "plant_diagnostics") if r["id"] == 0]
+    p_frr_end = hppc[-1]["p_frr_mw"]
+    ramp = 0.4 / 300.0 * (hppc[-1]["stamp_ns"] * 1e-9 - 400.0)
+    expect(abs(p_frr_end - ramp) < 0.01, f"FRR ramps to P_FRR_set: {p_frr_end:.4f} MW vs {ramp:.4f} MW at the end")
+    expect(s["tracking_rms_mw"] < 0.1, f"HPP tracks its reference before the event (RMS {s['tracking_rms_mw']:.3f} MW < 0.1)")
+    expect(s["rise_time_s"] is not None and 1.0 < s["rise_time_s"] < 3.0, f"rise time {s['rise_time_s']} s in (1, 3) s")
+
+
+def case_strategies(args):
+    energy = {}
+    for strategy in ("frob", "open_loop", "none"):
+        out = os.path.join(args.work, "strategy_" + strategy)
+        launch(args, out, ["--inprocess", "--set", "duration_s=200", "--set", EVENT_ONLY, "--set", "hpp.strategy=" + strategy])
+        energy[strategy] = rt.summary(out)["response_energy_30s_mws"]
+    print("response energy over 30 s [MW s]:", energy)
+    expect(energy["none"] < 0.5 * energy["frob"], "strategy none counteracts: less than half the FROB response energy")
+    expect(abs(energy["frob"] - energy["open_loop"]) < 0.1 * energy["open_loop"], "FROB within 10 % of open loop (#1)")
+
+
+def case_multiprocess_identical(args):
+    extra = ["--set", "duration_s=170", "--set", EVENT_ONLY]
+    runs = []
+    for name, mode in (("mp1", []), ("mp2", []), ("ip", ["--inprocess"])):
+        out = os.path.join(args.work, name)
+        launch(args, out, extra + mode)
+        expect(rt.summary(out)["complete"], f"{name}: record complete")
+        runs.append(out)
+    expect(rt.compare_records(runs[0], runs[1]) == [], "two multi-process runs: identical records (wall_ aside)")
+    expect(rt.compare_records(runs[0], runs[2]) == [], "multi-process and in-process: identical records (wall_ aside)")
+
+
+def case_bad_input(args):
+    bad = os.path.join(args.work, "bad.yaml")
+    with open(os.path.join(args.launch, "benchmark_wpp_ess_small.yaml")) as f:
+        text = f.read()
+    with open(bad, "w") as f:
+        f.write(text.replace("p_ref_mw: 16.8", "p_ref_mv: 16.8").replace("seed: 1", "seed: 1\nsede: 2"))
+    exe = os.path.join(args.bin, "hpp_launch")
+    p = subprocess.run([exe, bad, "--inprocess", "--no-plots", "--out", os.path.join(args.work, "b1")], capture_output=True, text=True)
+    expect(p.returncode == 2 and "bad.yaml:" in p.stderr and "hpp.p_ref_mw" in p.stderr and "'p_ref_mv' at line" in p.stderr,
+           f"typo'd key refused with file:line and field: {p.stderr.strip()}")
+    with open(bad, "w") as f:
+        f.write(text.replace("seed: 1", "seed: 1\nsede: 2"))
+    p = subprocess.run([exe, bad, "--inprocess", "--no-plots", "--out", os.path.join(args.work, "b3")], capture_output=True, text=True)
+    expect(p.returncode == 2 and "bad.yaml:" in p.stderr and "sede: unknown key (did you mean 'seed'?)" in p.stderr,
+           f"unknown key refused with file:line and a hint: {p.stderr.strip()}")
+    p = subprocess.run([exe, os.path.join(args.work, "missing.yaml")], capture_output=True, text=True)
+    expect(p.returncode != 0 and "missing.yaml" in p.stderr, f"missing file refused: {p.stderr.strip()}")
+    p = subprocess.run([exe, os.path.join(args.launch, "benchmark_wpp_ess_small.yaml"), "--inprocess", "--no-plots",
+                        "--set", "grid.inertia_h_s=-4", "--out", os.path.join(args.work, "b2")], capture_output=True, text=True)
+    expect(p.returncode == 2 and "grid.inertia_h_s" in p.stderr and "> 0" in p.stderr, f"out-of-range refused: {p.stderr.strip()}")
+
+
+def case_node_killed(args):
+    out = os.path.join(args.work, "killed")
+    cmd = [os.path.join(args.bin, "hpp_launch"), os.path.join(args.launch, "benchmark_wpp_ess_small.yaml"), "--out", out, "--no-plots"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    victim = None
+    deadline = time.time() + 60
+    while victim is None and time.time() < deadline:
+        time.sleep(0.5)
+        ps = subprocess.run(["pgrep", "-f", f"asset_node.*--partition hpp-run-{proc.pid}.*--id 1002"], capture_output=True, text=True)
+        if ps.stdout.strip():
+            victim = int(ps.stdout.split()[0])
+    expect(victim is not None, "found the wt02 asset process")
+    time.sleep(3)  # let the run start
+    os.kill(victim, signal.SIGKILL)
+    stdout, stderr = proc.communicate(timeout=120)
+    s = rt.summary(out)
+    expect(proc.returncode == 3, f"launcher stops the run with exit code 3 (got {proc.returncode})")
+    expect("wt02" in stderr and "signal 9" in stderr, f"clear message: {stderr.strip().splitlines()[-1]}")
+    expect(s["complete"] is False and "wt02" in s.get("failure", ""), "summary.json says the record is incomplete and why")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--bin", required=True)
+    ap.add_argument("--launch", required=True)
+    ap.add_argument("--work", required=True)
+    ap.add_argument("--case", required=True)
+    args = ap.parse_args()
+    args.work = os.path.join(args.work, args.case)
+    shutil.rmtree(args.work, ignore_errors=True)
+    os.makedirs(args.work)
+    globals()["case_" + args.case](args)
+
+
+if __name__ == "__main__":
+    main()
