@@ -15,9 +15,30 @@
      assets silently. Fast DDS requires max_samples >= max_instances * max_samples_per_instance. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
+    <!-- Shared memory with room for bursts: with the default 0.5 MB segment and 512-message port
+         queue, a recorder fed by a dozen writers overflowed, lost samples had to wait for the
+         next heartbeat, and the reader's history (scanned on every take) grew behind the gap.
+         UDP stays available for other hosts. -->
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>hpp_shm</transport_id>
+        <type>SHM</type>
+        <segment_size>16777216</segment_size>
+        <port_queue_capacity>8192</port_queue_capacity>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>hpp_udp</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
+    </transport_descriptors>
     <participant profile_name="hpp_participant" is_default_profile="true">
       <rtps>
         <name>hpp_node</name>
+        <userTransports>
+          <transport_id>hpp_shm</transport_id>
+          <transport_id>hpp_udp</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>
     </participant>
 

@@ -66,16 +66,18 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
   }
   node.Finish();
   const auto ack0 = std::chrono::steady_clock::now();
-  const bool acked = bus.WaitForAcknowledgments(milliseconds(20'000));
+  // The recorder may lag behind the nodes: give it time to acknowledge everything (KEEP_ALL
+  // writers keep unacknowledged samples only while this participant lives).
+  const bool acked = bus.WaitForAcknowledgments(milliseconds(120'000));
   spdlog::info("{}: acknowledgments {} after {:.3f} s", node.name(), acked ? "complete" : "incomplete",
                std::chrono::duration<double>(std::chrono::steady_clock::now() - ack0).count());
   if (!acked) {
-    spdlog::warn("{}: not every sample was acknowledged within 20 s", node.name());
+    spdlog::warn("{}: not every sample was acknowledged within 120 s", node.name());
   }
   member.AnnounceDone(rc == 0 ? "" : "failed");
   // The DONE sample must reach the master before this participant goes away.
   bus.WaitForAcknowledgments(milliseconds(5'000));
-  if (master) master->WaitForDone(topo.node_ids, milliseconds(60'000));
+  if (master) master->WaitForDone(topo.node_ids, milliseconds(180'000));
   return rc;
 }
 

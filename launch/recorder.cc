@@ -242,7 +242,7 @@ RecordManifest Recorder::Check() const {
 }
 
 bool Recorder::HasEverything() const {
-  if (total_samples() < expected_total_) return false;  // cheap test first
+  if (!MayBeComplete()) return false;
   return Check().complete;
 }
 

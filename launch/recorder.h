@@ -50,8 +50,10 @@ class Recorder {
 
   // Moves every arrived sample into the recorder (node thread; cheap, call often).
   void Drain();
-  // True when every expected sample has arrived.
+  // True when every expected sample has arrived (a full check).
   bool HasEverything() const;
+  // Cheap necessary condition for HasEverything: enough samples have arrived.
+  bool MayBeComplete() const { return total_samples() >= expected_total_; }
   RecordManifest Check() const;
   // Writes DIR/record/<topic>.csv and returns the manifest (also written as
   // DIR/record/manifest.json by the caller that owns the JSON summary).

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include "bus/lifecycle.h"
@@ -48,9 +49,16 @@ int main(int argc, char** argv) {
     }
     member.AnnounceReady();
     if (!member.WaitForStart(180s)) return 3;
-    while (!hpp::StopRequested() && !rec.HasEverything()) {
+    // The full completeness check sorts every sample: run it only when the count says it can
+    // succeed, and at most once a second.
+    auto last_check = std::chrono::steady_clock::now() - 1s;
+    while (!hpp::StopRequested()) {
       std::this_thread::sleep_for(20ms);
       rec.Drain();
+      if (std::chrono::steady_clock::now() - last_check >= 1s && rec.MayBeComplete()) {
+        last_check = std::chrono::steady_clock::now();
+        if (rec.HasEverything()) break;
+      }
     }
     if (hpp::StopRequested()) {
       // Give samples in flight a moment, then write what there is.
@@ -60,7 +68,15 @@ int main(int argc, char** argv) {
       }
     }
     const hpp::RecordManifest manifest = rec.Write(out_dir);
-    hpp::WriteJson(out_dir + "/summary.json", hpp::ComputeSummary(sc, rec, manifest));
+    nlohmann::json summary;
+    try {
+      summary = hpp::ComputeSummary(sc, rec, manifest);
+    } catch (const std::exception& e) {
+      // An incomplete record may not hold what a metric needs: keep the manifest, say why.
+      summary = hpp::ComputeSummary(sc, rec, manifest, /*metrics=*/false);
+      summary["metrics_error"] = e.what();
+    }
+    hpp::WriteJson(out_dir + "/summary.json", summary);
     spdlog::info("{} samples written, complete: {}, lost: {}", rec.total_samples(), manifest.complete,
                  manifest.lost_samples);
     member.AnnounceDone(manifest.complete ? "" : "incomplete");

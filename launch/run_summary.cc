@@ -46,7 +46,7 @@ ControllerSeries SeriesFor(const Recorder& rec, std::uint32_t diag_id, const std
 
 }  // namespace
 
-nlohmann::json ComputeSummary(const Scenario& sc, const Recorder& rec, const RecordManifest& manifest) {
+nlohmann::json ComputeSummary(const Scenario& sc, const Recorder& rec, const RecordManifest& manifest, bool metrics) {
   nlohmann::json j;
   j["scenario"] = sc.name;
   j["complete"] = manifest.complete;
@@ -65,6 +65,7 @@ nlohmann::json ComputeSummary(const Scenario& sc, const Recorder& rec, const Rec
       {"counteraction_mwh", "integral of max(0, -(u - r) * sign(sum P_d)) per controller"},
       {"response_energy_30s_mws", "integral of (P_HPP - P_pre) over 30 s from the event"},
       {"tracking_rms_mw", "RMS(P_HPP - r_HPP) over the 60 s before the event"}};
+  if (!metrics) return j;
 
   // Frequency and HPP power series.
   Series f, p_hpp, r_hpp;

@@ -23,7 +23,9 @@
 namespace hpp {
 
 // The recorder's data must be sorted (Recorder::SortAll or Write).
-nlohmann::json ComputeSummary(const Scenario& scenario, const Recorder& recorder, const RecordManifest& manifest);
+// With metrics = false only the record's completeness is summarised.
+nlohmann::json ComputeSummary(const Scenario& scenario, const Recorder& recorder, const RecordManifest& manifest,
+                              bool metrics = true);
 
 // Writes `j` to path (pretty printed); throws std::runtime_error on failure.
 void WriteJson(const std::string& path, const nlohmann::json& j);
