@@ -13,12 +13,3 @@ function(hpp_add_gtest target)
   gtest_discover_tests(${target} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
-# hpp_add_placeholder_node(<name> <issue> <role text>)
-function(hpp_add_placeholder_node name issue role)
-  set(info ${CMAKE_CURRENT_BINARY_DIR}/${name}_placeholder_info.h)
-  file(CONFIGURE OUTPUT ${info} CONTENT
-       "#define HPP_NODE_NAME \"${name}\"\n#define HPP_NODE_ISSUE \"${issue}\"\n#define HPP_NODE_ROLE \"${role}\"\n")
-  add_executable(${name} ${PROJECT_SOURCE_DIR}/cmake/placeholder_node.cc)
-  target_compile_options(${name} PRIVATE -include ${info})
-  target_link_libraries(${name} PRIVATE CLI11::CLI11 hpp_warnings)
-endfunction()

@@ -133,7 +133,7 @@ TEST(ProcessSupervisor, StopAllKillsChildIgnoringSigtermWithinGracePlusBound) {
   const auto ready = dir.path() / "ready";
   ProcessSupervisor dut;
   // The trap is set before the marker file is written, so the test knows SIGTERM is ignored.
-  dut.Start(Shell("stubborn", "trap '' TERM; : > '" + ready.string() + "'; while :; do /bin/sleep 1; done"));
+  dut.Start(Shell("deaf_to_term", "trap '' TERM; : > '" + ready.string() + "'; while :; do /bin/sleep 1; done"));
   dut.Start(Shell("polite", "exec /bin/sleep 30"));
   const auto wait_deadline = Clock::now() + std::chrono::seconds(3);
   while (!std::filesystem::exists(ready) && Clock::now() < wait_deadline) {
@@ -144,14 +144,14 @@ TEST(ProcessSupervisor, StopAllKillsChildIgnoringSigtermWithinGracePlusBound) {
   const auto t0 = Clock::now();
   dut.StopAll(grace);
   const auto took = Clock::now() - t0;
-  EXPECT_GE(took, grace);  // the stubborn one used the whole grace
+  EXPECT_GE(took, grace);  // the SIGTERM-ignoring one used the whole grace
   EXPECT_LT(took, grace + std::chrono::milliseconds(700));
   EXPECT_TRUE(dut.Running().empty());
   const auto events = dut.Poll();  // reaped inside StopAll, reported by the next Poll
   ASSERT_EQ(events.size(), 2u);
   for (const auto& ev : events) {
     EXPECT_TRUE(ev.requested);
-    if (ev.name == "stubborn") {
+    if (ev.name == "deaf_to_term") {
       EXPECT_EQ(ev.signal, SIGKILL);
     } else {
       EXPECT_EQ(ev.signal, SIGTERM);
