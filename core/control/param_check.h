@@ -1,7 +1,7 @@
 #pragma once
 // Small helpers for the Validate() methods of the control blocks: each throws
 // std::invalid_argument with "<Block>: <name> must be <rule>, got <value>".
-// Not part of the public API of any block; used only by core/control sources.
+// Not part of the public API of any block; used by the core/control and core/physics sources.
 
 #include <sstream>
 #include <stdexcept>

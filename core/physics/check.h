@@ -3,27 +3,17 @@
 // std::invalid_argument with "<Block>: <name> must be <rule>, got <value>".
 // Used only by core/physics sources; not part of any block's public API.
 
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 
+#include "core/control/param_check.h"
+
 namespace hpp::physics_check {
 
-inline std::string Format(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
-
-[[noreturn]] inline void Fail(std::string_view block, std::string_view name,
-                              std::string_view rule, double value) {
-  std::string msg;
-  msg.append(block).append(": ").append(name).append(" must be ").append(rule);
-  msg.append(", got ").append(Format(value));
-  throw std::invalid_argument(msg);
-}
+// Message format and throwing are shared with the control blocks (core/control/param_check.h).
+using param_check::Fail;
+inline std::string Format(double v) { return param_check::FormatValue(v); }
 
 // Finite and > 0.
 inline void Positive(std::string_view block, std::string_view name, double v) {

@@ -7,15 +7,12 @@
 #include <string>
 #include <string_view>
 
+#include "core/control/param_check.h"
+
 namespace hpp::wind_check {
 
-[[noreturn]] inline void Fail(std::string_view block, std::string_view name,
-                              std::string_view rule, double value) {
-  std::ostringstream os;
-  os.precision(10);
-  os << block << ": " << name << " must be " << rule << ", got " << value;
-  throw std::invalid_argument(os.str());
-}
+// Message format and throwing are shared with the control blocks (core/control/param_check.h).
+using param_check::Fail;
 
 // Finite and > 0 (NaN and inf fail).
 inline void PositiveFinite(std::string_view block, std::string_view name, double value) {
