@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/control/param_check.h"
+#include "core/plant_control/controller_params.h"
 
 namespace hpp {
 namespace {
@@ -29,22 +30,11 @@ PiTuningResult TuneIfAsked(const HppControllerParams& p) {
 }
 
 PiControllerParams MakePiParams(const HppControllerParams& p, const PiTuningResult& t) {
-  PiControllerParams pi;
-  pi.kp = p.auto_tune ? t.kp : p.kp;
-  pi.ki = p.auto_tune ? t.ki : p.ki;
-  pi.anti_windup = p.anti_windup;
-  return pi;
+  return controller_params::MakePi(p, t);
 }
 
 FrobParams MakeFrobParams(const HppControllerParams& p) {
-  FrobParams f;
-  f.order = p.frob_order;
-  f.omega_c_rad_s = p.frob_omega_c_rad_s;
-  f.period_s = p.period_s;
-  f.method = p.frob_method;
-  f.prewarp_rad_s = p.frob_prewarp_rad_s;
-  f.nominal_models.assign(p.plant_models.begin(), p.plant_models.end());
-  return f;
+  return controller_params::MakeFrob(p, std::vector<TransferFunction>{p.plant_models.begin(), p.plant_models.end()});
 }
 
 // Splits `total` over the plants in proportion to `weight[i]`; everything on the ESS when no

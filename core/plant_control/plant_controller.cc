@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "core/control/param_check.h"
+#include "core/plant_control/controller_params.h"
 
 namespace hpp {
 namespace {
@@ -28,22 +29,11 @@ PiTuningResult TuneIfAsked(const PlantControllerParams& p) {
 }
 
 PiControllerParams MakePiParams(const PlantControllerParams& p, const PiTuningResult& t) {
-  PiControllerParams pi;
-  pi.kp = p.auto_tune ? t.kp : p.kp;
-  pi.ki = p.auto_tune ? t.ki : p.ki;
-  pi.anti_windup = p.anti_windup;
-  return pi;
+  return controller_params::MakePi(p, t);
 }
 
 FrobParams MakeFrobParams(const PlantControllerParams& p) {
-  FrobParams f;
-  f.order = p.frob_order;
-  f.omega_c_rad_s = p.frob_omega_c_rad_s;
-  f.period_s = p.period_s;
-  f.method = p.frob_method;
-  f.prewarp_rad_s = p.frob_prewarp_rad_s;
-  f.nominal_models = {p.nominal_model};
-  return f;
+  return controller_params::MakeFrob(p, std::vector<TransferFunction>{p.nominal_model});
 }
 
 }  // namespace

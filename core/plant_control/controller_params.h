@@ -1,0 +1,37 @@
+#pragma once
+// Internal to core/plant_control: the PI and FROB parameters of a plant controller and of the
+// HPPC are built the same way from their params structs (same field names), so the mapping is
+// written once here. Not part of any block's public API.
+
+#include <vector>
+
+#include "core/control/pi_controller.h"
+#include "core/lti/frob.h"
+#include "core/lti/pi_tuning.h"
+#include "core/lti/transfer_function.h"
+
+namespace hpp::controller_params {
+
+// Explicit gains, or the tuner's when auto_tune.
+template <class P>
+PiControllerParams MakePi(const P& p, const PiTuningResult& tuned) {
+  PiControllerParams pi;
+  pi.kp = p.auto_tune ? tuned.kp : p.kp;
+  pi.ki = p.auto_tune ? tuned.ki : p.ki;
+  pi.anti_windup = p.anti_windup;
+  return pi;
+}
+
+template <class P>
+FrobParams MakeFrob(const P& p, std::vector<TransferFunction> nominal_models) {
+  FrobParams f;
+  f.order = p.frob_order;
+  f.omega_c_rad_s = p.frob_omega_c_rad_s;
+  f.period_s = p.period_s;
+  f.method = p.frob_method;
+  f.prewarp_rad_s = p.frob_prewarp_rad_s;
+  f.nominal_models = std::move(nominal_models);
+  return f;
+}
+
+}  // namespace hpp::controller_params
