@@ -13,6 +13,10 @@ target_link_libraries(hpp_inprocess PUBLIC hpp_record hpp_asset_node hpp_plant_n
 add_executable(hpp_recorder recorder_main.cc)
 target_link_libraries(hpp_recorder PRIVATE hpp_record hpp_supervisor hpp_dds CLI11::CLI11 hpp_warnings)
 
+add_library(hpp_study STATIC study.cc study_runner.cc)
+target_link_libraries(hpp_study PUBLIC hpp_record hpp_supervisor PRIVATE hpp_warnings)
+target_compile_definitions(hpp_study PRIVATE HPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 add_executable(hpp_launch launch_main.cc)
-target_link_libraries(hpp_launch PRIVATE hpp_inprocess hpp_supervisor hpp_dds CLI11::CLI11 hpp_warnings)
+target_link_libraries(hpp_launch PRIVATE hpp_inprocess hpp_study hpp_supervisor hpp_dds CLI11::CLI11 hpp_warnings)
 target_compile_definitions(hpp_launch PRIVATE HPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -26,6 +26,7 @@
 #include "launch/process_supervisor.h"
 #include "launch/progress.h"
 #include "launch/run_summary.h"
+#include "launch/study_runner.h"
 
 namespace fs = std::filesystem;
 
@@ -157,8 +158,42 @@ int main(int argc, char** argv) {
   app.add_option("--set", overrides, "override a scenario value, key.path=value (repeatable)");
   app.add_option("--domain", domain, "DDS domain id 0..232 (default: a fresh one from the process id)");
   app.add_flag("--no-plots", no_plots, "do not draw the PNG plots");
+  std::vector<std::string> sweeps;
+  int jobs = 1;
+  bool resume = false;
+  app.add_option("--sweep", sweeps,
+                 "sweep a scenario value, key.path=v1,v2,... (repeatable: the product of all); the run folder "
+                 "gets one case folder per combination, table.csv, table.md and report.md. A study file "
+                 "(launch/studies/*.yaml) is a sweep written down")
+      ->type_name("KEY=V1,V2,...");
+  app.add_option("--jobs", jobs, "studies and sweeps: cases run at the same time")->check(CLI::Range(1, 16));
+  app.add_flag("--resume", resume, "studies and sweeps: keep the cases of --out whose summary says complete");
   CLI11_PARSE(app, argc, argv);
   spdlog::set_pattern("[%H:%M:%S.%e] [hpp_launch] [%l] %v");
+
+  // Studies and sweeps: every case is a child hpp_launch with the remaining options.
+  try {
+    const bool is_study = hpp::IsStudyFile(scenario_path);
+    if (is_study || !sweeps.empty()) {
+      hpp::StudySpec study = is_study ? hpp::LoadStudy(scenario_path) : hpp::SweepStudy(scenario_path, sweeps);
+      if (is_study) hpp::AddSweeps(study, sweeps);
+      study.sets.insert(study.sets.end(), overrides.begin(), overrides.end());
+      hpp::StudyRunOptions o;
+      o.out_dir = out_dir.empty() ? DefaultOutDir(study.name) : out_dir;
+      o.launch_exe = BinDir(argv[0]) + "/hpp_launch";
+      if (inprocess) o.case_args.push_back("--inprocess");
+      if (realtime) o.case_args.push_back("--realtime");
+      if (speed) o.case_args.insert(o.case_args.end(), {"--speed", std::to_string(*speed)});
+      o.jobs = jobs;
+      o.resume = resume;
+      o.no_plots = no_plots;
+      hpp::InstallStopSignalHandlers();
+      return hpp::RunStudy(study, o);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hpp_launch: %s\n", e.what());
+    return 2;
+  }
 
   if (realtime) overrides.push_back("time.mode=realtime");
   if (speed) overrides.push_back("time.speed=" + std::to_string(*speed));

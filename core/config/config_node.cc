@@ -280,6 +280,22 @@ std::vector<double> ConfigNode::Numbers(std::string_view key, Range range) const
   return out;
 }
 
+std::vector<std::string> ConfigNode::Strings(std::string_view key) const {
+  const YAML::Node n = Get(key);
+  if (!n.IsDefined()) Fail(key, "required list is missing");
+  if (n.IsScalar()) return {n.Scalar()};
+  if (!n.IsSequence()) Fail(key, "expected a list of values, got " + ScalarText(n));
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const std::string p = ChildPath(key) + "[" + std::to_string(i) + "]";
+    if (!n[i].IsScalar()) {
+      throw ConfigError(LocationOf(n[i], p) + ": " + p + ": expected a single value, got " + ScalarText(n[i]));
+    }
+    out.push_back(n[i].Scalar());
+  }
+  return out;
+}
+
 ConfigNode ConfigNode::Child(std::string_view key) const {
   const YAML::Node n = Get(key);
   if (!n.IsDefined()) Fail(key, "required section is missing");

@@ -70,6 +70,8 @@ class ConfigNode {
   std::string Choice(std::string_view key, const std::string& fallback,
                      const std::vector<std::string>& choices) const;
   std::vector<double> Numbers(std::string_view key, Range range = {}) const;
+  // A list of scalars (numbers, words) as written; a single scalar gives a list of one.
+  std::vector<std::string> Strings(std::string_view key) const;
 
   // Nested maps and sequences of maps. Child() of a missing key is an error; OptionalChild()
   // returns nullopt.
