@@ -1,1 +1,1 @@
-target_sources(hpp_core PRIVATE event_metrics.cc)
+target_sources(hpp_core PRIVATE event_metrics.cc nordic_compliance.cc stability.cc)
