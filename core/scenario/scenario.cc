@@ -1,11 +1,14 @@
 #include "core/scenario/scenario.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 #include <limits>
 #include <map>
 #include <stdexcept>
+
+#include "core/physics/random.h"
 
 namespace hpp {
 namespace {
@@ -229,6 +232,232 @@ void ReadEs(const ConfigNode& g, AssetGroupSpec& a) {
   a.controller.p_min_mw = -a.es.rated_power_mw;
 }
 
+// ---- Faults -------------------------------------------------------------------------------
+
+std::string SecondsText(SimTime t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g s", t.seconds());
+  return buf;
+}
+
+// Optional until_s of an event: must lie after at_s.
+std::optional<SimTime> ReadUntil(const ConfigNode& e, SimTime at, bool required) {
+  if (!required && !e.Has("until_s")) {
+    e.Number("until_s", 0.0);  // known key (hints)
+    return std::nullopt;
+  }
+  const SimTime until = SimTime::FromSeconds(e.Number("until_s", Range::NonNegative()));
+  if (!(until > at)) e.Fail("until_s", "must be after at_s (" + SecondsText(at) + "), got " + SecondsText(until));
+  return until;
+}
+
+std::optional<PlantId> PlantFromKey(const std::string& k) {
+  if (k == "wpp") return PlantId::kWpp;
+  if (k == "spp") return PlantId::kSpp;
+  if (k == "ess") return PlantId::kEss;
+  return std::nullopt;
+}
+
+std::string AssetNamesOf(const std::vector<AssetInfo>& assets) {
+  std::string out;
+  for (const auto& a : assets) out += (out.empty() ? "" : ", ") + a.name;
+  return out;
+}
+
+// Targets of an asset fault: `assets: [names]` or `plant: <p>` + `fraction:` (default 1).
+// `kind_only` restricts the assets to one kind (wind_drop: WTs).
+std::vector<std::uint32_t> ReadAssetTargets(const ConfigNode& e, const Scenario& sc, std::size_t event_index,
+                                            const std::vector<std::string>& plant_choices,
+                                            std::optional<AssetKind> kind_only) {
+  const bool has_assets = e.Has("assets");
+  const bool has_plant = e.Has("plant");
+  if (has_assets == has_plant) {
+    e.Fail(has_assets ? "plant" : "assets",
+           has_assets ? "give either assets: [names] or plant: (+ fraction:), not both"
+                      : "required: assets: [names] or plant: (+ fraction:)");
+  }
+  const std::vector<AssetInfo> all = sc.Assets();
+  std::vector<std::uint32_t> ids;
+  if (has_assets) {
+    if (e.Has("fraction")) e.Fail("fraction", "fraction goes with plant:, not with assets:");
+    e.Number("fraction", 0.0);
+    const std::vector<std::string> names = e.Strings("assets");
+    if (names.empty()) e.Fail("assets", "expected at least one asset name");
+    for (const auto& name : names) {
+      const auto it = std::find_if(all.begin(), all.end(), [&](const AssetInfo& a) { return a.name == name; });
+      if (it == all.end()) e.Fail("assets", "unknown asset '" + name + "' (this scenario has " + AssetNamesOf(all) + ")");
+      if (kind_only && it->kind != *kind_only) {
+        e.Fail("assets", "asset '" + name + "' is not a " + ToString(*kind_only));
+      }
+      if (std::find(ids.begin(), ids.end(), it->id) != ids.end()) e.Fail("assets", "asset '" + name + "' is listed twice");
+      ids.push_back(it->id);
+    }
+  } else {
+    const std::string key = e.Choice("plant", plant_choices);
+    const double fraction = e.Number("fraction", 1.0, Range::Closed(0.0, 1.0));
+    std::vector<AssetInfo> candidates = all;
+    if (const auto p = PlantFromKey(key)) {
+      candidates = sc.AssetsOf(*p);
+      if (candidates.empty()) e.Fail("plant", "plant '" + key + "' has no assets in this scenario");
+    }
+    // Deterministic choice from the seed: the assets with the smallest draws.
+    const std::uint64_t stream = sc.seed ^ (0x66617574ULL * (static_cast<std::uint64_t>(event_index) + 1));
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> ranked;
+    for (const auto& a : candidates) ranked.emplace_back(DeriveSeed(stream, a.id), a.id);
+    std::sort(ranked.begin(), ranked.end());
+    const auto count = static_cast<std::size_t>(std::lround(fraction * static_cast<double>(candidates.size())));
+    for (std::size_t i = 0; i < count; ++i) ids.push_back(ranked[i].second);
+  }
+  std::sort(ids.begin(), ids.end());
+  return ids;
+}
+
+std::uint32_t ReadMeter(const ConfigNode& e, const Scenario& sc) {
+  const std::string key = e.Choice("meter", {"hpp", "wpp", "spp", "ess"});
+  if (key == "hpp") return kHppId;
+  const PlantId p = *PlantFromKey(key);
+  if (!sc.plant(p).present()) e.Fail("meter", "plant '" + key + "' has no assets in this scenario (no meter)");
+  return PlantEntityId(p);
+}
+
+// A link fault collected while reading events; written into the LinkTable after all events.
+struct LinkFault {
+  ConfigNode node;
+  std::size_t event_index = 0;
+  std::string kind;         // link_outage / link_loss / link_delay
+  std::string link;         // "<class>" or "<class>:<key>"
+  std::string cls;
+  SimTime at;
+  std::optional<SimTime> until;
+  // What the fault changes.
+  double loss = 0.0;
+  std::optional<std::int64_t> delay_ns;
+  std::optional<std::pair<std::int64_t, std::int64_t>> uniform_ns;
+  std::optional<bool> keep_order;
+
+  std::int64_t end_ns() const { return until ? until->ns() : std::numeric_limits<std::int64_t>::max(); }
+  LinkModelParams Apply(LinkModelParams m) const {
+    if (kind == "link_outage") {
+      m.outages.push_back({at.ns(), until->ns()});
+    } else if (kind == "link_loss") {
+      m.loss_probability = loss;
+    } else {
+      if (delay_ns) {
+        m.delay_kind = DelayKind::kConstant;
+        m.delay_ns = *delay_ns;
+      } else {
+        m.delay_kind = DelayKind::kUniform;
+        m.min_delay_ns = uniform_ns->first;
+        m.max_delay_ns = uniform_ns->second;
+      }
+      m.trace.clear();
+      if (keep_order) m.keep_order = *keep_order;
+    }
+    return m;
+  }
+};
+
+LinkFault ReadLinkFault(const ConfigNode& e, const std::string& kind, SimTime at, std::size_t index) {
+  LinkFault f{e, index, kind, e.String("link"), "", at, std::nullopt, 0.0, std::nullopt, std::nullopt, std::nullopt};
+  f.cls = f.link.substr(0, f.link.find(':'));
+  bool known = false;
+  for (const char* c : kLinkClasses) known = known || f.cls == c;
+  if (!known) e.Fail("link", "unknown link class '" + f.cls + "'");
+  if (const auto colon = f.link.find(':'); colon != std::string::npos) {
+    const std::string key = f.link.substr(colon + 1);
+    if (key.empty() || key.find_first_not_of("0123456789") != std::string::npos) {
+      e.Fail("link", "link key must be a non-negative integer (an asset or plant id), got '" + key + "'");
+    }
+  }
+  f.until = ReadUntil(e, at, kind == "link_outage");
+  if (kind == "link_loss") {
+    f.loss = e.Number("loss", Range::Closed(0.0, 1.0));
+  } else if (kind == "link_delay") {
+    const bool constant = e.Has("delay_s");
+    if (constant == e.Has("uniform_delay_s")) {
+      e.Fail(constant ? "uniform_delay_s" : "delay_s", "give exactly one of delay_s or uniform_delay_s");
+    }
+    if (constant) {
+      f.delay_ns = SimTime::FromSeconds(e.Number("delay_s", Range::NonNegative())).ns();
+    } else {
+      e.Number("delay_s", 0.0);
+      const auto v = e.Numbers("uniform_delay_s", Range::NonNegative());
+      if (v.size() != 2 || !(v[0] <= v[1])) e.Fail("uniform_delay_s", "expected [T1, T2] with 0 <= T1 <= T2");
+      f.uniform_ns = std::make_pair(SimTime::FromSeconds(v[0]).ns(), SimTime::FromSeconds(v[1]).ns());
+    }
+    if (e.Has("keep_order")) f.keep_order = e.Bool("keep_order");
+    e.Bool("keep_order", false);
+  }
+  return f;
+}
+
+// Writes the link faults into the table. Each link's model outside its faults is the one the
+// `links:` section configured (single link first, then its class, then the default); during a
+// fault it is that model with the fault's change. A class fault also reaches the single links
+// of its class that have a schedule of their own (they would otherwise hide it).
+void ApplyLinkFaults(const std::vector<LinkFault>& faults, const std::map<std::string, LinkModelParams>& configured,
+                     LinkTable& table) {
+  std::vector<std::string> targets;
+  auto add_target = [&](const std::string& name) {
+    if (std::find(targets.begin(), targets.end(), name) == targets.end()) targets.push_back(name);
+  };
+  for (const auto& f : faults) add_target(f.link);
+  for (const auto& [name, model] : configured) {
+    if (name.find(':') == std::string::npos) continue;
+    for (const auto& f : faults) {
+      if (f.link == f.cls && name.substr(0, name.find(':')) == f.cls) add_target(name);
+    }
+  }
+  for (const auto& name : targets) {
+    const bool single = name.find(':') != std::string::npos;
+    const std::string cls = name.substr(0, name.find(':'));
+    LinkModelParams base;
+    if (auto it = configured.find(name); it != configured.end()) {
+      base = it->second;
+    } else if (auto c = configured.find(cls); single && c != configured.end()) {
+      base = c->second;
+    }
+    std::vector<const LinkFault*> mine;
+    for (const auto& f : faults) {
+      if (f.link == name || (single && f.link == cls)) mine.push_back(&f);
+    }
+    std::sort(mine.begin(), mine.end(), [](const LinkFault* a, const LinkFault* b) { return a->at < b->at; });
+    for (const LinkFault* f : mine) {
+      try {
+        table.Set(name, f->Apply(base), f->at);
+        if (f->until) table.Set(name, base, *f->until);
+      } catch (const std::invalid_argument& ex) {
+        f->node.Fail("link", ex.what());
+      }
+    }
+  }
+}
+
+bool Overlap(const LinkFault& a, const LinkFault& b) {
+  const bool related = a.link == b.link || (a.link == a.cls && b.cls == a.cls) || (b.link == b.cls && a.cls == b.cls);
+  return related && a.at.ns() < b.end_ns() && b.at.ns() < a.end_ns();
+}
+
+// Node of a kill/restart: the HPPC, a plant or an asset.
+std::uint32_t ProcessNodeId(const ConfigNode& e, const Scenario& sc, const std::string& name) {
+  if (name == "grid" || name == "recorder") {
+    e.Fail("node", "'" + name + "' cannot be killed or restarted (" +
+                       (name == "grid" ? std::string("the grid node is the physics and the lockstep time master")
+                                       : std::string("the recorder must see the whole run")) +
+                       "); give hppc, wpp, spp, ess or an asset name");
+  }
+  if (name == "hppc") return kHppcNodeId;
+  if (const auto p = PlantFromKey(name)) {
+    if (!sc.plant(*p).present()) e.Fail("node", "plant '" + name + "' has no assets in this scenario");
+    return PlantEntityId(*p);
+  }
+  for (const auto& a : sc.Assets()) {
+    if (a.name == name) return a.id;
+  }
+  e.Fail("node", "unknown node '" + name + "' (expected hppc, wpp, spp, ess or an asset name: " +
+                     AssetNamesOf(sc.Assets()) + ")");
+}
+
 }  // namespace
 
 AssetKind AssetKindOf(PlantId p) {
@@ -289,6 +518,66 @@ std::vector<PowerSystemEvent> Scenario::GridEvents() const {
       case EventKind::kUnitTrip: out.push_back(PowerSystemEvent::Trip(e.at, e.unit, e.value)); break;
       case EventKind::kFrrSet: break;  // goes to the HPPC as an operator command
     }
+  }
+  return out;
+}
+
+const char* ToString(FaultKind k) {
+  switch (k) {
+    case FaultKind::kFcMalfunction: return "fc_malfunction";
+    case FaultKind::kAssetTrip: return "asset_trip";
+    case FaultKind::kMeterFreeze: return "meter_freeze";
+    case FaultKind::kMeterBias: return "meter_bias";
+    case FaultKind::kWindDrop: return "wind_drop";
+    case FaultKind::kIrradianceDrop: return "irradiance_drop";
+  }
+  return "?";
+}
+
+bool FaultSpec::Concerns(std::uint32_t asset_id) const {
+  return std::binary_search(asset_ids.begin(), asset_ids.end(), asset_id);
+}
+
+std::vector<std::pair<double, double>> DropSeries(const std::vector<std::pair<double, double>>& series,
+                                                  double at_s, double to, double ramp_s) {
+  // A step is a ramp over a microsecond, ending at at_s (the value at at_s is already `to`).
+  constexpr double kStepS = 1e-6;
+  const WindSpeedSeries old(series);
+  const double start_s = ramp_s > 0.0 ? at_s : at_s - kStepS;
+  std::vector<std::pair<double, double>> out;
+  for (const auto& pt : series) {
+    if (pt.first < start_s) out.push_back(pt);
+  }
+  if (start_s > 0.0 || ramp_s > 0.0) out.emplace_back(std::max(start_s, 0.0), old.At(std::max(start_s, 0.0)));
+  out.emplace_back(at_s + ramp_s, to);
+  return out;
+}
+
+AssetGroupSpec Scenario::AssetSpecOf(std::uint32_t asset_id) const {
+  AssetGroupSpec spec = plant(PlantOfAsset(asset_id)).assets;
+  for (const auto& f : faults) {
+    if (!f.Concerns(asset_id)) continue;
+    if (f.kind == FaultKind::kWindDrop) {
+      spec.wind_speed_m_s = DropSeries(spec.wind_speed_m_s, f.at.seconds(), f.to_value, f.ramp_s);
+    } else if (f.kind == FaultKind::kIrradianceDrop) {
+      spec.irradiance_w_m2 = DropSeries(spec.irradiance_w_m2, f.at.seconds(), f.to_value, f.ramp_s);
+    }
+  }
+  return spec;
+}
+
+std::vector<FaultSpec> Scenario::FaultsOfAsset(std::uint32_t asset_id) const {
+  std::vector<FaultSpec> out;
+  for (const auto& f : faults) {
+    if ((f.kind == FaultKind::kFcMalfunction || f.kind == FaultKind::kAssetTrip) && f.Concerns(asset_id)) out.push_back(f);
+  }
+  return out;
+}
+
+std::vector<FaultSpec> Scenario::FaultsOfMeter(std::uint32_t meter_id) const {
+  std::vector<FaultSpec> out;
+  for (const auto& f : faults) {
+    if ((f.kind == FaultKind::kMeterFreeze || f.kind == FaultKind::kMeterBias) && f.meter_id == meter_id) out.push_back(f);
   }
   return out;
 }
@@ -418,6 +707,7 @@ Scenario ReadScenario(ConfigNode& root, const std::string& source) {
   if (total_assets == 0) plants.Fail("", "the HPP has no assets (give plants.wpp/spp/ess.count)");
 
   // Links.
+  std::map<std::string, LinkModelParams> configured_links;
   if (const auto l = root.OptionalChild("links")) {
     for (const auto& key : l->Keys()) {
       const auto colon = key.find(':');
@@ -426,7 +716,8 @@ Scenario ReadScenario(ConfigNode& root, const std::string& source) {
       for (const char* c : kLinkClasses) known = known || cls == c;
       if (!known) l->Fail(key, "unknown link class '" + cls + "'");
       try {
-        sc.links.Set(key, ReadLinkModel(l->Child(key)));
+        configured_links[key] = ReadLinkModel(l->Child(key));
+        sc.links.Set(key, configured_links[key]);
       } catch (const std::invalid_argument& e) {
         l->Fail(key, e.what());
       }
@@ -434,11 +725,75 @@ Scenario ReadScenario(ConfigNode& root, const std::string& source) {
   }
 
   // Events.
-  for (const auto& e : root.Sequence("events")) {
+  const std::vector<std::string> kinds = {
+      "load_step", "agc_on", "agc_off", "frr_set", "unit_trip",                            // grid
+      "fc_malfunction", "asset_trip", "meter_freeze", "meter_bias", "wind_drop", "irradiance_drop",  // nodes
+      "link_outage", "link_loss", "link_delay",                                            // links
+      "kill", "restart"};                                                                  // launcher
+  const std::vector<std::string> all_plants = {"wpp", "spp", "ess", "all"};
+  std::vector<LinkFault> link_faults;
+  std::vector<std::pair<ProcessFault, ConfigNode>> process_faults;
+  const auto event_nodes = root.Sequence("events");
+  for (std::size_t index = 0; index < event_nodes.size(); ++index) {
+    const ConfigNode& e = event_nodes[index];
     EventSpec ev;
     const double at_s = e.Number("at_s", Range::NonNegative());
     ev.at = SimTime::FromSeconds(at_s);
-    const std::string kind = e.Choice("kind", {"load_step", "agc_on", "agc_off", "frr_set", "unit_trip"});
+    if (ev.at >= sc.timing.duration) e.Fail("at_s", "event lies at or after the end of the run (duration_s)");
+    const std::string kind = e.Choice("kind", kinds);
+    FaultSpec fault;
+    fault.at = ev.at;
+    bool is_fault = true;
+    if (kind == "fc_malfunction" || kind == "asset_trip") {
+      fault.kind = kind == "fc_malfunction" ? FaultKind::kFcMalfunction : FaultKind::kAssetTrip;
+      fault.asset_ids = ReadAssetTargets(e, sc, index, all_plants, std::nullopt);
+      fault.until = ReadUntil(e, ev.at, false);
+    } else if (kind == "meter_freeze" || kind == "meter_bias") {
+      fault.kind = kind == "meter_freeze" ? FaultKind::kMeterFreeze : FaultKind::kMeterBias;
+      fault.meter_id = ReadMeter(e, sc);
+      if (fault.kind == FaultKind::kMeterBias) {
+        fault.p_bias_mw = e.Number("p_mw", Range::Closed(-10.0 * hpp.rating_mw, 10.0 * hpp.rating_mw));
+        fault.f_bias_hz = e.Number("f_hz", 0.0, Range::Closed(-f_n, f_n));
+      }
+      fault.until = ReadUntil(e, ev.at, false);
+    } else if (kind == "wind_drop") {
+      fault.kind = FaultKind::kWindDrop;
+      fault.asset_ids = ReadAssetTargets(e, sc, index, {"wpp"}, AssetKind::kWt);
+      fault.to_value = e.Number("to_m_s", Range::NonNegative());
+      fault.ramp_s = e.Number("ramp_s", 0.0, Range::NonNegative());
+    } else if (kind == "irradiance_drop") {
+      fault.kind = FaultKind::kIrradianceDrop;
+      fault.asset_ids = ReadAssetTargets(e, sc, index, {"spp"}, AssetKind::kPv);
+      fault.to_value = e.Number("to_w_m2", Range::Closed(0.0, 1500.0));
+      fault.ramp_s = e.Number("ramp_s", 0.0, Range::NonNegative());
+    } else {
+      is_fault = false;
+    }
+    if (is_fault) {
+      sc.faults.push_back(fault);
+      continue;
+    }
+    if (kind == "link_outage" || kind == "link_loss" || kind == "link_delay") {
+      LinkFault f = ReadLinkFault(e, kind, ev.at, index);
+      for (const auto& other : link_faults) {
+        if (Overlap(f, other)) {
+          e.Fail("at_s", kind + " on '" + f.link + "' overlaps the " + other.kind + " on '" + other.link +
+                             "' of events[" + std::to_string(other.event_index) +
+                             "]; overlapping faults on one link are not supported");
+        }
+      }
+      link_faults.push_back(std::move(f));
+      continue;
+    }
+    if (kind == "kill" || kind == "restart") {
+      ProcessFault pf;
+      pf.at = ev.at;
+      pf.kind = kind == "kill" ? ProcessFault::Kind::kKill : ProcessFault::Kind::kRestart;
+      pf.node_name = e.String("node");
+      pf.node_id = ProcessNodeId(e, sc, pf.node_name);
+      process_faults.emplace_back(pf, e);
+      continue;
+    }
     if (kind == "load_step") {
       ev.kind = EventKind::kLoadStep;
       ev.value = e.Number("pu", Range::Closed(-1.0, 1.0));
@@ -454,8 +809,32 @@ Scenario ReadScenario(ConfigNode& root, const std::string& source) {
       ev.unit = e.Choice("unit", {"steam", "hydro"}) == "steam" ? GovernedUnit::kSteam : GovernedUnit::kHydro;
       ev.value = e.Number("fraction", 1.0, {0.0, 1.0, true, false});
     }
-    if (ev.at >= sc.timing.duration) e.Fail("at_s", "event lies at or after the end of the run (duration_s)");
     sc.events.push_back(ev);
+  }
+  ApplyLinkFaults(link_faults, configured_links, sc.links);
+
+  // Kill/restart: per node, alternate kill, restart, kill ... in time order.
+  std::stable_sort(process_faults.begin(), process_faults.end(),
+                   [](const auto& a, const auto& b) { return a.first.at < b.first.at; });
+  std::map<std::uint32_t, SimTime> killed_at;  // nodes down now
+  for (const auto& [pf, e] : process_faults) {
+    const auto it = killed_at.find(pf.node_id);
+    if (pf.kind == ProcessFault::Kind::kKill) {
+      if (it != killed_at.end()) {
+        e.Fail("node", "'" + pf.node_name + "' is killed again at " + SecondsText(pf.at) + " (killed at " +
+                           SecondsText(it->second) + " with no restart in between)");
+      }
+      killed_at[pf.node_id] = pf.at;
+    } else {
+      if (it == killed_at.end()) {
+        e.Fail("node", "restart of '" + pf.node_name + "' at " + SecondsText(pf.at) + " needs an earlier kill of it");
+      }
+      if (!(pf.at > it->second)) {
+        e.Fail("at_s", "restart of '" + pf.node_name + "' must come after its kill (" + SecondsText(it->second) + ")");
+      }
+      killed_at.erase(it);
+    }
+    sc.process_faults.push_back(pf);
   }
 
   root.Finish();

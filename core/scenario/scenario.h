@@ -144,6 +144,49 @@ struct EventSpec {
   GovernedUnit unit = GovernedUnit::kSteam;
 };
 
+// Faults executed by the nodes (SPEC §9, `events:` kinds below). Each acts from the first tick
+// of the concerned node at or after `at` until the first tick at or after `until` (lockstep:
+// deterministic). Asset targets are resolved at load time to asset ids:
+//   fc_malfunction  the asset FC (FFR + FCR) outputs 0 (AssetFcSettings::malfunction); the plant
+//                   is not told, only the diagnostics topic shows it. Asset node.
+//   asset_trip      device disconnected: P = 0, available 0, status TRIPPED, P_d = 0; at `until`
+//                   it reconnects from 0 (device re-initialised, setpoint path from 0). Asset node.
+//   meter_freeze    PoC meter sample (p and f) holds its last value. Grid node.
+//   meter_bias      PoC meter sample + (p_bias_mw, f_bias_hz). Grid node.
+//   wind_drop,      the asset's environment series: from `at` a linear ramp over ramp_s from its
+//   irradiance_drop value at `at` to to_value, then constant (later points of the series dropped).
+//                   Applied at load time (Scenario::AssetSpecOf); `until` is not used.
+// Fraction targets (`plant` + `fraction`): round(fraction · n) of the plant's n assets (`all`:
+// of all assets), those with the smallest DeriveSeed(seed ^ hash, asset id) where hash depends
+// on the event's index in `events:`; so the choice depends only on seed, event index and
+// composition, and the same seed always picks the same assets.
+enum class FaultKind { kFcMalfunction, kAssetTrip, kMeterFreeze, kMeterBias, kWindDrop, kIrradianceDrop };
+const char* ToString(FaultKind k);
+
+struct FaultSpec {
+  FaultKind kind = FaultKind::kFcMalfunction;
+  SimTime at;
+  std::optional<SimTime> until;            // unset: to the end of the run
+  std::vector<std::uint32_t> asset_ids;    // asset faults, ascending
+  std::uint32_t meter_id = kHppId;         // meter faults: 0 HPP, 1..3 plants
+  double p_bias_mw = 0.0;                  // meter_bias
+  double f_bias_hz = 0.0;                  // meter_bias
+  double to_value = 0.0;                   // wind_drop [m/s], irradiance_drop [W/m²]
+  double ramp_s = 0.0;                     // wind_drop, irradiance_drop
+
+  bool ActiveAt(SimTime t) const { return t >= at && (!until || t < *until); }
+  bool Concerns(std::uint32_t asset_id) const;
+};
+
+// Process faults (kill / restart of a node): parsed and checked here, executed by the launcher.
+struct ProcessFault {
+  enum class Kind { kKill, kRestart };
+  SimTime at;
+  Kind kind = Kind::kKill;
+  std::string node_name;       // "hppc", "wpp", "spp", "ess" or an asset name ("wt01")
+  std::uint32_t node_id = 0;   // lifecycle node id (kHppcNodeId, plant or asset id)
+};
+
 struct AssetInfo {
   std::uint32_t id = 0;
   PlantId plant = PlantId::kWpp;
@@ -164,6 +207,8 @@ struct Scenario {
   std::array<PlantSpec, kPlantCount> plants;
   LinkTable links;
   std::vector<EventSpec> events;
+  std::vector<FaultSpec> faults;               // executed by the asset and grid nodes
+  std::vector<ProcessFault> process_faults;    // executed by the launcher
   std::string resolved_yaml;        // the tree after --set overrides, for the run folder
 
   PlantSpec& plant(PlantId p) { return plants[static_cast<std::size_t>(p)]; }
@@ -174,7 +219,18 @@ struct Scenario {
   double PlantRatingMw(PlantId p) const;
   // Power-system events (load steps, AGC, trips) for the grid node.
   std::vector<PowerSystemEvent> GridEvents() const;
+  // The asset group spec of one asset with its environment faults (wind/irradiance drops)
+  // applied to the series.
+  AssetGroupSpec AssetSpecOf(std::uint32_t asset_id) const;
+  // The asset faults (malfunction, trip) of one asset; the meter faults (freeze, bias) of one meter.
+  std::vector<FaultSpec> FaultsOfAsset(std::uint32_t asset_id) const;
+  std::vector<FaultSpec> FaultsOfMeter(std::uint32_t meter_id) const;
 };
+
+// A piecewise-linear series (t_s, value) changed from at_s on: linear from its value at at_s to
+// `to` over ramp_s (a step when ramp_s = 0), then held at `to`.
+std::vector<std::pair<double, double>> DropSeries(const std::vector<std::pair<double, double>>& series,
+                                                  double at_s, double to, double ramp_s);
 
 // Reads `path`, applies `overrides` ("a.b=value"), validates everything. Throws ConfigError.
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
