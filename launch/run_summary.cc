@@ -1,7 +1,9 @@
 #include "launch/run_summary.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <stdexcept>
 
@@ -11,6 +13,15 @@ namespace hpp {
 namespace {
 
 double T(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
+
+// Appends a sample when it is finite and later than the last one (duplicates and rejected
+// values in the record are skipped so that the metrics get a valid series).
+void Append(Series& s, double t, double v) {
+  if (!std::isfinite(t) || !std::isfinite(v)) return;
+  if (!s.t_s.empty() && !(t > s.t_s.back())) return;
+  s.t_s.push_back(t);
+  s.v.push_back(v);
+}
 
 // Σ P_d over the assets selected by `keep`, at each asset-diagnostics stamp.
 std::map<std::int64_t, double> SumPd(const Recorder& rec, const std::function<bool(std::uint32_t)>& keep) {
@@ -44,7 +55,108 @@ ControllerSeries SeriesFor(const Recorder& rec, std::uint32_t diag_id, const std
   return s;
 }
 
+nlohmann::json CheckJson(const ComplianceCheck& c, const char* unit) {
+  nlohmann::json j = {{"applicable", c.applicable}, {"pass", c.pass}, {"unit", unit}};
+  // Non-finite numbers (never reached = +inf, not applicable = NaN) are written as null.
+  j["measured"] = std::isfinite(c.measured) ? nlohmann::json(c.measured) : nlohmann::json(nullptr);
+  j["limit"] = std::isfinite(c.limit) ? nlohmann::json(c.limit) : nlohmann::json(nullptr);
+  if (!c.note.empty()) j["note"] = c.note;
+  return j;
+}
+
+nlohmann::json Finite(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+nlohmann::json FfrJson(const FfrCompliance& r, bool with_deactivation) {
+  nlohmann::json j = {{"applicable", r.applicable()},
+                      {"t_activation_level_s", Finite(r.t_activation_level_s)},
+                      {"f_min_hz", Finite(r.f_min_hz)},
+                      {"activation_time_s", CheckJson(r.activation_time_s, "s")},
+                      {"support_duration_s", CheckJson(r.support_duration_s, "s")}};
+  bool pass = r.activation_time_s.pass && r.support_duration_s.pass;
+  if (with_deactivation) {
+    j["deactivation_rate_pct_per_s"] = CheckJson(r.deactivation_rate_pct_per_s, "%/s");
+    pass = r.pass();
+  }
+  j["pass"] = r.applicable() && pass;
+  return j;
+}
+
+nlohmann::json FcrJson(const FcrCompliance& r) {
+  return {{"applicable", r.applicable()},
+          {"t_leave_deadband_s", Finite(r.t_leave_deadband_s)},
+          {"f_reached_hz", Finite(r.f_reached_hz)},
+          {"expected_mw", Finite(r.expected_mw)},
+          {"t50_s", CheckJson(r.t50_s, "s")},
+          {"t100_s", CheckJson(r.t100_s, "s")},
+          {"pass", r.pass()}};
+}
+
+nlohmann::json NotMeasured(const std::string& why) { return {{"applicable", false}, {"pass", false}, {"note", why}}; }
+
 }  // namespace
+
+nlohmann::json NordicSummary(const NordicInputs& in) {
+  nlohmann::json j;
+  j["reserves_mw"] = {{"ffr", in.ffr_reserve_mw}, {"fcr", in.fcr_reserve_mw}};
+  bool all_pass = true;  // over the applicable ground-truth checks
+
+  const FfrCompliance ffr = CheckFfr(in.f_hz, in.ffr_truth_mw, in.ffr_reserve_mw, in.ffr);
+  j["ffr"]["ground_truth"] = FfrJson(ffr, true);
+  j["ffr"]["ground_truth"]["signal"] = "sum of the assets' p_ffr_mw (diagnostics)";
+  if (ffr.applicable()) all_pass = all_pass && ffr.pass();
+  if (in.poc_response_mw.size() > 0) {
+    j["ffr"]["poc"] = FfrJson(CheckFfr(in.f_hz, in.poc_response_mw, in.ffr_reserve_mw, in.ffr), false);
+    j["ffr"]["poc"]["signal"] =
+        "HPP PoC dP = P_HPP - P_pre (includes FCR; deactivation not measured: FCR and FRR change with it)";
+  } else {
+    j["ffr"]["poc"] = NotMeasured("no HPP meter data");
+  }
+
+  const FcrCompliance fcr = CheckFcrD(in.f_hz, in.fcr_truth_mw, in.fcr_reserve_mw, in.fcr);
+  j["fcr_d"]["ground_truth"] = FcrJson(fcr);
+  j["fcr_d"]["ground_truth"]["signal"] = "sum of the assets' p_fcr_mw (diagnostics)";
+  if (fcr.applicable()) all_pass = all_pass && fcr.pass();
+  bool ffr_idle = true;
+  for (double v : in.ffr_truth_mw.v) ffr_idle = ffr_idle && std::abs(v) < 1e-9;
+  if (in.poc_response_mw.size() == 0) {
+    j["fcr_d"]["poc"] = NotMeasured("no HPP meter data");
+  } else if (!ffr_idle) {
+    j["fcr_d"]["poc"] = NotMeasured("FFR was active: the PoC response does not separate FCR from FFR");
+  } else {
+    j["fcr_d"]["poc"] = FcrJson(CheckFcrD(in.f_hz, in.poc_response_mw, in.fcr_reserve_mw, in.fcr));
+    j["fcr_d"]["poc"]["signal"] = "HPP PoC dP = P_HPP - P_pre";
+  }
+
+  nlohmann::json frr = nlohmann::json::array();
+  for (const auto& r : CheckAfrr(in.frr_truth_mw, in.frr_requests, in.frr)) {
+    frr.push_back({{"request_t_s", r.request.t_s},
+                   {"set_point_mw", r.request.set_point_mw},
+                   {"full_activation_s", CheckJson(r.full_activation_s, "s")}});
+    if (r.full_activation_s.applicable) all_pass = all_pass && r.full_activation_s.pass;
+  }
+  j["afrr"]["ground_truth"] = frr;
+  j["afrr"]["signal"] = "HPPC p_frr_mw (activated FRR) against the operator's P_FRR_set";
+  j["afrr"]["poc"] = NotMeasured("the PoC response mixes FRR with FCR");
+  j["pass"] = all_pass;
+  return j;
+}
+
+nlohmann::json StabilitySummary(const std::vector<StabilityInput>& signals, double last_event_t_s,
+                                StabilityParams params, double floor_fraction) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& s : signals) {
+    params.amplitude_floor = floor_fraction * std::abs(s.rating_mw);
+    const StabilityResult r = AssessStability(s.p_mw, last_event_t_s, params);
+    j[s.name] = {{"verdict", ToString(r.verdict)},
+                 {"growth_ratio", Finite(r.growth_ratio)},
+                 {"amplitude_mw", r.amplitude},
+                 {"amplitude_floor_mw", params.amplitude_floor},
+                 {"window_s", params.window_s},
+                 {"t_from_s", r.t_from_s},
+                 {"dominant_period_s", Finite(r.dominant_period_s)}};
+  }
+  return j;
+}
 
 nlohmann::json ComputeSummary(const Scenario& sc, const Recorder& rec, const RecordManifest& manifest, bool metrics) {
   nlohmann::json j;
@@ -64,7 +176,32 @@ nlohmann::json ComputeSummary(const Scenario& sc, const Recorder& rec, const Rec
       {"frob_rmse_mw", "RMS(FROB estimate - sum of the assets' P_d) over the run"},
       {"counteraction_mwh", "integral of max(0, -(u - r) * sign(sum P_d)) per controller"},
       {"response_energy_30s_mws", "integral of (P_HPP - P_pre) over 30 s from the event"},
-      {"tracking_rms_mw", "RMS(P_HPP - r_HPP) over the 60 s before the event"}};
+      {"tracking_rms_mw", "RMS(P_HPP - r_HPP) over the 60 s before the event"},
+      {"nordic",
+       "pass/fail vs the Nordic requirements (core/metrics/nordic_compliance.h). ground_truth = assets' "
+       "p_ffr / p_fcr sums and HPPC p_frr; poc = HPP PoC dP = P_HPP - mean P_HPP over 5 s before the event. "
+       "Reserves = sum over plants of the HPPC's reserve_up before the event. measured null = not reached "
+       "(fails) or not applicable; nordic.pass = every applicable ground-truth check passes"},
+      {"nordic.ffr",
+       "t_a = f first <= f_n - DB_FFR (49.7 Hz); activation_time_s = first time the response >= 90 % of the "
+       "FFR reserve, minus t_a; limit 1.3 s (f_min > 49.6 Hz), 1.0 s (49.5 < f_min <= 49.6), 0.7 s "
+       "(f_min <= 49.5); support_duration_s = contiguous time at >= 90 % from then, >= 5 s; "
+       "deactivation_rate_pct_per_s = steepest fall over 1 s after the support, in % of the reserve per s, "
+       "<= 20 %/s; n/a when f never reaches 49.7 Hz"},
+      {"nordic.fcr_d",
+       "t0 = f first below f_n - DB_FCR; expected_mw E = droop at f_reached = min f over [t0, t0 + 30 s]: "
+       "R_FCR * clamp((f_n - f_reached - DB) / (f_n - f_full - DB), 0, 1); t50_s = first response >= 0.5 E "
+       "minus t0, <= 5 s; t100_s = first response >= 0.95 E minus t0, <= 30 s; n/a when f stays in the "
+       "deadband; poc only when FFR stayed idle"},
+      {"nordic.afrr",
+       "per change of P_FRR_set: time from the request until the activated FRR is within 1 % of the step "
+       "of the set point, <= 300 s"},
+      {"stability",
+       "per meter after the last event + 20 s: x = P - centred 10 s moving average; amplitude per 20 s "
+       "window = sqrt(2) * RMS(x); growth_ratio = (A_last / A_first)^(1/(N-1)); unstable if growth_ratio "
+       "> 1.2 and A_last > floor, oscillating if A_last > floor, else stable; floor = 1 % of the meter's "
+       "rating; dominant_period_s = 2 x mean zero-crossing spacing in the last window "
+       "(core/metrics/stability.h)"}};
   if (!metrics) return j;
 
   // Frequency and HPP power series.
@@ -180,6 +317,74 @@ nlohmann::json ComputeSummary(const Scenario& sc, const Recorder& rec, const Rec
   j["ffr_peak_mw"] = ffr_peak;
   j["fcr_peak_mw"] = fcr_peak;
   if (!fc_sum.empty()) j["fcr_at_end_mw"] = fc_sum.rbegin()->second.second;
+
+  // Nordic requirements (a metric error is reported in the JSON, never fatal).
+  try {
+    NordicInputs in;
+    in.f_hz = f;
+    for (const auto& [stamp, sums] : fc_sum) {
+      Append(in.ffr_truth_mw, T(stamp), sums.first);
+      Append(in.fcr_truth_mw, T(stamp), sums.second);
+    }
+    for (const auto& r : rec.plant_diagnostics()) {
+      if (r.sample.id() == kHppId) Append(in.frr_truth_mw, T(r.sample.stamp_ns()), r.sample.p_frr_mw());
+    }
+    double frr_set = 0.0;
+    for (const auto& r : rec.operator_command()) {
+      if (r.sample.p_frr_set_mw() != frr_set && std::isfinite(r.sample.p_frr_set_mw())) {
+        frr_set = r.sample.p_frr_set_mw();
+        in.frr_requests.push_back({T(r.sample.stamp_ns()), frr_set});
+      }
+    }
+    // Reserves: the latest reference of each plant at or before the event.
+    std::map<std::uint32_t, std::pair<double, double>> reserve;
+    for (const auto& r : rec.plant_reference()) {
+      if (t_event >= 0.0 && T(r.sample.stamp_ns()) > t_event) continue;
+      reserve[r.sample.id()] = {r.sample.reserve_up().ffr_mw(), r.sample.reserve_up().fcr_mw()};
+    }
+    if (reserve.empty()) {
+      in.ffr_reserve_mw = sc.hpp.reserve_up.ffr_mw;
+      in.fcr_reserve_mw = sc.hpp.reserve_up.fcr_mw;
+    }
+    for (const auto& [id, rv] : reserve) {
+      in.ffr_reserve_mw += rv.first;
+      in.fcr_reserve_mw += rv.second;
+    }
+    if (j.contains("p_hpp_pre_event_mw")) {
+      const double pre = j["p_hpp_pre_event_mw"].get<double>();
+      for (std::size_t i = 0; i < p_hpp.size(); ++i) Append(in.poc_response_mw, p_hpp.t_s[i], p_hpp.v[i] - pre);
+    }
+    const double f_n = sc.grid.power_system.f_nominal_hz;
+    in.ffr.f_activation_hz = f_n - sc.fc.ffr_deadband_hz;
+    in.fcr.f_nominal_hz = f_n;
+    in.fcr.deadband_hz = sc.fc.fcr_deadband_hz;
+    in.fcr.f_full_activation_hz = sc.fc.fcr_full_activation_hz;
+    j["nordic"] = NordicSummary(in);
+  } catch (const std::exception& e) {
+    j["nordic"] = {{"error", e.what()}};
+  }
+
+  // Stability verdicts after the last event.
+  try {
+    double last_event = -std::numeric_limits<double>::infinity();
+    for (const auto& e : sc.events) last_event = std::max(last_event, e.at.seconds());
+    std::vector<StabilityInput> signals;
+    signals.push_back({"HPP", {}, sc.hpp.rating_mw});
+    std::map<std::uint32_t, std::size_t> index{{kHppId, 0}};
+    for (std::size_t p = 0; p < kPlantCount; ++p) {
+      const auto id = static_cast<PlantId>(p);
+      if (!sc.plant(id).present()) continue;
+      index[PlantEntityId(id)] = signals.size();
+      signals.push_back({PlantName(id), {}, sc.PlantRatingMw(id)});
+    }
+    for (const auto& m : rec.meter()) {
+      const auto it = index.find(m.sample.id());
+      if (it != index.end()) Append(signals[it->second].p_mw, T(m.sample.stamp_ns()), m.sample.p_mw());
+    }
+    j["stability"] = StabilitySummary(signals, last_event);
+  } catch (const std::exception& e) {
+    j["stability"] = {{"error", e.what()}};
+  }
   return j;
 }
 

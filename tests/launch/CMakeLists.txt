@@ -18,3 +18,7 @@ if(HPP_SYSTEM_PYTHON3)
 else()
   message(STATUS "tests/launch: /usr/bin/python3 not found, plot_run tests not registered")
 endif()
+
+# summary.json: the Nordic compliance and stability blocks (from series and through a recorder).
+hpp_add_gtest(run_summary_test SOURCES run_summary_test.cc LIBS hpp_record GTest::gmock)
+target_compile_definitions(run_summary_test PRIVATE HPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
