@@ -3,13 +3,16 @@
 # types (hpp_msgs: fastcdr only), never Fast DDS.
 add_library(hpp_bus STATIC
   bus.cc
+  bus_stats.cc
   in_process_bus.cc
+  latency_histogram.cc
   lifecycle.cc
   link_model.cc
   lockstep_gate.cc
   lockstep_runner.cc
   node_schedule.cc
   periodic_loop.cc
-  reader.cc)
+  reader.cc
+  sample_validation.cc)
 target_include_directories(hpp_bus PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hpp_bus PUBLIC hpp_core hpp_msgs spdlog::spdlog PRIVATE hpp_warnings)
+target_link_libraries(hpp_bus PUBLIC hpp_core hpp_msgs spdlog::spdlog nlohmann_json::nlohmann_json PRIVATE hpp_warnings)

@@ -21,7 +21,21 @@ Bus::Bus(BusConfig config) : config_(std::move(config)) { config_.Validate(); }
 
 ReaderContext Bus::reader_context() {
   return ReaderContext{&config_.links, config_.seed, config_.base_step, config_.mode,
-                       config_.speed_factor, &signal_};
+                       config_.speed_factor, &signal_, &run_end_ns_};
+}
+
+void Bus::RegisterReader(std::shared_ptr<const ReaderBase> reader) {
+  std::lock_guard lock(readers_mutex_);
+  readers_.push_back(std::move(reader));
+}
+
+BusStats Bus::Stats() const {
+  std::vector<const ReaderBase*> readers;
+  {
+    std::lock_guard lock(readers_mutex_);
+    for (const auto& r : readers_) readers.push_back(r.get());
+  }
+  return CollectBusStats(readers);
 }
 
 }  // namespace hpp

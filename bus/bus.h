@@ -9,14 +9,20 @@
 //   Writer<msg::MeterSample> w = bus.CreateWriter<msg::MeterSample>(kTopicMeterSample);
 //   auto r = bus.CreateReader<msg::MeterSample>(kTopicMeterSample, "meter->plant");
 //   r->ExpectProducer(plant_id, {period, offset});  // lockstep barrier input
+//   bus.SetRunEnd(end);          // lockstep: samples stamped >= end are rejected
+//   BusStats s = bus.Stats();    // per topic / per link class counters and latencies
 
+#include <atomic>
 #include <chrono>
+#include <limits>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <typeindex>
 #include <utility>
 #include <vector>
 
+#include "bus/bus_stats.h"
 #include "bus/input_signal.h"
 #include "bus/link_model.h"
 #include "bus/reader.h"
@@ -77,6 +83,7 @@ class Bus {
     auto reader = std::make_shared<Reader<T>>(topic, link_class, reader_context());
     reader->SetKeyFilter(options.keys);
     AttachReader(EndpointSpec{topic, std::type_index(typeid(T)), options}, reader);
+    RegisterReader(reader);
     return reader;
   }
 
@@ -84,6 +91,13 @@ class Bus {
   virtual bool WaitForMatched(std::chrono::milliseconds timeout) = 0;
   // True when every written sample is acknowledged by the matched readers; false on timeout.
   virtual bool WaitForAcknowledgments(std::chrono::milliseconds timeout) = 0;
+
+  // Lockstep: the first sim time not run; readers reject samples stamped at or after it
+  // (bus/sample_validation.h). Until it is set no stamp is too late.
+  void SetRunEnd(SimTime end) { run_end_ns_.store(end.ns()); }
+  // Statistics of every reader this bus created (bus/bus_stats.h). Call from the node thread
+  // (the one that calls Take), or after the run.
+  BusStats Stats() const;
 
   const BusConfig& config() const { return config_; }
   InputSignal& signal() { return signal_; }
@@ -99,9 +113,13 @@ class Bus {
 
  private:
   ReaderContext reader_context();
+  void RegisterReader(std::shared_ptr<const ReaderBase> reader);
 
   BusConfig config_;
   InputSignal signal_;
+  std::atomic<std::int64_t> run_end_ns_{std::numeric_limits<std::int64_t>::max()};
+  mutable std::mutex readers_mutex_;
+  std::vector<std::shared_ptr<const ReaderBase>> readers_;  // every reader created, for Stats
 };
 
 }  // namespace hpp

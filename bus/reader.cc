@@ -3,7 +3,15 @@
 #include <algorithm>
 #include <utility>
 
+#include <spdlog/spdlog.h>
+
 namespace hpp {
+namespace {
+
+constexpr std::uint64_t kRejectionsLoggedOneByOne = 5;
+constexpr std::int64_t kRejectSummaryIntervalNs = 10'000'000'000;  // wall, 10 s
+
+}  // namespace
 
 std::string MissingInput::ToString() const {
   std::string s = "topic '" + topic + "' key " + std::to_string(key) + " stamp " +
@@ -56,6 +64,65 @@ void ReaderBase::NoteArrivalLocked(std::uint32_t key, std::int64_t stamp_ns) {
   ++arrived_;
   auto [it, inserted] = highest_.try_emplace(key, stamp_ns);
   if (!inserted && stamp_ns > it->second) it->second = stamp_ns;
+}
+
+std::uint64_t ReaderBase::rejected_count() const {
+  std::lock_guard lock(mutex_);
+  std::uint64_t n = 0;
+  for (auto r : rejected_) n += r;
+  return n;
+}
+
+std::uint64_t ReaderBase::rejected_count(RejectReason reason) const {
+  std::lock_guard lock(mutex_);
+  return rejected_[static_cast<int>(reason)];
+}
+
+SampleCheck ReaderBase::AdmitLocked(std::uint32_t key, std::int64_t stamp_ns, std::uint64_t seq, SampleCheck content,
+                                    bool stamp_is_tick_time) {
+  if (stamp_is_tick_time && context_.mode == TimeMode::kLockstep) {
+    const std::int64_t end = context_.run_end_ns == nullptr ? std::numeric_limits<std::int64_t>::max()
+                                                            : context_.run_end_ns->load(std::memory_order_relaxed);
+    auto it = highest_.find(key);
+    const std::optional<std::int64_t> previous =
+        it == highest_.end() ? std::nullopt : std::optional<std::int64_t>(it->second);
+    const SampleCheck stamp = CheckStamp(stamp_ns, previous, end);
+    if (!stamp.ok()) {
+      ++arrived_;  // arrived, but no progress of its producer
+      NoteRejectedLocked(key, stamp_ns, seq, stamp);
+      return stamp;
+    }
+  }
+  NoteArrivalLocked(key, stamp_ns);  // progress even when the content is bad (see reader.h)
+  if (!content.ok()) NoteRejectedLocked(key, stamp_ns, seq, content);
+  return content;
+}
+
+void ReaderBase::NoteRejectedLocked(std::uint32_t key, std::int64_t stamp_ns, std::uint64_t seq,
+                                    const SampleCheck& check) {
+  ++rejected_[static_cast<int>(check.reason)];
+  std::uint64_t total = 0;
+  for (auto r : rejected_) total += r;
+  if (total <= kRejectionsLoggedOneByOne) {
+    spdlog::warn("bus: rejected a sample on '{}' ({}) key {} stamp {} seq {}: {} = {} is {}{}", topic_, link_class_, key,
+                 SimTime::FromNanoseconds(stamp_ns).ToString(), seq, check.field, check.value, ToString(check.reason),
+                 total == kRejectionsLoggedOneByOne ? " (further rejections on this input are summarised)" : "");
+    last_reject_summary_ns_ = SteadyNowNs();
+    rejects_at_last_summary_ = total;
+    return;
+  }
+  const std::int64_t now = SteadyNowNs();
+  if (now - last_reject_summary_ns_ >= kRejectSummaryIntervalNs) {
+    spdlog::warn("bus: '{}' ({}): {} samples rejected so far ({} since the last report; non-finite {}, out of range {}, "
+                 "past run end {}, replayed {}); last: key {} {} = {}",
+                 topic_, link_class_, total, total - rejects_at_last_summary_,
+                 rejected_[static_cast<int>(RejectReason::kNonFinite)],
+                 rejected_[static_cast<int>(RejectReason::kOutOfRange)],
+                 rejected_[static_cast<int>(RejectReason::kStampPastEnd)],
+                 rejected_[static_cast<int>(RejectReason::kStampNotIncreasing)], key, check.field, check.value);
+    last_reject_summary_ns_ = now;
+    rejects_at_last_summary_ = total;
+  }
 }
 
 }  // namespace hpp

@@ -14,6 +14,22 @@
 // every sample stamped <= t - base_step must have arrived (FirstMissing). Samples of one writer
 // arrive in order, so the highest stamp seen per key is the progress of that producer.
 //
+// Input hardening (SPEC §9, bus/sample_validation.h): PushRaw checks every sample before it is
+// queued or counted as progress. Choice for the lockstep barrier:
+//   * bad content (NaN/Inf, out of range): the sample is discarded (never delivered by Take, so
+//     the node holds its last valid value) but it still counts as progress of its producer: its
+//     stamp proves the producer finished that tick, so FirstMissing does not wait for a sample
+//     that will never come again (no deadlock, no grace timeout for a bad value);
+//   * bad stamp (lockstep: >= run end, or not after the key's previous stamp): discarded and NOT
+//     progress (a replayed or future stamp proves nothing about the producer's current tick).
+// Rejections are counted per reason (rejected_count) and logged: the first few of each reader one
+// by one, then a summary at most every 10 s of wall time. TakeArrivedRaw (recorder, lifecycle)
+// still returns rejected samples: the record is the ground truth of what was sent.
+//
+// Statistics (R-T3): each sample delivered by Take adds its one-way latency wall_recv_ns -
+// wall_send_ns to latency_histogram() and the delay drawn by the link model for it to
+// injected_delay_histogram() (both per reader = per link class of this input).
+//
 // Threads: PushRaw may run on any thread (a DDS listener); all other members are for the one
 // node thread that owns the reader.
 
@@ -30,9 +46,11 @@
 
 #include "bus/counter_random.h"
 #include "bus/input_signal.h"
+#include "bus/latency_histogram.h"
 #include "bus/link_model.h"
 #include "bus/message_traits.h"
 #include "bus/node_schedule.h"
+#include "bus/sample_validation.h"
 #include "core/time/sim_time.h"
 
 namespace hpp {
@@ -47,6 +65,8 @@ struct ReaderContext {
   TimeMode mode = TimeMode::kLockstep;
   double speed_factor = 1.0;
   InputSignal* signal = nullptr;
+  // First sim time not run (lockstep stamp rule); null or INT64_MAX: unknown, not checked.
+  const std::atomic<std::int64_t>* run_end_ns = nullptr;
 };
 
 struct MissingInput {
@@ -86,12 +106,23 @@ class ReaderBase {
   // Requested-deadline misses reported by the transport (DDS deadline QoS, real-time mode).
   std::uint64_t deadline_missed_count() const { return deadline_missed_.load(); }
   void NoteDeadlineMissed(std::uint64_t total) { deadline_missed_.store(total); }
+  // Samples rejected by the input checks (bus/sample_validation.h), in total and per reason.
+  std::uint64_t rejected_count() const;
+  std::uint64_t rejected_count(RejectReason reason) const;
+  // Node thread: latencies of the samples delivered by Take so far.
+  const LatencyHistogram& latency_histogram() const { return latency_; }
+  const LatencyHistogram& injected_delay_histogram() const { return injected_; }
 
   // Transport side: a copy of one sample of the reader's type (any thread).
   virtual void PushRaw(const void* sample, std::int64_t wall_arrival_ns) = 0;
 
  protected:
   void NoteArrivalLocked(std::uint32_t key, std::int64_t stamp_ns);
+  // Applies the lockstep stamp rule to a sample whose content check gave `content`; returns the
+  // final verdict and records progress (see the header comment) and the rejection.
+  SampleCheck AdmitLocked(std::uint32_t key, std::int64_t stamp_ns, std::uint64_t seq, SampleCheck content,
+                          bool stamp_is_tick_time);
+  void NoteRejectedLocked(std::uint32_t key, std::int64_t stamp_ns, std::uint64_t seq, const SampleCheck& check);
 
   std::string topic_;
   std::string link_class_;
@@ -104,6 +135,11 @@ class ReaderBase {
   std::uint64_t dropped_ = 0;
   std::atomic<std::uint64_t> deadline_missed_{0};
   std::atomic<std::uint64_t> filtered_out_{0};
+  std::uint64_t rejected_[kRejectReasonCount] = {};  // guarded by mutex_
+  std::int64_t last_reject_summary_ns_ = 0;          // steady clock; guarded by mutex_
+  std::uint64_t rejects_at_last_summary_ = 0;        // guarded by mutex_
+  LatencyHistogram latency_;   // node thread
+  LatencyHistogram injected_;  // node thread
 };
 
 template <BusMessage T>
@@ -114,6 +150,7 @@ class Reader final : public ReaderBase {
     std::int64_t visible_ns;       // lockstep: sim ns; real-time: steady-clock ns
     std::int64_t wall_arrival_ns;  // wall clock when the transport handed the sample over
     std::int64_t wall_recv_ns;     // wall clock at delivery to the node by Take (after any hold)
+    std::int64_t delay_ns = 0;     // delay drawn by the link model (sim ns)
   };
 
   using ReaderBase::ReaderBase;
@@ -124,10 +161,11 @@ class Reader final : public ReaderBase {
       filtered_out_.fetch_add(1);
       return;
     }
+    const SampleCheck content = ValidateSample(s);
     {
       std::lock_guard lock(mutex_);
-      inbox_.push_back({s, SteadyNowNs(), wall_arrival_ns});
-      NoteArrivalLocked(s.id(), s.stamp_ns());
+      const SampleCheck verdict = AdmitLocked(s.id(), s.stamp_ns(), s.seq(), content, kStampIsTickTime<T>);
+      inbox_.push_back({s, SteadyNowNs(), wall_arrival_ns, verdict.ok()});
     }
     if (context_.signal != nullptr) context_.signal->Notify();
   }
@@ -147,11 +185,16 @@ class Reader final : public ReaderBase {
       return a.sample.seq() < b.sample.seq();
     });
     const std::int64_t wall = WallNowNs();
-    for (auto& i : out_) i.wall_recv_ns = wall;
+    for (auto& i : out_) {
+      i.wall_recv_ns = wall;
+      latency_.Add(wall - i.sample.wall_send_ns());
+      injected_.Add(i.delay_ns);
+    }
     return out_;
   }
 
-  // Everything that has arrived, in arrival order, bypassing the link model (lifecycle).
+  // Everything that has arrived, in arrival order, bypassing the link model and the input
+  // checks (lifecycle, recorder).
   std::vector<T> TakeArrivedRaw() {
     std::vector<T> out;
     std::lock_guard lock(mutex_);
@@ -167,6 +210,7 @@ class Reader final : public ReaderBase {
     T sample;
     std::int64_t steady_ns;
     std::int64_t wall_ns;
+    bool valid;  // passed the input checks
   };
 
   void Drain() {
@@ -175,6 +219,7 @@ class Reader final : public ReaderBase {
       scratch_.swap(inbox_);
     }
     for (auto& a : scratch_) {
+      if (!a.valid) continue;  // rejected in PushRaw (counted and logged there)
       const std::uint32_t key = a.sample.id();
       auto& link = links_[key];
       if (link.hash == 0) {  // first sample of this link: hash its name, cache the model lookup
@@ -194,7 +239,7 @@ class Reader final : public ReaderBase {
         visible = a.steady_ns + static_cast<std::int64_t>(static_cast<double>(d.delay_ns) / context_.speed_factor);
       }
       visible = ApplyKeepOrder(model, link.order, visible);
-      pending_.push_back({std::move(a.sample), visible, a.wall_ns, 0});
+      pending_.push_back({std::move(a.sample), visible, a.wall_ns, 0, d.delay_ns});
     }
     scratch_.clear();
   }

@@ -49,6 +49,7 @@ class ProducerNode final : public LockstepNode {
       msg::MeterSample m;
       m.id(key);
       m.p_mw(static_cast<double>(t.DivFloor(schedule_.period)));
+      m.f_hz(50.0);  // a plausible frequency: readers reject implausible samples
       writer_.Write(m, t);
     }
   }
