@@ -60,7 +60,36 @@ void AssetDevice::Initialise(double p_setpoint_mw) {
              device_);
 }
 
+void AssetDevice::Trip() {
+  tripped_ = true;
+  out_ = {0.0, 0.0, 0.0, out_.soc_pu};
+}
+
+void AssetDevice::Reconnect(double t_s) {
+  tripped_ = false;
+  std::visit(Overloaded{
+                 [&](Wt& d) {
+                   const double v = d.wind.At(t_s);
+                   d.state = d.model.SteadyState(v, 0.0);
+                   const auto o = d.model.Output(d.state, v);
+                   out_ = {o.p_mw, o.p_available_mw, 0.0, 0.0};
+                 },
+                 [&](Pv& d) {
+                   PvBlockInput in{0.0, d.irradiance.At(t_s), d.ambient_c};
+                   d.state = d.model.InitialState(in);
+                   const auto o = d.model.Step(d.state, in, 0.0);
+                   out_ = {o.p_mw, o.p_available_mw, 0.0, 0.0};
+                 },
+                 [&](Es& d) {
+                   const auto o = d.model.Step(d.state, 0.0, 0.0);
+                   out_ = {o.p_mw, o.p_discharge_available_mw, -o.p_charge_available_mw, o.soc};
+                 },
+             },
+             device_);
+}
+
 AssetDeviceOutput AssetDevice::Step(double p_order_mw, double t_s, double dt_s) {
+  if (tripped_) return out_;
   std::visit(Overloaded{
                  [&](Wt& d) {
                    const auto o = d.model.Step(d.state, d.wind.At(t_s), p_order_mw, dt_s);

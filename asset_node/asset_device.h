@@ -25,6 +25,13 @@ class AssetDevice {
 
   // Steady state at t = 0 delivering min(p_setpoint_mw, available).
   void Initialise(double p_setpoint_mw);
+  // Trip (asset_trip fault): the device is disconnected; until Reconnect every Step leaves the
+  // physics untouched and the output is 0 (power, available, minimum; ES keeps its SOC).
+  void Trip();
+  // Back on line at t_s: WT and PV restart in steady state at zero order in the environment of
+  // t_s, the battery from its SOC at zero power.
+  void Reconnect(double t_s);
+  bool tripped() const { return tripped_; }
   // Advances by dt_s with the order held; t_s is the time at the start of the step (for the
   // environment series).
   AssetDeviceOutput Step(double p_order_mw, double t_s, double dt_s);
@@ -50,6 +57,7 @@ class AssetDevice {
   };
   std::variant<Wt, Pv, Es> device_;
   AssetDeviceOutput out_;
+  bool tripped_ = false;
 };
 
 }  // namespace hpp

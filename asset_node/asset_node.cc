@@ -41,12 +41,13 @@ AssetNode::AssetNode(const Scenario& sc, const OperatingPoint& start, std::uint3
       info_(start.asset(asset_id).info),
       schedule_{sc.timing.asset_period, kZeroTime},
       substep_(sc.timing.physics_substep),
-      device_(info_.kind, sc.plant(info_.plant).assets),
+      device_(info_.kind, sc.AssetSpecOf(asset_id)),
       controller_(ControllerParams(sc, start.asset(asset_id))),
       pll_(sc.grid.pll),
       f_grid_hz_(sc.grid.power_system.f_nominal_hz),
       f_local_hz_(f_grid_hz_),
       setpoint_mw_(start.asset(asset_id).p_setpoint_mw),
+      faults_(sc.FaultsOfAsset(asset_id)),
       measurement_(bus.CreateWriter<msg::AssetMeasurement>(
           kTopicAssetMeasurement, Peers(Topology(sc).readers_of_asset_measurement()))),
       diagnostics_(bus.CreateWriter<msg::AssetDiagnostics>(
@@ -100,10 +101,35 @@ void AssetNode::ApplyReference(const msg::AssetReference& ref) {
   if (changed) controller_.ReplaceFcSettings(next);
 }
 
+void AssetNode::ApplyFaults(SimTime t) {
+  bool malfunction = false;
+  bool trip = false;
+  for (const auto& f : faults_) {
+    if (!f.ActiveAt(t)) continue;
+    malfunction = malfunction || f.kind == FaultKind::kFcMalfunction;
+    trip = trip || f.kind == FaultKind::kAssetTrip;
+  }
+  if (malfunction != controller_.fc().settings().malfunction) {
+    AssetFcSettings s = controller_.fc().settings();
+    s.malfunction = malfunction;
+    controller_.ReplaceFcSettings(s);
+  }
+  if (trip && !device_.tripped()) {
+    device_.Trip();
+    last_ = {};
+  } else if (!trip && device_.tripped()) {
+    device_.Reconnect(t.seconds());
+    controller_.Reset(controller_state_, 0.0);
+    last_ = {};
+  }
+}
+
 void AssetNode::Tick(SimTime t) {
-  // 1. Inputs visible now.
+  // 1. Inputs visible now, faults due now.
   if (const auto* f = LatestOf(grid_frequency_->Take(t), kHppId)) f_grid_hz_ = f->f_hz();
   if (const auto* ref = LatestOf(reference_->Take(t), info_.id)) ApplyReference(*ref);
+  if (!faults_.empty()) ApplyFaults(t);
+  const bool tripped = device_.tripped();
 
   // 2. Outputs of time t.
   const AssetDeviceOutput& dev = device_.output();
@@ -113,7 +139,7 @@ void AssetNode::Tick(SimTime t) {
   m.p_available_mw(dev.p_available_mw);
   m.p_min_mw(dev.p_min_mw);
   m.soc_pu(dev.soc_pu);
-  m.status(StatusOf(last_, dev));
+  m.status(tripped ? msg::ASSET_STATUS_TRIPPED : StatusOf(last_, dev));
   m.status_code(last_.watchdog_tripped ? 1u : 0u);
   m.f_hz(f_local_hz_);
   measurement_.Write(m, t);
@@ -133,6 +159,7 @@ void AssetNode::Tick(SimTime t) {
     const double t_s = (t + substep_ * k).seconds();
     const double f_local = pll_.Step(pll_state_, f_grid_hz_, dt_s);
     f_local_hz_ = f_local;
+    if (tripped) continue;  // disconnected: controller and device frozen, output 0
     AssetControllerInput in;
     in.setpoint_mw = setpoint_mw_;
     in.setpoint_received = new_setpoint_;

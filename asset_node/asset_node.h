@@ -11,9 +11,19 @@
 //      held grid frequency, asset controller (P_order = C_A1(P*) + P_d, then C_A2) and device.
 // FFR/FCR use only the local frequency: no communication is involved. Without new references
 // the controller holds the last setpoint (or ramps to the safe one after its timeout).
+//
+// Faults (Scenario::FaultsOfAsset, checked at the start of every tick t, so they act from the
+// first tick >= at_s and end at the first tick >= until_s):
+//   fc_malfunction  the FC settings get malfunction = true (P_d = 0; the diagnostics topic
+//                   reports the flag; the plant is not told);
+//   asset_trip      the device is disconnected (AssetDevice::Trip): P, available and minimum
+//                   power 0, status TRIPPED, P_d 0, controller frozen; at until_s it reconnects
+//                   (device from zero order, setpoint path reset to 0, FFR re-armed).
+// Wind and irradiance drops are in the device's environment series (Scenario::AssetSpecOf).
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "asset_node/asset_device.h"
 #include "bus/bus.h"
@@ -39,6 +49,7 @@ class AssetNode final : public EmulatorNode {
  private:
   AssetFcSettings SettingsFrom(const msg::AssetReference& ref) const;
   void ApplyReference(const msg::AssetReference& ref);
+  void ApplyFaults(SimTime t);
 
   const Scenario& scenario_;
   AssetInfo info_;
@@ -54,6 +65,7 @@ class AssetNode final : public EmulatorNode {
   double setpoint_mw_;
   bool new_setpoint_ = false;
   AssetControllerOutput last_;
+  std::vector<FaultSpec> faults_;  // this asset's malfunctions and trips
 
   std::shared_ptr<Reader<msg::GridFrequency>> grid_frequency_;
   std::shared_ptr<Reader<msg::AssetReference>> reference_;

@@ -38,7 +38,7 @@ GridNode::GridNode(const Scenario& sc, const OperatingPoint& start, Bus& bus)
   auto add_meter = [&](std::uint32_t id, double rating_mw) {
     PocMeter meter(MeterParams(sc, rating_mw));
     PocMeterState st = meter.InitialState(DeriveSeed(sc.seed, 0x6d657465720000ULL + id));
-    meters_.push_back({id, meter, st});
+    meters_.push_back({id, meter, st, sc.FaultsOfMeter(id), 0.0, 0.0, false});
   };
   add_meter(kHppId, sc.hpp.rating_mw);
   for (PlantId p : topology_.plants) add_meter(PlantEntityId(p), sc.PlantRatingMw(p));
@@ -72,8 +72,26 @@ void GridNode::Tick(SimTime t) {
   for (auto& m : meters_) {
     msg::MeterSample s;
     s.id(m.id);
-    s.p_mw(m.meter.Step(m.state, sums[m.id], dt_s));
-    s.f_hz(out.f_hz);
+    double p_mw = m.meter.Step(m.state, sums[m.id], dt_s);
+    double f_hz = out.f_hz;
+    bool frozen = false;
+    for (const auto& fault : m.faults) {
+      if (!fault.ActiveAt(t)) continue;
+      frozen = frozen || fault.kind == FaultKind::kMeterFreeze;
+      if (fault.kind == FaultKind::kMeterBias) {
+        p_mw += fault.p_bias_mw;
+        f_hz += fault.f_bias_hz;
+      }
+    }
+    if (frozen && m.published) {
+      p_mw = m.last_p_mw;
+      f_hz = m.last_f_hz;
+    }
+    m.last_p_mw = p_mw;
+    m.last_f_hz = f_hz;
+    m.published = true;
+    s.p_mw(p_mw);
+    s.f_hz(f_hz);
     meter_out_.Write(s, t);
   }
   msg::OperatorCommand cmd;

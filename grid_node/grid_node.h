@@ -10,6 +10,11 @@
 //      limited noise; id 0 = HPP, 1..3 = plants) and the operator command (AGC flag, P_FRR_set);
 //   3. integrate the power system over [t, t + period) with the HPP injection held (RK4 in
 //      sub-steps of at most 1 ms; load steps, AGC start and unit trips land on their exact time).
+//
+// Meter faults (Scenario::FaultsOfMeter) act on the published sample of the meter from the first
+// tick >= at_s to the first tick >= until_s: meter_freeze repeats the last published sample (p and
+// f; the noise stream keeps running underneath), meter_bias adds (p_bias_mw, f_bias_hz). A frozen
+// meter ignores biases; when it thaws it publishes live values again.
 
 #include <array>
 #include <map>
@@ -42,6 +47,10 @@ class GridNode final : public EmulatorNode {
     std::uint32_t id;
     PocMeter meter;
     PocMeterState state;
+    std::vector<FaultSpec> faults;  // freeze / bias of this meter
+    double last_p_mw = 0.0;         // last published sample (held by a freeze)
+    double last_f_hz = 0.0;
+    bool published = false;
   };
 
   const Scenario& scenario_;
