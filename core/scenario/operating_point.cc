@@ -41,7 +41,7 @@ OperatingPoint InitialOperatingPoint(const Scenario& sc) {
   for (const AssetInfo& info : sc.Assets()) {
     AssetOperatingPoint a;
     a.info = info;
-    const AssetGroupSpec& g = sc.plant(info.plant).assets;
+    const AssetGroupSpec g = sc.AssetSpecOf(info.id);  // with wind/irradiance drops at t = 0
     switch (info.kind) {
       case AssetKind::kWt:
         a.p_available_mw = WindTurbine(g.wt).AvailablePowerMw(g.wind_speed_m_s.front().second);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/physics/wind/wind_turbine.h"
+#include "core/scenario/operating_point.h"
 #include "core/scenario/scenario.h"
 
 namespace hpp {
@@ -188,6 +189,11 @@ TEST(ScenarioFaultsTest, WindDropChangesOnlyTheChosenTurbines) {
   EXPECT_NEAR(hit.At(12.0), 9.0, 1e-12);
   EXPECT_NEAR(hit.At(20.0), 6.0, 1e-12);
   EXPECT_NEAR(other.At(20.0), 12.0, 1e-12);
+  // A drop at t = 0 is already in the initial operating point.
+  const OperatingPoint op = InitialOperatingPoint(Parse("  - {at_s: 0, kind: wind_drop, assets: [wt03], to_m_s: 7}\n"));
+  const WindTurbine wt(dut.plant(PlantId::kWpp).assets.wt);
+  EXPECT_NEAR(op.asset(1003).p_available_mw, wt.AvailablePowerMw(7.0), 1e-12);
+  EXPECT_NEAR(op.asset(1001).p_available_mw, wt.AvailablePowerMw(12.0), 1e-12);
   // plant: wpp = every turbine.
   EXPECT_THAT(Parse("  - {at_s: 10, kind: wind_drop, plant: wpp, to_m_s: 6}\n").faults[0].asset_ids,
               ElementsAre(1001u, 1002u, 1003u, 1004u));
