@@ -23,6 +23,7 @@
 #include "dds/domain_id.h"
 #include "host/topology.h"
 #include "launch/inprocess_run.h"
+#include "launch/node_stats.h"
 #include "launch/process_supervisor.h"
 #include "launch/progress.h"
 #include "launch/run_summary.h"
@@ -66,6 +67,7 @@ struct MultiProcessOutcome {
   bool ok = true;
   std::string failure;
   nlohmann::json processes = nlohmann::json::array();
+  std::vector<std::pair<std::string, std::string>> stats_files;  // (node, --stats-out path)
 };
 
 MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& scenario_file,
@@ -94,6 +96,11 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
   for (hpp::PlantId p : topo.plants) specs.push_back(spec(hpp::PlantName(p), "plant_node", {"--plant", hpp::PlantName(p)}));
   for (const auto& a : sc.Assets()) {
     specs.push_back(spec(a.name, "asset_node", {"--id", std::to_string(a.id), "--kind", hpp::ToString(a.kind)}));
+  }
+  for (auto& s : specs) {  // every node host writes its run statistics (launch/node_stats.h)
+    if (s.name == "recorder") continue;
+    outcome.stats_files.emplace_back(s.name, logs + "/" + s.name + ".stats.json");
+    s.argv.insert(s.argv.end(), {"--stats-out", outcome.stats_files.back().second});
   }
 
   // The launcher watches the grid frequency for the progress bar (a passive participant).
@@ -168,6 +175,9 @@ int main(int argc, char** argv) {
       ->type_name("KEY=V1,V2,...");
   app.add_option("--jobs", jobs, "studies and sweeps: cases run at the same time")->check(CLI::Range(1, 16));
   app.add_flag("--resume", resume, "studies and sweeps: keep the cases of --out whose summary says complete");
+  std::string study_base;
+  app.add_option("--base", study_base, "studies: run on this scenario instead of the study's own (e.g. the small plant)")
+      ->check(CLI::ExistingFile);
   CLI11_PARSE(app, argc, argv);
   spdlog::set_pattern("[%H:%M:%S.%e] [hpp_launch] [%l] %v");
 
@@ -177,6 +187,7 @@ int main(int argc, char** argv) {
     if (is_study || !sweeps.empty()) {
       hpp::StudySpec study = is_study ? hpp::LoadStudy(scenario_path) : hpp::SweepStudy(scenario_path, sweeps);
       if (is_study) hpp::AddSweeps(study, sweeps);
+      if (!study_base.empty()) study.scenario_path = study_base;
       study.sets.insert(study.sets.end(), overrides.begin(), overrides.end());
       hpp::StudyRunOptions o;
       o.out_dir = out_dir.empty() ? DefaultOutDir(study.name) : out_dir;
@@ -246,6 +257,7 @@ int main(int argc, char** argv) {
     }
     summary["processes"] = outcome.processes;
     summary["domain_id"] = d;
+    hpp::AddToSummary(summary, hpp::MergeNodeStatsFiles(outcome.stats_files));
   }
   progress.Finish();
   const double wall_s = WallSeconds(t0);

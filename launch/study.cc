@@ -65,7 +65,9 @@ void CheckSpec(const StudySpec& spec, const std::string& where) {
     if (it == spec.variables.end()) {
       throw ConfigError(where + ": reference names '" + name + "', which is not a variable of the study");
     }
-    if (std::find(it->values.begin(), it->values.end(), value) == it->values.end()) {
+    bool found = false;
+    for (std::size_t i = 0; i < it->values.size(); ++i) found = found || it->Label(i) == value;
+    if (!found) {
       throw ConfigError(where + ": reference " + name + "=" + value + " is not among the values of '" + name + "'");
     }
   }
@@ -98,6 +100,10 @@ StudySpec LoadStudy(const std::string& path) {
     sv.values = v.Strings("values");
     sv.sets = v.Strings("sets");
     if (sv.values.empty()) v.Fail("values", "expected at least one value");
+    if (v.Has("labels")) {
+      sv.labels = v.Strings("labels");
+      if (sv.labels.size() != sv.values.size()) v.Fail("labels", "expected one label per value");
+    }
     for (const auto& t : sv.sets) {
       if (t.find('=') == std::string::npos || t.find("{}") == std::string::npos) {
         v.Fail("sets", "each entry must look like key.path=...{}..., got '" + t + "'");
@@ -144,6 +150,7 @@ void AddSweeps(StudySpec& spec, const std::vector<std::string>& sweeps) {
                              [&](const StudyVariable& x) { return x.name == v.name; });
     if (same != spec.variables.end()) {
       same->values = v.values;  // the command line replaces the file's values
+      same->labels.clear();
     } else {
       spec.variables.push_back(std::move(v));
     }
@@ -162,15 +169,16 @@ std::vector<StudyCase> ExpandStudy(const StudySpec& spec) {
     StudyCase c;
     c.index = static_cast<int>(cases.size());
     c.overrides = spec.sets;
-    char prefix[16];
-    std::snprintf(prefix, sizeof prefix, "%02d", c.index);
-    std::string folder = std::string("cases/") + prefix;
+    char folder_buf[32];
+    std::snprintf(folder_buf, sizeof folder_buf, "cases/%02d", c.index);
+    std::string folder(folder_buf);
     for (std::size_t i = 0; i < spec.variables.size(); ++i) {
       const StudyVariable& v = spec.variables[i];
       const std::string& value = v.values[digit[i]];
-      c.values.emplace_back(v.name, value);
+      c.values.emplace_back(v.name, v.Label(digit[i]));
       for (const auto& t : v.sets) c.overrides.push_back(Substitute(t, value));
-      folder += "_" + Sanitize(v.name.substr(v.name.rfind('.') + 1)) + "=" + Sanitize(value);
+      folder.append(1, '_').append(Sanitize(v.name.substr(v.name.rfind('.') + 1)));
+      folder.append(1, '=').append(Sanitize(v.Label(digit[i])));
     }
     c.folder = folder;
     if (!spec.reference.empty()) {
@@ -178,8 +186,9 @@ std::vector<StudyCase> ExpandStudy(const StudySpec& spec) {
       for (std::size_t i = 0; i < spec.variables.size(); ++i) {
         const auto it = spec.reference.find(spec.variables[i].name);
         if (it == spec.reference.end()) continue;
-        const auto& vals = spec.variables[i].values;
-        ref[i] = static_cast<std::size_t>(std::find(vals.begin(), vals.end(), it->second) - vals.begin());
+        for (std::size_t k = 0; k < spec.variables[i].values.size(); ++k) {
+          if (spec.variables[i].Label(k) == it->second) ref[i] = k;
+        }
       }
       c.reference_index = case_of(ref);
     }
@@ -202,7 +211,7 @@ std::vector<StudyCase> ExpandStudy(const StudySpec& spec) {
 }
 
 std::vector<std::pair<double, double>> ReadMeterSeries(const std::string& run_dir, unsigned meter_id) {
-  const std::string path = run_dir + "/record/meter.csv";
+  const std::string path = run_dir + "/record/meter_sample.csv";
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read " + path);
   std::string line;
@@ -356,12 +365,25 @@ void WriteStudyTable(const StudySpec& spec, const std::vector<StudyCase>& cases,
       if (std::find(columns.begin(), columns.end(), k) == columns.end()) columns.push_back(k);
     }
   }
-  // nlohmann::json orders keys alphabetically: put case and the variables first.
+  // nlohmann::json orders keys alphabetically: case and the variables first, then the metrics in
+  // the order a reader looks for them, then the rest.
   std::vector<std::string> ordered = {"case"};
   for (const auto& v : spec.variables) ordered.push_back(v.name);
-  for (const auto& c : columns) {
-    if (std::find(ordered.begin(), ordered.end(), c) == ordered.end()) ordered.push_back(c);
+  const char* const kFirst[] = {"complete", "rise_time_s", "deviation_rms_mw", "deviation_max_mw", "nadir_hz",
+                                "rocof_max_hz_per_s", "response_energy_30s_mws", "counteraction_mwh"};
+  const auto add = [&](const std::string& c) {
+    if (std::find(columns.begin(), columns.end(), c) != columns.end() &&
+        std::find(ordered.begin(), ordered.end(), c) == ordered.end()) {
+      ordered.push_back(c);
+    }
+  };
+  for (const char* c : kFirst) add(c);
+  for (const char* prefix : {"frob_rmse_", "stability_", "nordic_"}) {
+    for (const auto& c : columns) {
+      if (c.rfind(prefix, 0) == 0) add(c);
+    }
   }
+  for (const auto& c : columns) add(c);
   std::ofstream csv(study_dir + "/table.csv"), md(study_dir + "/table.md");
   if (!csv || !md) throw std::runtime_error("cannot write the table in " + study_dir);
   for (std::size_t i = 0; i < ordered.size(); ++i) csv << (i ? "," : "") << CsvCell(ordered[i]);
@@ -389,7 +411,7 @@ void WriteStudyTable(const StudySpec& spec, const std::vector<StudyCase>& cases,
   study["deviation_meter"] = spec.deviation_meter;
   study["reference"] = spec.reference;
   nlohmann::json vars = nlohmann::json::array();
-  for (const auto& v : spec.variables) vars.push_back({{"name", v.name}, {"values", v.values}, {"sets", v.sets}});
+  for (const auto& v : spec.variables) vars.push_back({{"name", v.name}, {"values", v.values}, {"labels", v.labels}, {"sets", v.sets}});
   study["variables"] = vars;
   nlohmann::json cs = nlohmann::json::array();
   for (std::size_t i = 0; i < cases.size(); ++i) {

@@ -16,6 +16,8 @@
 //       T_cd_s:
 //         values: [0, 0.1, 1, 2]
 //         sets: ["links.plant->asset.delay_s={}"]
+//       (a value may be a whole YAML map, "{t_cc_msc_s: 0.1, kp_pc_msc: 0.15}", with
+//        `labels: [upper, ...]` naming each value for tables and folders)
 //     reference: {strategy: open_loop}      # optional: the case each case is compared with
 //     deviation_meter: hpp                  # meter compared against the reference (hpp|wpp|spp|ess)
 //     paper:                                # optional: the paper's numbers for the report
@@ -40,7 +42,9 @@ namespace hpp {
 
 struct StudyVariable {
   std::string name;
-  std::vector<std::string> values;  // as written in the file (YAML scalars)
+  std::vector<std::string> values;  // as written in the file (YAML scalars or flow maps)
+  std::vector<std::string> labels;  // names shown in tables, folders and `reference` (default: values)
+  const std::string& Label(std::size_t i) const { return labels.empty() ? values[i] : labels[i]; }
   std::vector<std::string> sets;    // override templates with {}
 };
 
@@ -65,7 +69,7 @@ struct StudySpec {
 
 struct StudyCase {
   int index = 0;                                     // 0-based, in product order
-  std::vector<std::pair<std::string, std::string>> values;  // (variable, value) in variable order
+  std::vector<std::pair<std::string, std::string>> values;  // (variable, label) in variable order
   std::vector<std::string> overrides;                // study sets + variable sets
   std::string folder;                                // "cases/03_architecture=centralized_T_cd_s=1"
   std::optional<int> reference_index;                // case to compare with
@@ -92,7 +96,7 @@ nlohmann::json CaseRow(const StudySpec& spec, const StudyCase& c, const std::str
 void WriteStudyTable(const StudySpec& spec, const std::vector<StudyCase>& cases,
                      const std::vector<nlohmann::json>& rows, const std::string& study_dir);
 
-// P(t) of one meter from a run folder's record/meter.csv: (t_s, p_mw) sorted by time.
+// P(t) of one meter from a run folder's record/meter_sample.csv: (t_s, p_mw) sorted by time.
 std::vector<std::pair<double, double>> ReadMeterSeries(const std::string& run_dir, unsigned meter_id);
 
 }  // namespace hpp
