@@ -15,6 +15,12 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// Times in seconds are capped so that they fit the int64 ns SimTime (about 292 years) with a
+// located error instead of SimTime's own unlocated throw.
+constexpr double kMaxSeconds = 1e9;
+Range TimeRange() { return Range::Closed(0.0, kMaxSeconds); }
+Range PositiveTimeRange() { return {0.0, kMaxSeconds, true, false}; }
+
 const std::vector<std::string> kStrategyNames = {"frob", "open_loop", "model_based", "none"};
 
 Strategy ParseStrategy(const std::string& s) { return ParseCompensationStrategy(s); }
@@ -22,7 +28,7 @@ Strategy ParseStrategy(const std::string& s) { return ParseCompensationStrategy(
 // A SimTime from seconds that must be a positive multiple of `step` (if given).
 SimTime ReadPeriod(const ConfigNode& n, std::string_view key, SimTime fallback,
                    std::optional<SimTime> step) {
-  const double s = n.Number(key, fallback.seconds(), Range::Positive());
+  const double s = n.Number(key, fallback.seconds(), PositiveTimeRange());
   const SimTime t = SimTime::FromSeconds(s);
   if (t.ns() <= 0) n.Fail(key, "must be at least 1 ns");
   if (step && !t.IsMultipleOf(*step)) {
@@ -144,7 +150,7 @@ LinkModelParams ReadLinkModel(const ConfigNode& n) {
   const int kinds = int(n.Has("delay_s")) + int(n.Has("uniform_delay_s")) + int(n.Has("trace"));
   if (kinds > 1) n.Fail("", "give only one of delay_s, uniform_delay_s, trace");
   if (n.Has("uniform_delay_s")) {
-    const auto v = n.Numbers("uniform_delay_s", Range::NonNegative());
+    const auto v = n.Numbers("uniform_delay_s", TimeRange());
     if (v.size() != 2 || !(v[0] <= v[1])) n.Fail("uniform_delay_s", "expected [T1, T2] with 0 <= T1 <= T2");
     m.delay_kind = DelayKind::kUniform;
     m.min_delay_ns = SimTime::FromSeconds(v[0]).ns();
@@ -157,14 +163,14 @@ LinkModelParams ReadLinkModel(const ConfigNode& n) {
       n.Fail("trace", e.what());
     }
   } else {
-    m.delay_ns = SimTime::FromSeconds(n.Number("delay_s", 0.0, Range::NonNegative())).ns();
+    m.delay_ns = SimTime::FromSeconds(n.Number("delay_s", 0.0, TimeRange())).ns();
   }
   m.keep_order = n.Bool("keep_order", false);
   m.loss_probability = n.Number("loss", 0.0, Range::Closed(0.0, 1.0));
   for (const auto& w : n.Sequence("outages")) {
     OutageWindow o;
-    o.start_ns = SimTime::FromSeconds(w.Number("from_s", Range::NonNegative())).ns();
-    o.end_ns = SimTime::FromSeconds(w.Number("to_s", Range::NonNegative())).ns();
+    o.start_ns = SimTime::FromSeconds(w.Number("from_s", TimeRange())).ns();
+    o.end_ns = SimTime::FromSeconds(w.Number("to_s", TimeRange())).ns();
     if (!(o.end_ns > o.start_ns)) w.Fail("to_s", "must be after from_s");
     m.outages.push_back(o);
   }
@@ -246,7 +252,7 @@ std::optional<SimTime> ReadUntil(const ConfigNode& e, SimTime at, bool required)
     e.Number("until_s", 0.0);  // known key (hints)
     return std::nullopt;
   }
-  const SimTime until = SimTime::FromSeconds(e.Number("until_s", Range::NonNegative()));
+  const SimTime until = SimTime::FromSeconds(e.Number("until_s", TimeRange()));
   if (!(until > at)) e.Fail("until_s", "must be after at_s (" + SecondsText(at) + "), got " + SecondsText(until));
   return until;
 }
@@ -378,10 +384,10 @@ LinkFault ReadLinkFault(const ConfigNode& e, const std::string& kind, SimTime at
       e.Fail(constant ? "uniform_delay_s" : "delay_s", "give exactly one of delay_s or uniform_delay_s");
     }
     if (constant) {
-      f.delay_ns = SimTime::FromSeconds(e.Number("delay_s", Range::NonNegative())).ns();
+      f.delay_ns = SimTime::FromSeconds(e.Number("delay_s", TimeRange())).ns();
     } else {
       e.Number("delay_s", 0.0);
-      const auto v = e.Numbers("uniform_delay_s", Range::NonNegative());
+      const auto v = e.Numbers("uniform_delay_s", TimeRange());
       if (v.size() != 2 || !(v[0] <= v[1])) e.Fail("uniform_delay_s", "expected [T1, T2] with 0 <= T1 <= T2");
       f.uniform_ns = std::make_pair(SimTime::FromSeconds(v[0]).ns(), SimTime::FromSeconds(v[1]).ns());
     }
@@ -737,7 +743,7 @@ Scenario ReadScenario(ConfigNode& root, const std::string& source) {
   for (std::size_t index = 0; index < event_nodes.size(); ++index) {
     const ConfigNode& e = event_nodes[index];
     EventSpec ev;
-    const double at_s = e.Number("at_s", Range::NonNegative());
+    const double at_s = e.Number("at_s", TimeRange());
     ev.at = SimTime::FromSeconds(at_s);
     if (ev.at >= sc.timing.duration) e.Fail("at_s", "event lies at or after the end of the run (duration_s)");
     const std::string kind = e.Choice("kind", kinds);
@@ -760,12 +766,12 @@ Scenario ReadScenario(ConfigNode& root, const std::string& source) {
       fault.kind = FaultKind::kWindDrop;
       fault.asset_ids = ReadAssetTargets(e, sc, index, {"wpp"}, AssetKind::kWt);
       fault.to_value = e.Number("to_m_s", Range::NonNegative());
-      fault.ramp_s = e.Number("ramp_s", 0.0, Range::NonNegative());
+      fault.ramp_s = e.Number("ramp_s", 0.0, TimeRange());
     } else if (kind == "irradiance_drop") {
       fault.kind = FaultKind::kIrradianceDrop;
       fault.asset_ids = ReadAssetTargets(e, sc, index, {"spp"}, AssetKind::kPv);
       fault.to_value = e.Number("to_w_m2", Range::Closed(0.0, 1500.0));
-      fault.ramp_s = e.Number("ramp_s", 0.0, Range::NonNegative());
+      fault.ramp_s = e.Number("ramp_s", 0.0, TimeRange());
     } else {
       is_fault = false;
     }

@@ -124,6 +124,16 @@ TEST(ScenarioFaultsTest, BadAssetTargetsAreRefusedWithField) {
               HasSubstr("events[0].until: unknown key"));
   EXPECT_THAT(ErrorOf("  - {at_s: 100, kind: asset_trip, assets: [es01]}\n"),
               HasSubstr("events[0].at_s: event lies at or after the end of the run"));
+  // Times too large for the ns clock get a located error (not SimTime's own throw).
+  EXPECT_THAT(ErrorOf("  - {at_s: 1e308, kind: asset_trip, assets: [es01]}\n"), HasSubstr("f.yaml:8:"));
+  EXPECT_THAT(ErrorOf("  - {at_s: 1, kind: asset_trip, assets: [es01], until_s: 1e300}\n"),
+              HasSubstr("events[0].until_s: expected a number in [0, "));
+  try {
+    ParseScenario(kBase, "f.yaml", {"duration_s=1e308"});
+    ADD_FAILURE() << "duration_s 1e308 accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("duration_s: expected a number in (0, "));
+  }
   // Errors carry file and line.
   EXPECT_THAT(ErrorOf("  - {at_s: 1, kind: fc_malfunction, assets: [wt09]}\n"), HasSubstr("f.yaml:8:"));
 }
@@ -319,7 +329,7 @@ TEST(ScenarioFaultsTest, BadLinkFaultFieldsAreRefused) {
   EXPECT_THAT(ErrorOf("  - {at_s: 1, kind: link_delay, link: plant->asset, uniform_delay_s: [2, 1]}\n"),
               HasSubstr("events[0].uniform_delay_s: expected [T1, T2]"));
   EXPECT_THAT(ErrorOf("  - {at_s: 1, kind: link_delay, link: plant->asset, delay_s: -1}\n"),
-              HasSubstr("events[0].delay_s: expected a number >= 0"));
+              HasSubstr("events[0].delay_s: expected a number in [0, "));
   EXPECT_THAT(ErrorOf("  - {at_s: 1, kind: link_outage, link: plant->asset, until_s: 0.5}\n"),
               HasSubstr("events[0].until_s: must be after at_s"));
 }
