@@ -10,6 +10,7 @@
 #include "grid_node/grid_node.h"
 #include "hppc_node/hppc_node.h"
 #include "host/topology.h"
+#include "launch/node_stats.h"
 #include "launch/run_summary.h"
 #include "plant_node/plant_node.h"
 
@@ -20,6 +21,7 @@ InProcessRunResult RunInProcess(const Scenario& sc, const std::string& out_dir,
   const OperatingPoint start = InitialOperatingPoint(sc);
   const Topology topo(sc);
   InProcessBus bus(MakeBusConfig(sc));
+  bus.SetRunEnd(sc.timing.duration);  // samples stamped at or after the end are rejected
   Recorder recorder(sc, bus);
 
   std::vector<std::unique_ptr<EmulatorNode>> nodes;
@@ -51,6 +53,13 @@ InProcessRunResult RunInProcess(const Scenario& sc, const std::string& out_dir,
   recorder.Drain();
   result.manifest = recorder.Write(out_dir);
   result.summary = ComputeSummary(sc, recorder, result.manifest);
+  // One process, one bus: its statistics stand for every node (no real-time loop, no waits).
+  NodeRunStats stats;
+  stats.node = "inprocess";
+  stats.mode = "inprocess";
+  stats.ticks = result.node_ticks;
+  stats.bus = bus.Stats();
+  AddToSummary(result.summary, SummarizeNodeStats({stats}, {}));
   return result;
 }
 

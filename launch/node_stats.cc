@@ -1,0 +1,81 @@
+#include "launch/node_stats.h"
+
+#include <fstream>
+#include <stdexcept>
+
+#include <spdlog/spdlog.h>
+
+namespace hpp {
+namespace {
+
+double Ms(double ns) { return ns * 1e-6; }
+
+}  // namespace
+
+nlohmann::json SummarizeNodeStats(const std::vector<NodeRunStats>& nodes, const std::vector<std::string>& missing) {
+  BusStats all;
+  nlohmann::json overruns = nlohmann::json::object();
+  nlohmann::json lateness = nlohmann::json::object();
+  nlohmann::json waits = nlohmann::json::object();
+  for (const NodeRunStats& n : nodes) {
+    all.Merge(n.bus);
+    overruns[n.node] = n.overruns;
+    lateness[n.node] = Ms(static_cast<double>(n.max_start_late_ns));
+    waits[n.node] = n.blocking_waits;
+  }
+  nlohmann::json latency = nlohmann::json::object();
+  for (const auto& [cls, l] : all.links) {
+    latency[cls] = {{"count", l.latency.count()},
+                    {"p50", Ms(l.latency.QuantileNs(0.50))},
+                    {"p99", Ms(l.latency.QuantileNs(0.99))},
+                    {"max", Ms(static_cast<double>(l.latency.max_ns()))},
+                    {"mean", Ms(l.latency.MeanNs())},
+                    {"injected_mean", Ms(l.injected_delay.MeanNs())},
+                    {"injected_max", Ms(static_cast<double>(l.injected_delay.max_ns()))}};
+  }
+  nlohmann::json rejected = nlohmann::json::object();
+  nlohmann::json dropped = nlohmann::json::object();
+  nlohmann::json deadline = nlohmann::json::object();
+  std::uint64_t total_rejected = 0;
+  for (const auto& [topic, t] : all.topics) {
+    rejected[topic] = t.rejected;
+    dropped[topic] = t.dropped;
+    deadline[topic] = t.deadline_missed;
+    total_rejected += t.rejected;
+  }
+  rejected["total"] = total_rejected;
+  return {{"latency_ms", latency},
+          {"rejected_samples", rejected},
+          {"dropped_samples", dropped},
+          {"deadline_missed", deadline},
+          {"overruns", overruns},
+          {"worst_start_lateness_ms", lateness},
+          {"lockstep_blocking_waits", waits},
+          {"stats_missing", missing}};
+}
+
+nlohmann::json MergeNodeStatsFiles(const std::vector<std::pair<std::string, std::string>>& files) {
+  std::vector<NodeRunStats> nodes;
+  std::vector<std::string> missing;
+  for (const auto& [name, path] : files) {
+    std::ifstream in(path);
+    if (!in) {
+      spdlog::warn("statistics of node '{}' missing: no file {}", name, path);
+      missing.push_back(name);
+      continue;
+    }
+    try {
+      nodes.push_back(NodeRunStatsFromJson(nlohmann::json::parse(in)));
+    } catch (const std::exception& e) {
+      spdlog::warn("statistics of node '{}' unreadable ({}): {}", name, path, e.what());
+      missing.push_back(name);
+    }
+  }
+  return SummarizeNodeStats(nodes, missing);
+}
+
+void AddToSummary(nlohmann::json& summary, const nlohmann::json& block) {
+  for (const auto& [key, value] : block.items()) summary[key] = value;
+}
+
+}  // namespace hpp

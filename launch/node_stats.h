@@ -1,0 +1,41 @@
+#pragma once
+// Run statistics of every node merged into the run summary (SPEC R-T3, §9, §10).
+//
+// Each node host writes <out>/logs/<name>.stats.json (--stats-out, bus/bus_stats.h); the
+// in-process runner has one NodeRunStats for the whole process. SummarizeNodeStats merges them
+// (histograms bin by bin, so the merged percentiles are those of all samples of a link class):
+//   latency_ms:        {<link class>: {count, p50, p99, max, mean, injected_mean, injected_max}}
+//                      one-way wall_recv - wall_send of the samples delivered to nodes, and the
+//                      delay the link model drew for them (ms; percentiles within
+//                      LatencyHistogram::RelativeErrorBound, max and means exact)
+//   rejected_samples:  {<topic>: n, ..., "total": n}   input checks (bus/sample_validation.h)
+//   dropped_samples:   {<topic>: n}                    link model loss / outage
+//   deadline_missed:   {<topic>: n}                    DDS requested deadline (real time)
+//   overruns:          {<node>: n}                     real-time loop overruns
+//   worst_start_lateness_ms: {<node>: x}               real-time loop, worst tick start lateness
+//   lockstep_blocking_waits: {<node>: n}
+//   stats_missing:     [<node>, ...]                   nodes whose file is missing or unreadable
+// Counts of a topic are summed over its consuming readers (a sample read by two nodes counts
+// twice); the recorder is not counted.
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "bus/bus_stats.h"
+
+namespace hpp {
+
+nlohmann::json SummarizeNodeStats(const std::vector<NodeRunStats>& nodes, const std::vector<std::string>& missing);
+
+// Reads each (node name, file path); a missing or unreadable file (the reason is logged) puts
+// its node under stats_missing. Returns SummarizeNodeStats of the rest.
+nlohmann::json MergeNodeStatsFiles(const std::vector<std::pair<std::string, std::string>>& files);
+
+// Copies every key of `block` into `summary` (the summary's own keys of the same name are
+// replaced).
+void AddToSummary(nlohmann::json& summary, const nlohmann::json& block);
+
+}  // namespace hpp
