@@ -14,3 +14,6 @@ target_compile_definitions(dds_test PRIVATE HPP_TOY_NODE_PATH="$<TARGET_FILE:toy
 add_dependencies(dds_test toy_node dds_peer)
 
 hpp_add_gtest(dds_bus_suite_test SOURCES dds_bus_suite_test.cc LIBS hpp_dds GTest::gmock)
+
+# Input checks of received samples over DDS (issue #7).
+hpp_add_gtest(dds_validation_test SOURCES dds_validation_test.cc LIBS hpp_dds GTest::gmock)
