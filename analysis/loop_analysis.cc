@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <Eigen/Dense>
+
 #include "core/control/param_check.h"
 #include "core/lti/frob_filter.h"
 
@@ -79,11 +81,87 @@ Polynomial ClosedLoopCharacteristic(const PlantLoop& loop, const TransferFunctio
   return gd * (qd * cd * hd + qn * cn * hn) + (qd - qn) * cn * gn * hd;
 }
 
+namespace {
+
+// Parlett-Reinsch balancing (diagonal similarity by powers of 2): same eigenvalues, rows and
+// columns of comparable norm, so the QR iteration loses fewer digits on badly scaled matrices.
+void Balance(Eigen::MatrixXd& a) {
+  const Eigen::Index n = a.rows();
+  bool changed = true;
+  for (int sweep = 0; changed && sweep < 100; ++sweep) {
+    changed = false;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double c = 0.0, r = 0.0;
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (j == i) continue;
+        c += std::abs(a(j, i));
+        r += std::abs(a(i, j));
+      }
+      if (c == 0.0 || r == 0.0) continue;
+      double f = 1.0;
+      const double total = c + r;
+      while (c < r / 2.0) {
+        c *= 2.0;
+        r /= 2.0;
+        f *= 2.0;
+      }
+      while (c >= r * 2.0) {
+        c /= 2.0;
+        r *= 2.0;
+        f /= 2.0;
+      }
+      if ((c + r) < 0.95 * total) {
+        changed = true;
+        a.row(i) /= f;
+        a.col(i) *= f;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<std::complex<double>> ClosedLoopPoles(const PlantLoop& loop, const TransferFunction& q) {
+  const StateSpace g = ToStateSpace(loop.g);
+  const StateSpace h = ToStateSpace(loop.g_n);
+  const StateSpace f = ToStateSpace(q);
+  const StateSpace c = ToStateSpace(loop.c);
+  if (g.d(0, 0) != 0.0 || h.d(0, 0) != 0.0 || f.d(0, 0) != 0.0) {
+    throw std::invalid_argument("ClosedLoopPoles: G, G_n and Q must be strictly proper");
+  }
+  const Eigen::Index ng = g.order(), nh = h.order(), nq = f.order(), nc = c.order();
+  const Eigen::Index n = ng + nh + nq + nc;
+  const Eigen::Index og = 0, oh = ng, oq = ng + nh, oc = ng + nh + nq;
+  // u = C_c x_C + D_c (−C_G x_G + C_Q x_Q)  as a row over the stacked state.
+  Eigen::MatrixXd u = Eigen::MatrixXd::Zero(1, n);
+  const double dc = c.d(0, 0);
+  u.block(0, og, 1, ng) = -dc * g.c;
+  u.block(0, oq, 1, nq) = dc * f.c;
+  u.block(0, oc, 1, nc) = c.c;
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
+  a.block(og, og, ng, ng) = g.a;
+  a.block(og, 0, ng, n) += g.b * u;
+  a.block(oh, oh, nh, nh) = h.a;
+  a.block(oh, 0, nh, n) += h.b * u;
+  a.block(oq, og, nq, ng) = f.b * g.c;  // Q acts on y − G_n u
+  a.block(oq, oh, nq, nh) = -f.b * h.c;
+  a.block(oq, oq, nq, nq) = f.a;
+  a.block(oc, og, nc, ng) = -c.b * g.c;  // e = −(y − ŷ) (reference 0)
+  a.block(oc, oq, nc, nq) = c.b * f.c;
+  a.block(oc, oc, nc, nc) = c.a;
+  std::vector<std::complex<double>> poles;
+  if (n == 0) return poles;
+  Balance(a);
+  Eigen::EigenSolver<Eigen::MatrixXd> solver(a, /*computeEigenvectors=*/false);
+  if (solver.info() != Eigen::Success) throw std::runtime_error("ClosedLoopPoles: eigenvalue solver failed");
+  for (Eigen::Index i = 0; i < n; ++i) poles.push_back(solver.eigenvalues()(i));
+  return poles;
+}
+
 StabilityResult CheckClosedLoopStability(const PlantLoop& loop, const TransferFunction& q) {
-  const Polynomial chi = ClosedLoopCharacteristic(loop, q);
   StabilityResult r;
   r.max_real_part = -std::numeric_limits<double>::infinity();
-  for (const Complex& root : chi.Roots()) r.max_real_part = std::max(r.max_real_part, root.real());
+  for (const Complex& p : ClosedLoopPoles(loop, q)) r.max_real_part = std::max(r.max_real_part, p.real());
   r.stable = r.max_real_part < 0.0;
   return r;
 }
@@ -235,6 +313,19 @@ std::vector<double> MultiplicativeBound(const std::vector<TransferFunction>& per
   return w;
 }
 
+std::vector<double> MultiplicativeBound(const std::vector<std::vector<Complex>>& perturbed,
+                                        const std::vector<Complex>& nominal) {
+  std::vector<double> w(nominal.size(), 0.0);
+  for (const std::vector<Complex>& gk : perturbed) {
+    if (gk.size() != nominal.size()) {
+      throw std::invalid_argument("MultiplicativeBound: perturbed response has " + std::to_string(gk.size()) +
+                                  " samples, nominal " + std::to_string(nominal.size()));
+    }
+    for (std::size_t i = 0; i < w.size(); ++i) w[i] = std::max(w[i], std::abs(gk[i] / nominal[i] - 1.0));
+  }
+  return w;
+}
+
 RobustCheck CheckRobustStability(const std::vector<double>& omega_rad_s, const std::vector<double>& w_abs,
                                  const std::vector<std::complex<double>>& l) {
   if (w_abs.size() != omega_rad_s.size() || l.size() != omega_rad_s.size()) {
@@ -294,6 +385,26 @@ WtDeltaSets MakeWtDeltaSets(const WtDeltaOptions& o) {
       LinearLevels(lo.ki_pc_msc, hi.ki_pc_msc, o.levels),  LogLevels(lo.t_cc_gsc_s, o.delta4_max_s, o.levels),
       LinearLevels(lo.kp_vc_gsc, hi.kp_vc_gsc, o.levels),  LinearLevels(lo.ki_vc_gsc, hi.ki_vc_gsc, o.levels)};
   WtDeltaSets out;
+  auto keep = [&out](const WtConverterParams& p) {
+    ++out.total;
+    if (!WtConverter::DcLoopStable(p)) {
+      ++out.unstable_excluded;
+      return;
+    }
+    std::ostringstream os;
+    os.precision(4);
+    os << "d1=" << p.t_cc_msc_s << " d2=" << p.kp_pc_msc << " d3=" << p.ki_pc_msc << " d4=" << p.t_cc_gsc_s
+       << " d5=" << p.kp_vc_gsc << " d6=" << p.ki_vc_gsc;
+    out.sets.push_back(p);
+    out.labels.push_back(os.str());
+  };
+  if (o.bounds_only) {
+    WtConverterParams up = hi;
+    up.t_cc_gsc_s = o.delta4_max_s;
+    keep(lo);
+    keep(up);
+    return out;
+  }
   std::vector<std::size_t> idx(6, 0);
   const std::size_t nl = static_cast<std::size_t>(o.levels);
   while (true) {
@@ -304,12 +415,7 @@ WtDeltaSets MakeWtDeltaSets(const WtDeltaOptions& o) {
     p.t_cc_gsc_s = values[3][idx[3]];
     p.kp_vc_gsc = values[4][idx[4]];
     p.ki_vc_gsc = values[5][idx[5]];
-    ++out.total;
-    if (WtConverter::DcLoopStable(p)) {
-      out.sets.push_back(p);
-    } else {
-      ++out.unstable_excluded;
-    }
+    keep(p);
     std::size_t k = 0;
     while (k < 6 && ++idx[k] == nl) idx[k++] = 0;
     if (k == 6) break;

@@ -15,10 +15,14 @@
 // All responses are evaluated pointwise at s = jω (continuous time, exact complex arithmetic;
 // nothing is realised or discretised, so high-order plants such as the full WT converter are fine).
 //
-// Nominal closed-loop stability: with G = g_n/g_d, G_n = h_n/h_d, C = c_n/c_d, Q = q_n/q_d the
+// Closed-loop stability: with G = g_n/g_d, G_n = h_n/h_d, C = c_n/c_d, Q = q_n/q_d the
 // characteristic polynomial of the loop is
-//   χ(s) = g_d (q_d c_d h_d + q_n c_n h_n) + (q_d − q_n) c_n g_n h_d,
-// stable iff every root has Re < 0 (roots by companion-matrix eigenvalues, polynomial.h).
+//   χ(s) = g_d (q_d c_d h_d + q_n c_n h_n) + (q_d − q_n) c_n g_n h_d.
+// Its expanded coefficients span many decades for the full WT model with Q_5 (degree 15, roots
+// from 0.1 to 1e3 rad/s), where companion-matrix roots are wrong by O(1), so the poles are
+// computed instead as the eigenvalues of the interconnected state-space realisation (states of
+// G, G_n, Q, C; G, G_n and Q strictly proper), balanced (Parlett-Reinsch) before the QR
+// iteration. Stable iff every pole has Re < 0.
 //
 // Robust stability (multiplicative perturbation G' = G (1 + M), M stable, nominal loop stable):
 // the perturbed loop is L (1 + M); it stays stable if |M(jω)| < |1 + 1/L(jω)| for all ω.
@@ -89,9 +93,12 @@ LoopResponse EvaluateLoop(const PlantLoop& loop, const TransferFunction& q, cons
 
 // χ(s) of the header comment and its stability.
 Polynomial ClosedLoopCharacteristic(const PlantLoop& loop, const TransferFunction& q);
+// Eigenvalues of the interconnection (reference and inputs zero). Throws std::invalid_argument
+// if G, G_n or Q is not strictly proper.
+std::vector<std::complex<double>> ClosedLoopPoles(const PlantLoop& loop, const TransferFunction& q);
 struct StabilityResult {
   bool stable = false;
-  double max_real_part = 0.0;  // of the roots of χ (1/s)
+  double max_real_part = 0.0;  // of the closed-loop poles (1/s)
 };
 StabilityResult CheckClosedLoopStability(const PlantLoop& loop, const TransferFunction& q);
 
@@ -135,6 +142,10 @@ double DelayBound(double omega_rad_s, double t1_s, double t2_s);
 // W1(ω_i) = max_k |perturbed[k](jω_i)/nominal(jω_i) − 1|; 0 for an empty set.
 std::vector<double> MultiplicativeBound(const std::vector<TransferFunction>& perturbed,
                                         const TransferFunction& nominal, const std::vector<double>& omega_rad_s);
+// Same from frequency-response samples (perturbed[k][i] and nominal[i] at the grid point i);
+// every perturbed[k] must have nominal's size (else std::invalid_argument).
+std::vector<double> MultiplicativeBound(const std::vector<std::vector<std::complex<double>>>& perturbed,
+                                        const std::vector<std::complex<double>>& nominal);
 
 struct RobustCheck {
   std::vector<double> omega_rad_s;
@@ -153,11 +164,13 @@ RobustCheck CheckRobustStability(const std::vector<double>& omega_rad_s, const s
 struct WtDeltaOptions {
   int levels = 3;                 // values per δ, 2..5 (2 = the 64 lower/upper corners)
   double delta4_max_s = 0.099;    // upper bound used for δ4 (paper: 0.1, see the header)
+  bool bounds_only = false;       // true: just the paper's two systems, all-lower and all-upper δ
   // Throws std::invalid_argument naming the field.
   void Validate() const;
 };
 struct WtDeltaSets {
   std::vector<WtConverterParams> sets;  // stable ones only
+  std::vector<std::string> labels;      // "d1=0.001 d2=0.05 ..." per set
   int total = 0;
   int unstable_excluded = 0;            // δ4 >= δ5/δ6
 };

@@ -107,6 +107,28 @@ TEST(LoopAnalysis, ClosedLoopCharacteristicDetectsInstability) {
   EXPECT_TRUE(CheckClosedLoopStability(dut, FrobFilterOrNone(3, 20.0)).stable);
 }
 
+TEST(LoopAnalysis, StateSpacePolesAreTheRootsOfTheCharacteristicPolynomial) {
+  PlantLoop dut = FirstOrderLoop(0.2, 0.8, 4.0);
+  dut.g = TransferFunction::FirstOrderLag(0.35, 1.1) * TransferFunction::FirstOrderLag(0.05);  // G ≠ G_n
+  for (int n : {0, 1, 2}) {
+    const TransferFunction q = FrobFilterOrNone(n, 15.0);
+    const std::vector<Complex> poles = ClosedLoopPoles(dut, q);
+    const std::vector<Complex> roots = ClosedLoopCharacteristic(dut, q).Roots();
+    // Same multiset in a different order: every pole is near a root and every root near a pole
+    // (both include the G_n poles, which the FROB structure leaves in the loop).
+    for (const Complex& p : poles) {
+      double best = 1e300;
+      for (const Complex& r : roots) best = std::min(best, std::abs(p - r));
+      EXPECT_LT(best, 1e-6 * (1.0 + std::abs(p))) << n << " pole " << p;
+    }
+    for (const Complex& r : roots) {
+      double best = 1e300;
+      for (const Complex& p : poles) best = std::min(best, std::abs(p - r));
+      EXPECT_LT(best, 1e-6 * (1.0 + std::abs(r))) << n << " root " << r;
+    }
+  }
+}
+
 // Near-ideal loop: C G = 1/(τ_cl s) with a tiny τ_cl, so T = C G/(1 + C G) ≈ 1 and (G_n = G)
 //   G_ny ≈ −(1 − Q_n),  G_Pdy/G_pd = 1 + G_ny ≈ Q_n.
 // With x = ω/ω_c, |1 − Q_n|² = x^{2n}/(1 + x^{2n}): the −20 dB noise edge is x_n = (1/99)^{1/(2n)}.
@@ -263,7 +285,13 @@ TEST(RobustStability, MultiplicativeBoundOfAGainChange) {
   const std::vector<TransferFunction> set = {0.8 * g, 1.3 * g, 1.1 * g};
   const std::vector<double> grid = LogSpace(0.1, 100.0, 7);
   for (double w : MultiplicativeBound(set, g, grid)) EXPECT_NEAR(w, 0.3, 1e-12);
-  for (double w : MultiplicativeBound({}, g, grid)) EXPECT_EQ(w, 0.0);
+  for (double w : MultiplicativeBound(std::vector<TransferFunction>{}, g, grid)) EXPECT_EQ(w, 0.0);
+  // Sampled form: |(1 + 0.5j)/1 − 1| = 0.5, |2/1 − 1| = 1.
+  const std::vector<double> sampled = MultiplicativeBound({{Complex(1.0, 0.5), 2.0}, {1.0, Complex(1.0, 0.0)}}, {1.0, 1.0});
+  ASSERT_EQ(sampled.size(), 2u);
+  EXPECT_NEAR(sampled[0], 0.5, 1e-15);
+  EXPECT_NEAR(sampled[1], 1.0, 1e-15);
+  EXPECT_THROW(MultiplicativeBound({{1.0}}, {1.0, 1.0}), std::invalid_argument);
 }
 
 TEST(WtDeltaSets, CornersExcludeUnstableDcLoops) {
@@ -276,6 +304,15 @@ TEST(WtDeltaSets, CornersExcludeUnstableDcLoops) {
   EXPECT_EQ(dut.unstable_excluded, 8);
   EXPECT_EQ(dut.sets.size(), 56u);
   for (const WtConverterParams& p : dut.sets) EXPECT_TRUE(WtConverter::DcLoopStable(p));
+  ASSERT_EQ(dut.labels.size(), dut.sets.size());
+  EXPECT_THAT(dut.labels.front(), HasSubstr("d4=0.001"));
+  WtDeltaOptions b;
+  b.bounds_only = true;
+  const WtDeltaSets two = MakeWtDeltaSets(b);
+  ASSERT_EQ(two.sets.size(), 2u);
+  EXPECT_DOUBLE_EQ(two.sets[0].t_cc_gsc_s, 0.001);
+  EXPECT_DOUBLE_EQ(two.sets[1].t_cc_gsc_s, 0.099);  // just inside the DC-loop stability boundary
+  EXPECT_DOUBLE_EQ(two.sets[1].ki_vc_gsc, 225.0);
   o.delta4_max_s = 0.5;
   EXPECT_THROW(MakeWtDeltaSets(o), std::invalid_argument);
   o.delta4_max_s = 0.099;
