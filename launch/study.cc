@@ -105,8 +105,8 @@ StudySpec LoadStudy(const std::string& path) {
       if (sv.labels.size() != sv.values.size()) v.Fail("labels", "expected one label per value");
     }
     for (const auto& t : sv.sets) {
-      if (t.find('=') == std::string::npos || t.find("{}") == std::string::npos) {
-        v.Fail("sets", "each entry must look like key.path=...{}..., got '" + t + "'");
+      if (t.find('=') == std::string::npos || t.front() == '=') {
+        v.Fail("sets", "each entry must look like key.path=...{}... (or key.path=constant), got '" + t + "'");
       }
     }
     spec.variables.push_back(std::move(sv));
@@ -281,6 +281,7 @@ nlohmann::json CaseRow(const StudySpec& spec, const StudyCase& c, const std::str
   }
   Take(row, "complete", summary, "/complete");
   Take(row, "rise_time_s", summary, "/rise_time_s");
+  Take(row, "response_peak_mw", summary, "/response_peak_mw");
   Take(row, "nadir_hz", summary, "/nadir_hz");
   Take(row, "rocof_max_hz_per_s", summary, "/rocof_max_hz_per_s");
   if (summary.contains("frob_rmse_mw")) {
@@ -369,7 +370,7 @@ void WriteStudyTable(const StudySpec& spec, const std::vector<StudyCase>& cases,
   // the order a reader looks for them, then the rest.
   std::vector<std::string> ordered = {"case"};
   for (const auto& v : spec.variables) ordered.push_back(v.name);
-  const char* const kFirst[] = {"complete", "rise_time_s", "deviation_rms_mw", "deviation_max_mw", "nadir_hz",
+  const char* const kFirst[] = {"complete", "rise_time_s", "deviation_rms_mw", "deviation_max_mw", "response_peak_mw", "nadir_hz",
                                 "rocof_max_hz_per_s", "response_energy_30s_mws", "counteraction_mwh"};
   const auto add = [&](const std::string& c) {
     if (std::find(columns.begin(), columns.end(), c) != columns.end() &&

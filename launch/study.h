@@ -13,6 +13,7 @@
 //       architecture:
 //         values: [distributed, centralized]
 //         sets: ["hpp.architecture={}"]     # scenario overrides; {} is replaced by the value
+//                                           # (an entry without {} is set in every case of it)
 //       T_cd_s:
 //         values: [0, 0.1, 1, 2]
 //         sets: ["links.plant->asset.delay_s={}"]

@@ -9,3 +9,10 @@ endforeach()
 # The multi-process cases each start 13 processes; running them side by side on 2 cores only
 # slows both down.
 set_tests_properties(e2e.multiprocess_identical e2e.node_killed PROPERTIES RUN_SERIAL TRUE)
+# The paper's studies on the small plant, in process (issue #6).
+foreach(case delay_comparison robust_params robust_delay robust_malfunction sweep_cli bad_study)
+  add_test(NAME e2e.study_${case}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/study_test.py --bin ${CMAKE_BINARY_DIR}/bin
+                   --launch ${PROJECT_SOURCE_DIR}/launch --work ${CMAKE_CURRENT_BINARY_DIR}/work --case ${case})
+  set_tests_properties(e2e.study_${case} PROPERTIES LABELS e2e TIMEOUT 1200)
+endforeach()
