@@ -277,6 +277,11 @@ Algorithm1Result RunAlgorithm1(const PlantLoop& loop, const Algorithm1Options& o
       if (!acc_kept) why = "the acceptance band would shrink";
       else if (!noise_kept) why = "the noise band would shrink";
       else why = "neither band widens by more than 1 %";
+      const double top = o.omega_rad_s.back();
+      if (next.acceptance_band_rad_s >= top && next.noise_band_rad_s >= top) {
+        why += " (both bands already cover the whole grid up to " + Num(top) + " rad/s: any n >= " +
+               std::to_string(n) + " meets both criteria there)";
+      }
       res.reason = "n = " + std::to_string(n) + ": going to n = " + std::to_string(n + 1) + " " + why + " (" + cmp + ")";
       break;
     }
