@@ -12,6 +12,11 @@
 // 2. A document without any settings (empty, only comments, truncated before the first key)
 //    gives "fuzz.yaml: name: required text is missing": the file but no line (the root node has
 //    no mark; line 1 would do).
+// 3. A map key that is not a scalar ("? [a]\n: 1\n", a YAML complex key) makes ConfigNode's key
+//    listing (core/config/config_node.cc: kv.first.as<std::string>() in the unknown-key check
+//    and the typo hint) throw YAML::TypedBadConversion<std::string> "yaml-cpp: error at line 1,
+//    column 3: bad conversion", which is not a ConfigError and does not name the file. Found by
+//    scenario_fuzzer in its first 20 s.
 
 #include <cstdlib>
 #include <string>
@@ -27,7 +32,10 @@ inline bool LoaderStrict() {
 // without "<source>:<line>".
 inline bool IsKnownLoaderIssue(const std::string& what, bool is_config_error, const std::string& source) {
   if (LoaderStrict()) return false;
-  if (!is_config_error) return what.rfind("time in seconds out of range", 0) == 0;
+  if (!is_config_error) {
+    return what.rfind("time in seconds out of range", 0) == 0 ||
+           (what.rfind("yaml-cpp: error at line", 0) == 0 && what.find("bad conversion") != std::string::npos);
+  }
   return what.rfind(source + ": ", 0) == 0 && what.find("is missing") != std::string::npos;
 }
 

@@ -32,11 +32,11 @@ bool NamesFileAndLine(const std::string& what) {
   return false;
 }
 
-unsigned long g_known[2] = {0, 0};  // known issue 1 (time range), 2 (no line)
+unsigned long g_known[2] = {0, 0};  // known issues 1 and 3 (not a ConfigError), 2 (no line)
 
 void PrintKnown() {
   if (g_known[0] + g_known[1] > 0) {
-    std::fprintf(stderr, "scenario_fuzzer: tolerated known loader issues: time out of range %lu, no line %lu\n",
+    std::fprintf(stderr, "scenario_fuzzer: tolerated known loader issues: not a ConfigError %lu, no line %lu\n",
                  g_known[0], g_known[1]);
   }
 }

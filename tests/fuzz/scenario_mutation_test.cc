@@ -234,6 +234,23 @@ TEST(ScenarioMutationTest, WrongTypes) {
   EXPECT_GT(n, 500);
 }
 
+// Complex (non-scalar) keys at several levels, found by the fuzzer (known issue 3 at the top).
+TEST(ScenarioMutationTest, NonScalarKeys) {
+  const int n = Check([](const std::string& text, const auto& emit) {
+    const auto lines = Lines(text);
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      const auto colon = lines[i].find(": ");
+      const auto first = lines[i].find_first_not_of(' ');
+      if (colon == std::string::npos || first == std::string::npos || lines[i][first] == '#' || lines[i][first] == '-') continue;
+      auto m = lines;
+      m[i] = lines[i].substr(0, first) + "? [" + lines[i].substr(first, colon - first) + "]\n" +
+             lines[i].substr(0, first) + lines[i].substr(colon);
+      emit("line " + std::to_string(i + 1) + " key made a list", Join(m));
+    }
+  });
+  EXPECT_GT(n, 20);
+}
+
 TEST(ScenarioMutationTest, CheckerRejectsWrongExceptionsAndUnlocatedMessages) {
   // The acceptance rule itself: a located ConfigError is fine, a bare one is not.
   EXPECT_TRUE(NamesFileAndLine("fuzz.yaml:12:5: grid.inertia_s: expected a number > 0"));
@@ -246,7 +263,8 @@ TEST(ScenarioMutationTest, CheckerRejectsWrongExceptionsAndUnlocatedMessages) {
 // loader is fixed; run with --gtest_also_run_disabled_tests to see them fail.
 TEST(ScenarioMutationTest, DISABLED_KnownLoaderDefectsAreFixed) {
   const std::string base = "name: x\nplants:\n  ess: {count: 1}\n";
-  for (const std::string& text : {base + "duration_s: 1e308\n", std::string("# only a comment\n"), std::string()}) {
+  for (const std::string& text : {base + "duration_s: 1e308\n", std::string("# only a comment\n"), std::string(),
+                                  std::string("? [a]\n: 1\n"), base + "? {b: 1}\n: 2\n"}) {
     try {
       (void)ParseScenario(text, "fuzz.yaml");
     } catch (const ConfigError& e) {
