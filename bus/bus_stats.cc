@@ -31,6 +31,7 @@ void BusStats::Merge(const BusStats& other) {
     LinkClassStats& mine = links[cls];
     mine.latency.Merge(l.latency);
     mine.injected_delay.Merge(l.injected_delay);
+    mine.transport.Merge(l.transport);
   }
 }
 
@@ -46,6 +47,7 @@ BusStats CollectBusStats(const std::vector<const ReaderBase*>& readers) {
     LinkClassStats& l = s.links[r->link_class()];
     l.latency.Merge(r->latency_histogram());
     l.injected_delay.Merge(r->injected_delay_histogram());
+    l.transport.Merge(r->transport_histogram());
   }
   return s;
 }
@@ -91,7 +93,9 @@ nlohmann::json ToJson(const BusStats& s) {
   }
   nlohmann::json links = nlohmann::json::object();
   for (const auto& [name, l] : s.links) {
-    links[name] = {{"latency", ToJson(l.latency)}, {"injected_delay", ToJson(l.injected_delay)}};
+    links[name] = {{"latency", ToJson(l.latency)},
+                   {"injected_delay", ToJson(l.injected_delay)},
+                   {"transport", ToJson(l.transport)}};
   }
   return {{"topics", topics}, {"links", links}};
 }
@@ -109,7 +113,8 @@ BusStats BusStatsFromJson(const nlohmann::json& j) {
   for (const auto& [name, l] : links.items()) {
     const std::string what = "bus stats link '" + name + "'";
     s.links[name] = {LatencyHistogramFromJson(Get<nlohmann::json>(l, "latency", what.c_str())),
-                     LatencyHistogramFromJson(Get<nlohmann::json>(l, "injected_delay", what.c_str()))};
+                     LatencyHistogramFromJson(Get<nlohmann::json>(l, "injected_delay", what.c_str())),
+                     LatencyHistogramFromJson(Get<nlohmann::json>(l, "transport", what.c_str()))};
   }
   return s;
 }

@@ -6,8 +6,10 @@
 //   per topic:      arrived (samples that passed the key filter), rejected (input checks,
 //                   bus/sample_validation.h), dropped (by the link model: loss, outage),
 //                   deadline_missed (DDS requested deadline, real-time mode)
-//   per link class: latency (one-way wall_recv - wall_send of every sample delivered by Take) and
-//                   injected_delay (the delay the link model drew for it), as LatencyHistograms
+//   per link class: latency (one-way wall_recv - wall_send of every sample delivered by Take),
+//                   transport (wall_arrival - wall_send: before the hold and the wait for the
+//                   consumer's tick) and injected_delay (the delay the link model drew for it),
+//                   as LatencyHistograms
 // Counts are summed over the consuming readers of the bus (a sample read by two nodes of one
 // process counts twice). Readers of link class "recorder" (passive observers: the recorder, the
 // launcher's progress reader) are left out.
@@ -18,7 +20,7 @@
 //   {"node": "...", "id": n, "mode": "lockstep"|"realtime", "ticks": n, "overruns": n,
 //    "max_start_late_ns": n, "blocking_waits": n,
 //    "bus": {"topics": {"<topic>": {"arrived", "rejected", "dropped", "deadline_missed"}},
-//            "links": {"<class>": {"latency": H, "injected_delay": H}}}}
+//            "links": {"<class>": {"latency": H, "transport": H, "injected_delay": H}}}}
 //   H = {"lo_ns", "hi_ns", "bins_per_decade", "count", "sum_ns", "min_ns", "max_ns", "bins": [...]}
 
 #include <cstdint>
@@ -44,6 +46,7 @@ struct TopicStats {
 struct LinkClassStats {
   LatencyHistogram latency;
   LatencyHistogram injected_delay;
+  LatencyHistogram transport;
   friend bool operator==(const LinkClassStats&, const LinkClassStats&) = default;
 };
 

@@ -27,8 +27,10 @@
 // still returns rejected samples: the record is the ground truth of what was sent.
 //
 // Statistics (R-T3): each sample delivered by Take adds its one-way latency wall_recv_ns -
-// wall_send_ns to latency_histogram() and the delay drawn by the link model for it to
-// injected_delay_histogram() (both per reader = per link class of this input).
+// wall_send_ns to latency_histogram() (transport + injected hold + the wait for the node's next
+// Take, i.e. its next tick), its transport latency wall_arrival_ns - wall_send_ns (until the
+// transport handed it to this process) to transport_histogram(), and the delay drawn by the link
+// model for it to injected_delay_histogram() (all per reader = per link class of this input).
 //
 // Threads: PushRaw may run on any thread (a DDS listener); all other members are for the one
 // node thread that owns the reader.
@@ -112,6 +114,7 @@ class ReaderBase {
   // Node thread: latencies of the samples delivered by Take so far.
   const LatencyHistogram& latency_histogram() const { return latency_; }
   const LatencyHistogram& injected_delay_histogram() const { return injected_; }
+  const LatencyHistogram& transport_histogram() const { return transport_; }
 
   // Transport side: a copy of one sample of the reader's type (any thread).
   virtual void PushRaw(const void* sample, std::int64_t wall_arrival_ns) = 0;
@@ -140,6 +143,7 @@ class ReaderBase {
   std::uint64_t rejects_at_last_summary_ = 0;        // guarded by mutex_
   LatencyHistogram latency_;   // node thread
   LatencyHistogram injected_;  // node thread
+  LatencyHistogram transport_;  // node thread
 };
 
 template <BusMessage T>
@@ -189,6 +193,7 @@ class Reader final : public ReaderBase {
       i.wall_recv_ns = wall;
       latency_.Add(wall - i.sample.wall_send_ns());
       injected_.Add(i.delay_ns);
+      transport_.Add(i.wall_arrival_ns - i.sample.wall_send_ns());
     }
     return out_;
   }

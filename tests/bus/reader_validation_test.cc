@@ -18,6 +18,12 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+NodeSchedule Every10Ms() {
+  NodeSchedule s;
+  s.period = SimTime::FromMilliseconds(10);
+  return s;
+}
+
 BusConfig LockstepConfig() {
   BusConfig c;
   c.base_step = SimTime::FromMilliseconds(10);
@@ -51,7 +57,7 @@ TEST(ReaderValidation, BadContentStillSatisfiesTheLockstepBarrier) {
   InProcessBus bus(LockstepConfig());
   auto w = bus.CreateWriter<msg::GridFrequency>(kTopicGridFrequency);
   auto dut = bus.CreateReader<msg::GridFrequency>(kTopicGridFrequency, "grid->asset");
-  dut->ExpectProducer(1, NodeSchedule{SimTime::FromMilliseconds(10), kZeroTime});
+  dut->ExpectProducer(1, Every10Ms());
   WriteF(w, 1, 50.0, kZeroTime);
   WriteF(w, 1, kNaN, SimTime::FromMilliseconds(10));
   EXPECT_FALSE(dut->FirstMissing(SimTime::FromMilliseconds(20)).has_value())
@@ -148,6 +154,7 @@ TEST(BusStats, JsonRoundTripAndMerge) {
   a.topics["t"] = {5, 1, 2, 3};
   a.links["grid->asset"].latency.Add(123'456);
   a.links["grid->asset"].injected_delay.Add(50'000'000);
+  a.links["grid->asset"].transport.Add(80'000);
   BusStats b;
   b.topics["t"] = {1, 1, 0, 0};
   b.topics["u"] = {2, 0, 0, 0};
@@ -206,6 +213,8 @@ TEST(BusStats, RealTimeConstantDelayShowsInTheLatencyAndTheInjectedDelay) {
   EXPECT_GE(held.latency.min_ns(), 50'000'000);
   EXPECT_DOUBLE_EQ(held.injected_delay.MeanNs(), 50e6);
   EXPECT_EQ(held.injected_delay.max_ns(), 50'000'000);
+  EXPECT_EQ(held.transport.count(), static_cast<std::uint64_t>(n));
+  EXPECT_LT(held.transport.QuantileNs(0.5), 50e6) << "the hold is not part of the transport latency";
   const LinkClassStats& direct = s.links.at("asset->grid");
   EXPECT_EQ(direct.injected_delay.max_ns(), 0);
   EXPECT_LT(direct.latency.QuantileNs(0.5), 50e6) << "no hold on the other class";

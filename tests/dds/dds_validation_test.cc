@@ -26,7 +26,9 @@ TEST(DdsValidation, BadSamplesFromAnotherParticipantAreRejectedAndCounted) {
   one.min_matched = 1;
   auto w = writer_bus.CreateWriter<msg::GridFrequency>(kTopicGridFrequency, one);
   auto dut = reader_bus.CreateReader<msg::GridFrequency>(kTopicGridFrequency, "grid->asset", one);
-  dut->ExpectProducer(1, NodeSchedule{kDefaultBaseStep, kZeroTime});
+  NodeSchedule every_step;
+  every_step.period = kDefaultBaseStep;
+  dut->ExpectProducer(1, every_step);
   ASSERT_TRUE(writer_bus.WaitForMatched(5s));
   ASSERT_TRUE(reader_bus.WaitForMatched(5s));
   const double nan = std::numeric_limits<double>::quiet_NaN();
