@@ -31,7 +31,10 @@ nlohmann::json SummarizeNodeStats(const std::vector<NodeRunStats>& nodes, const 
                     {"max", Ms(static_cast<double>(l.latency.max_ns()))},
                     {"mean", Ms(l.latency.MeanNs())},
                     {"injected_mean", Ms(l.injected_delay.MeanNs())},
-                    {"injected_max", Ms(static_cast<double>(l.injected_delay.max_ns()))}};
+                    {"injected_max", Ms(static_cast<double>(l.injected_delay.max_ns()))},
+                    {"transport_p50", Ms(l.transport.QuantileNs(0.50))},
+                    {"transport_p99", Ms(l.transport.QuantileNs(0.99))},
+                    {"transport_max", Ms(static_cast<double>(l.transport.max_ns()))}};
   }
   nlohmann::json rejected = nlohmann::json::object();
   nlohmann::json dropped = nlohmann::json::object();

@@ -4,10 +4,13 @@
 // Each node host writes <out>/logs/<name>.stats.json (--stats-out, bus/bus_stats.h); the
 // in-process runner has one NodeRunStats for the whole process. SummarizeNodeStats merges them
 // (histograms bin by bin, so the merged percentiles are those of all samples of a link class):
-//   latency_ms:        {<link class>: {count, p50, p99, max, mean, injected_mean, injected_max}}
-//                      one-way wall_recv - wall_send of the samples delivered to nodes, and the
-//                      delay the link model drew for them (ms; percentiles within
-//                      LatencyHistogram::RelativeErrorBound, max and means exact)
+//   latency_ms:        {<link class>: {count, p50, p99, max, mean, injected_mean, injected_max,
+//                                      transport_p50, transport_p99, transport_max}}
+//                      one-way wall_recv - wall_send of the samples delivered to nodes (incl. the
+//                      injected hold and the wait for the consumer's next tick), the delay the
+//                      link model drew for them, and the transport part wall_arrival - wall_send
+//                      (ms; percentiles within LatencyHistogram::RelativeErrorBound, max and
+//                      means exact)
 //   rejected_samples:  {<topic>: n, ..., "total": n}   input checks (bus/sample_validation.h)
 //   dropped_samples:   {<topic>: n}                    link model loss / outage
 //   deadline_missed:   {<topic>: n}                    DDS requested deadline (real time)

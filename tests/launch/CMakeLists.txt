@@ -3,6 +3,9 @@ hpp_add_gtest(launch_supervisor_test
   SOURCES process_supervisor_test.cc progress_test.cc
   LIBS hpp_supervisor GTest::gmock)
 
+# Merge of the per-node statistics files into summary.json (issue #7).
+hpp_add_gtest(node_stats_test SOURCES node_stats_test.cc LIBS hpp_record GTest::gmock)
+
 # plot_run.py runs on Debian's python3 (/usr/bin/python3 with python3-matplotlib), not on a
 # python3 that happens to be first on PATH. The test exits 77 (skipped) without matplotlib.
 find_program(HPP_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
