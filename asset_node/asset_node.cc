@@ -57,7 +57,7 @@ AssetNode::AssetNode(const Scenario& sc, const OperatingPoint& start, std::uint3
   grid_frequency_->ExpectProducer(kHppId, topo.grid_schedule);
   reference_ = bus.CreateReader<msg::AssetReference>(kTopicAssetReference, "plant->asset",
                                                      Peers(topo.plant_count, {info_.id}));
-  reference_->ExpectProducer(info_.id, topo.plant_schedule);
+  reference_->ExpectProducer(info_.id, topo.ScheduleOf(PlantEntityId(info_.plant)));
 
   device_.Initialise(setpoint_mw_);
   controller_.Reset(controller_state_, setpoint_mw_);
@@ -142,6 +142,7 @@ void AssetNode::Tick(SimTime t) {
   m.status(tripped ? msg::ASSET_STATUS_TRIPPED : StatusOf(last_, dev));
   m.status_code(last_.watchdog_tripped ? 1u : 0u);
   m.f_hz(f_local_hz_);
+  m.p_setpoint_mw(setpoint_mw_);
   measurement_.Write(m, t);
 
   msg::AssetDiagnostics d;

@@ -21,7 +21,7 @@ Bus::Bus(BusConfig config) : config_(std::move(config)) { config_.Validate(); }
 
 ReaderContext Bus::reader_context() {
   return ReaderContext{&config_.links, config_.seed, config_.base_step, config_.mode,
-                       config_.speed_factor, &signal_, &run_end_ns_};
+                       config_.speed_factor, &signal_, &run_end_ns_, &ignore_before_ns_};
 }
 
 void Bus::RegisterReader(std::shared_ptr<const ReaderBase> reader) {

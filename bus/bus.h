@@ -73,7 +73,7 @@ class Bus {
 
   template <BusMessage T>
   Writer<T> CreateWriter(const std::string& topic, const EndpointOptions& options = {}) {
-    return Writer<T>(CreateRawWriter(EndpointSpec{topic, std::type_index(typeid(T)), options}), topic);
+    return Writer<T>(CreateRawWriter(EndpointSpec{topic, std::type_index(typeid(T)), options}), topic, first_seq_);
   }
 
   // `link_class` names the link model class of this input ("plant->asset", ...; see link_model.h).
@@ -95,6 +95,12 @@ class Bus {
   // Lockstep: the first sim time not run; readers reject samples stamped at or after it
   // (bus/sample_validation.h). Until it is set no stamp is too late.
   void SetRunEnd(SimTime end) { run_end_ns_.store(end.ns()); }
+  // Lockstep: every reader of this bus skips samples stamped before `t` (a restarted node's
+  // process, host/topology.h). Call before samples flow.
+  void IgnoreInputsBefore(SimTime t) { ignore_before_ns_.store(t.ns()); }
+  // Writers created afterwards number every key from `seq` (a restarted node continues the
+  // tick-index numbering of its first life, so link draws and the record stay deterministic).
+  void SetFirstSeq(std::uint64_t seq) { first_seq_ = seq; }
   // Statistics of every reader this bus created (bus/bus_stats.h). Call from the node thread
   // (the one that calls Take), or after the run.
   BusStats Stats() const;
@@ -118,6 +124,8 @@ class Bus {
   BusConfig config_;
   InputSignal signal_;
   std::atomic<std::int64_t> run_end_ns_{std::numeric_limits<std::int64_t>::max()};
+  std::atomic<std::int64_t> ignore_before_ns_{std::numeric_limits<std::int64_t>::min()};
+  std::uint64_t first_seq_ = 0;
   mutable std::mutex readers_mutex_;
   std::vector<std::shared_ptr<const ReaderBase>> readers_;  // every reader created, for Stats
 };

@@ -21,13 +21,35 @@ LifecycleMember::LifecycleMember(Bus& bus, std::uint32_t node_id, std::string no
       writer_(bus.CreateWriter<msg::Lifecycle>(kTopicLifecycle, LifecycleOptions(1))),
       reader_(bus.CreateReader<msg::Lifecycle>(kTopicLifecycle, "clock", LifecycleOptions(1))) {}
 
-void LifecycleMember::Send(msg::LifecycleKind kind, const std::string& text) {
+void LifecycleMember::Send(msg::LifecycleKind kind, const std::string& text, SimTime stamp) {
   msg::Lifecycle m;
   m.id(id_);
   m.kind(kind);
   m.node_name(name_);
   m.text(text);
-  writer_.Write(m, kZeroTime);
+  writer_.Write(m, stamp);
+}
+
+void LifecycleMember::Sort(const msg::Lifecycle& m) {
+  if (m.kind() == msg::LIFECYCLE_START) run_end_ = SimTime::FromNanoseconds(m.run_end_ns());
+  if (m.kind() == msg::LIFECYCLE_READY && m.text() == "rejoin") rejoins_.emplace(m.id(), m.stamp_ns());
+}
+
+void LifecycleMember::AnnounceRejoin(SimTime restart_at) { Send(msg::LIFECYCLE_READY, "rejoin", restart_at); }
+
+bool LifecycleMember::WaitForRejoin(std::uint32_t node_id, SimTime restart_at, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  std::uint64_t seen = bus_.signal().count();
+  while (true) {
+    for (const auto& m : reader_->TakeArrivedRaw()) Sort(m);
+    if (rejoins_.count({node_id, restart_at.ns()})) return true;
+    if (std::chrono::steady_clock::now() >= deadline) {
+      spdlog::error("lifecycle: node {} did not rejoin (restart at {}) within {} ms", node_id, restart_at.ToString(),
+                    timeout.count());
+      return false;
+    }
+    seen = bus_.signal().WaitChange(seen, deadline);
+  }
 }
 
 void LifecycleMember::AnnounceReady() { Send(msg::LIFECYCLE_READY, ""); }
@@ -37,9 +59,8 @@ std::optional<SimTime> LifecycleMember::WaitForStart(std::chrono::milliseconds t
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   std::uint64_t seen = bus_.signal().count();
   while (true) {
-    for (const auto& m : reader_->TakeArrivedRaw()) {
-      if (m.kind() == msg::LIFECYCLE_START) return SimTime::FromNanoseconds(m.run_end_ns());
-    }
+    for (const auto& m : reader_->TakeArrivedRaw()) Sort(m);
+    if (run_end_) return run_end_;
     if (std::chrono::steady_clock::now() >= deadline) {
       spdlog::error("lifecycle: node '{}' ({}) got no START within {} ms", name_, id_, timeout.count());
       return std::nullopt;

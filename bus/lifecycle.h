@@ -33,9 +33,17 @@ class LifecycleMember {
   // The run end from START, or nullopt (logged) on timeout.
   std::optional<SimTime> WaitForStart(std::chrono::milliseconds timeout);
   void AnnounceDone(const std::string& text = "");
+  // A restarted node's process, once its endpoints are matched: READY stamped `restart_at`
+  // with text "rejoin" (issue #7).
+  void AnnounceRejoin(SimTime restart_at);
+  // Waits for the rejoin announcement of `node_id` for `restart_at`; false (logged) on timeout.
+  bool WaitForRejoin(std::uint32_t node_id, SimTime restart_at, std::chrono::milliseconds timeout);
 
  private:
-  void Send(msg::LifecycleKind kind, const std::string& text);
+  void Send(msg::LifecycleKind kind, const std::string& text, SimTime stamp = kZeroTime);
+  void Sort(const msg::Lifecycle& m);
+  std::optional<SimTime> run_end_;
+  std::set<std::pair<std::uint32_t, std::int64_t>> rejoins_;  // (node, restart stamp) seen
   Bus& bus_;
   std::uint32_t id_;
   std::string name_;

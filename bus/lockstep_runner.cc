@@ -5,10 +5,10 @@
 
 namespace hpp {
 
-LockstepRunResult RunLockstep(LockstepNode& node, LockstepGate& gate, SimTime end) {
+LockstepRunResult RunLockstep(LockstepNode& node, LockstepGate& gate, SimTime end, SimTime from) {
   LockstepRunResult result;
   const NodeSchedule schedule = node.schedule();
-  for (SimTime t = schedule.NextTickAtOrAfter(kZeroTime); t < end; t += schedule.period) {
+  for (SimTime t = schedule.NextTickAtOrAfter(from); t < end; t += schedule.period) {
     if (auto missing = gate.WaitForInputs(t)) {
       result.failure = std::move(missing);
       return result;
@@ -21,10 +21,14 @@ LockstepRunResult RunLockstep(LockstepNode& node, LockstepGate& gate, SimTime en
 
 InProcessScheduler::InProcessScheduler(SimTime base_step) : base_step_(base_step) {}
 
-void InProcessScheduler::Add(LockstepNode& node, LockstepGate* gate) {
+void InProcessScheduler::Add(LockstepNode& node, LockstepGate* gate, SimTime from) {
   const NodeSchedule s = node.schedule();
   s.Validate(base_step_);
-  entries_.push_back({&node, gate, s, s.NextTickAtOrAfter(kZeroTime)});
+  entries_.push_back({&node, gate, s, s.NextTickAtOrAfter(from)});
+}
+
+void InProcessScheduler::Remove(const LockstepNode& node) {
+  std::erase_if(entries_, [&](const Entry& e) { return e.node == &node; });
 }
 
 std::int64_t InProcessScheduler::Run(SimTime end) {

@@ -33,8 +33,8 @@ struct LockstepRunResult {
   std::optional<MissingInput> failure;  // set when an input did not arrive within the grace
 };
 
-// Ticks `node` at its scheduled ticks t < end; stops at the first gate failure.
-LockstepRunResult RunLockstep(LockstepNode& node, LockstepGate& gate, SimTime end);
+// Ticks `node` at its scheduled ticks from <= t < end; stops at the first gate failure.
+LockstepRunResult RunLockstep(LockstepNode& node, LockstepGate& gate, SimTime end, SimTime from = kZeroTime);
 
 class InProcessScheduler {
  public:
@@ -43,7 +43,10 @@ class InProcessScheduler {
   // missing unless a producer does not follow its declared schedule; over an asynchronous bus
   // (DDS in one thread, used by the tests) the wait covers the transport. A missing input after
   // the gate's grace throws std::logic_error.
-  void Add(LockstepNode& node, LockstepGate* gate = nullptr);
+  // The node's first tick is its first scheduled tick >= from (a restarted node, issue #7).
+  void Add(LockstepNode& node, LockstepGate* gate = nullptr, SimTime from = kZeroTime);
+  // The node ticks no more (a killed node); a no-op for a node that was never added.
+  void Remove(const LockstepNode& node);
   // Runs all nodes for t < end; returns the number of node ticks.
   std::int64_t Run(SimTime end);
 

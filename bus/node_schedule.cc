@@ -12,26 +12,55 @@ void NodeSchedule::Validate(SimTime base_step) const {
     throw std::invalid_argument("NodeSchedule: period must be a positive multiple of the base step " +
                                 base_step.ToString() + ", got " + period.ToString());
   }
+  for (std::size_t i = 0; i < absent.size(); ++i) {
+    if (!(absent[i].to > absent[i].from) || (i > 0 && absent[i].from < absent[i - 1].to)) {
+      throw std::invalid_argument("NodeSchedule: absence windows must be non-empty, sorted and disjoint (window " +
+                                  std::to_string(i) + ")");
+    }
+  }
   if (offset < kZeroTime || (offset != kZeroTime && !offset.IsMultipleOf(base_step))) {
     throw std::invalid_argument("NodeSchedule: offset must be a non-negative multiple of the base step " +
                                 base_step.ToString() + ", got " + offset.ToString());
   }
 }
 
+bool NodeSchedule::IsAbsent(SimTime t) const {
+  for (const auto& w : absent) {
+    if (t >= w.from && t < w.to) return true;
+  }
+  return false;
+}
+
 bool NodeSchedule::IsTick(SimTime t) const {
-  if (t < offset) return false;
+  if (t < offset || IsAbsent(t)) return false;
   return (t - offset).ns() % period.ns() == 0;
 }
 
 SimTime NodeSchedule::NextTickAtOrAfter(SimTime t) const {
-  if (t <= offset) return offset;
-  const std::int64_t k = (t - offset + period - SimTime::FromNanoseconds(1)).DivFloor(period);
-  return offset + period * k;
+  SimTime tick = offset;
+  if (t > offset) {
+    const std::int64_t k = (t - offset + period - SimTime::FromNanoseconds(1)).DivFloor(period);
+    tick = offset + period * k;
+  }
+  for (const auto& w : absent) {  // windows are sorted: skip each one the tick falls into
+    if (tick >= w.from && tick < w.to) {
+      if (w.to >= kMaxSimTime) return kMaxSimTime;
+      tick = NextTickAtOrAfter(w.to);
+    }
+  }
+  return tick;
 }
 
 std::optional<SimTime> NodeSchedule::LastTickAtOrBefore(SimTime t) const {
   if (t < offset) return std::nullopt;
-  return offset + period * (t - offset).DivFloor(period);
+  SimTime tick = offset + period * (t - offset).DivFloor(period);
+  for (auto w = absent.rbegin(); w != absent.rend(); ++w) {  // latest window first
+    if (tick >= w->from && tick < w->to) {
+      if (w->from <= offset) return std::nullopt;
+      tick = offset + period * (w->from - offset - SimTime::FromNanoseconds(1)).DivFloor(period);
+    }
+  }
+  return tick;
 }
 
 }  // namespace hpp

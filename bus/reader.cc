@@ -78,6 +78,25 @@ std::uint64_t ReaderBase::rejected_count(RejectReason reason) const {
   return rejected_[static_cast<int>(reason)];
 }
 
+bool ReaderBase::SkipLocked(std::uint32_t key, std::int64_t stamp_ns) {
+  if (context_.mode != TimeMode::kLockstep) return false;
+  // The lifecycle channel ("clock": START, READY, DONE are stamped 0) is never skipped.
+  bool skip = context_.ignore_before_ns != nullptr && stamp_ns < context_.ignore_before_ns->load(std::memory_order_relaxed) &&
+              link_class_ != "clock";
+  if (!skip) {
+    for (const auto& [k, schedule] : expected_) {
+      if (k == key && schedule.IsAbsent(SimTime::FromNanoseconds(stamp_ns))) skip = true;
+    }
+  }
+  if (skip) ++skipped_;
+  return skip;
+}
+
+std::uint64_t ReaderBase::skipped_count() const {
+  std::lock_guard lock(mutex_);
+  return skipped_;
+}
+
 SampleCheck ReaderBase::AdmitLocked(std::uint32_t key, std::int64_t stamp_ns, std::uint64_t seq, SampleCheck content,
                                     bool stamp_is_tick_time) {
   if (stamp_is_tick_time && context_.mode == TimeMode::kLockstep) {

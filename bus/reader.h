@@ -69,6 +69,9 @@ struct ReaderContext {
   InputSignal* signal = nullptr;
   // First sim time not run (lockstep stamp rule); null or INT64_MAX: unknown, not checked.
   const std::atomic<std::int64_t>* run_end_ns = nullptr;
+  // Samples stamped before this are skipped (a restarted node starts from fresh inputs only,
+  // host/topology.h); null: none skipped.
+  const std::atomic<std::int64_t>* ignore_before_ns = nullptr;
 };
 
 struct MissingInput {
@@ -102,6 +105,8 @@ class ReaderBase {
   std::optional<std::int64_t> HighestStamp(std::uint32_t key) const;
 
   std::uint64_t arrived_count() const;
+  // Samples skipped by SkipLocked (stale after a restart, or from a dead producer).
+  std::uint64_t skipped_count() const;
   std::uint64_t dropped_count() const { return dropped_; }
   // Samples that reached this reader with a key outside its filter (0 when the transport filters).
   std::uint64_t filtered_out_count() const { return filtered_out_.load(); }
@@ -123,6 +128,10 @@ class ReaderBase {
   void NoteArrivalLocked(std::uint32_t key, std::int64_t stamp_ns);
   // Applies the lockstep stamp rule to a sample whose content check gave `content`; returns the
   // final verdict and records progress (see the header comment) and the rejection.
+  // Lockstep: a sample stamped before the bus's ignore-before time, or by an expected producer at
+  // a stamp where it is dead (an absence window of its schedule), is skipped: it neither counts
+  // as progress nor reaches the node (skipped_count).
+  bool SkipLocked(std::uint32_t key, std::int64_t stamp_ns);
   SampleCheck AdmitLocked(std::uint32_t key, std::int64_t stamp_ns, std::uint64_t seq, SampleCheck content,
                           bool stamp_is_tick_time);
   void NoteRejectedLocked(std::uint32_t key, std::int64_t stamp_ns, std::uint64_t seq, const SampleCheck& check);
@@ -131,6 +140,7 @@ class ReaderBase {
   std::string link_class_;
   ReaderContext context_;
   std::vector<std::pair<std::uint32_t, NodeSchedule>> expected_;
+  std::uint64_t skipped_ = 0;
   std::vector<std::uint32_t> key_filter_;  // sorted
   mutable std::mutex mutex_;  // guards the inbox of the derived class and highest_, arrived_
   std::unordered_map<std::uint32_t, std::int64_t> highest_;
@@ -168,6 +178,7 @@ class Reader final : public ReaderBase {
     const SampleCheck content = ValidateSample(s);
     {
       std::lock_guard lock(mutex_);
+      if (SkipLocked(s.id(), s.stamp_ns())) return;
       const SampleCheck verdict = AdmitLocked(s.id(), s.stamp_ns(), s.seq(), content, kStampIsTickTime<T>);
       inbox_.push_back({s, SteadyNowNs(), wall_arrival_ns, verdict.ok()});
     }

@@ -97,7 +97,7 @@ SampleCheck ValidateSample(const msg::AssetMeasurement& m) {
   c.Stamp(m.stamp_ns()).Power("p_mw", m.p_mw()).Power("p_available_mw", m.p_available_mw());
   c.Power("p_min_mw", m.p_min_mw()).In("soc_pu", m.soc_pu(), 0.0, 1.0);
   c.Enum("status", static_cast<std::uint32_t>(m.status()), static_cast<std::uint32_t>(msg::ASSET_STATUS_FAULT));
-  c.Frequency("f_hz", m.f_hz());
+  c.Frequency("f_hz", m.f_hz()).Power("p_setpoint_mw", m.p_setpoint_mw());
   return c.result();
 }
 
@@ -109,7 +109,7 @@ SampleCheck ValidateSample(const msg::PlantMeasurement& m) {
              m.reserve_capability_up());
   c.Reserves("reserve_capability_down.ffr_mw", "reserve_capability_down.fcr_mw", "reserve_capability_down.frr_mw",
              m.reserve_capability_down());
-  c.Power("y_d_hat_mw", m.y_d_hat_mw());
+  c.Power("y_d_hat_mw", m.y_d_hat_mw()).Power("p_ref_mw", m.p_ref_mw());
   return c.result();
 }
 

@@ -24,7 +24,8 @@ class RawWriter {
 template <BusMessage T>
 class Writer {
  public:
-  Writer(std::unique_ptr<RawWriter> raw, std::string topic) : raw_(std::move(raw)), topic_(std::move(topic)) {}
+  Writer(std::unique_ptr<RawWriter> raw, std::string topic, std::uint64_t first_seq = 0)
+      : raw_(std::move(raw)), topic_(std::move(topic)), first_seq_(first_seq) {}
 
   // Stamps the sample with the producer tick time `stamp`, the next seq of its key and the wall
   // clock, then sends it.
@@ -42,12 +43,13 @@ class Writer {
     for (auto& [k, s] : seq_) {
       if (k == key) return s++;
     }
-    seq_.emplace_back(key, 1);
-    return 0;
+    seq_.emplace_back(key, first_seq_ + 1);
+    return first_seq_;
   }
 
   std::unique_ptr<RawWriter> raw_;
   std::string topic_;
+  std::uint64_t first_seq_ = 0;
   std::vector<std::pair<std::uint32_t, std::uint64_t>> seq_;
 };
 

@@ -32,7 +32,7 @@ GridNode::GridNode(const Scenario& sc, const OperatingPoint& start, Bus& bus)
   assets_in_ = bus.CreateReader<msg::AssetMeasurement>(kTopicAssetMeasurement, "asset->grid",
                                                        Peers(topology_.asset_count));
   for (const auto& a : start.assets) {
-    assets_in_->ExpectProducer(a.info.id, topology_.asset_schedule);
+    assets_in_->ExpectProducer(a.info.id, topology_.ScheduleOf(a.info.id));
     asset_p_mw_[a.info.id] = a.p_setpoint_mw;
   }
   auto add_meter = [&](std::uint32_t id, double rating_mw) {

@@ -18,6 +18,9 @@ class EmulatorNode : public LockstepNode {
   virtual std::vector<const ReaderBase*> gated_inputs() const = 0;
   // After the last tick (counters, final diagnostics). Default: nothing.
   virtual void Finish() {}
+  // This object is a restarted node's new life (issue #7): its first tick is `join_at` and it
+  // must start bumplessly from what it measures then. Default: nothing special.
+  virtual void PrepareRejoin(SimTime join_at) { (void)join_at; }
 };
 
 // Latest visible sample of one key from a reader's Take() output (items are ordered by

@@ -3,7 +3,9 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <algorithm>
 #include <optional>
+#include <thread>
 
 #include <spdlog/spdlog.h>
 
@@ -29,8 +31,17 @@ void WriteStatsFile(const std::string& path, const NodeRunStats& stats) {
   if (!f) spdlog::error("cannot write the statistics file {}", path);
 }
 
+// A node killed by the scenario stops at its kill time and plays dead (publishes nothing more,
+// keeps its participant alive so nothing blocks on it) until the launcher's SIGKILL arrives.
+int PlayDead(const EmulatorNode& node, SimTime killed_at) {
+  spdlog::warn("{}: dead from {} (scenario kill): waiting for SIGKILL", node.name(), killed_at.ToString());
+  for (int i = 0; i < 3000; ++i) std::this_thread::sleep_for(milliseconds(100));
+  spdlog::error("{}: no SIGKILL within 300 s of the kill time", node.name());
+  return 3;
+}
+
 int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNode& node,
-              const std::string& stats_out) {
+              const std::string& stats_out, const Topology::Rejoin* rejoin) {
   const Topology topo(sc);
   LifecycleMember member(bus, node.id(), node.name());
   std::optional<LifecycleMaster> master;
@@ -45,10 +56,15 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
     if (!master->WaitForReady(topo.node_ids, milliseconds(120'000))) return 3;
     master->Start(end);
   } else {
-    member.AnnounceReady();
+    if (!rejoin) member.AnnounceReady();
     const auto run_end = member.WaitForStart(milliseconds(180'000));
     if (!run_end) return 3;
     end = *run_end;
+  }
+  if (rejoin) {
+    member.AnnounceRejoin(rejoin->restart_at);
+    spdlog::info("{}: restarted at {}, rejoins at tick {}", node.name(), rejoin->restart_at.ToString(),
+                 rejoin->join_at.ToString());
   }
   spdlog::info("{}: started, run end {}", node.name(), end.ToString());
   bus.SetRunEnd(end);  // lockstep readers reject samples stamped at or after the end
@@ -61,7 +77,39 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
     LockstepGate gate(bus.signal(), milliseconds(static_cast<std::int64_t>(sc.timing.grace_s * 1000)));
     for (const ReaderBase* r : node.gated_inputs()) gate.Watch(*r);
     const auto wall0 = std::chrono::steady_clock::now();
-    const LockstepRunResult result = RunLockstep(node, gate, end);
+    // Segments between the restarts of other nodes: at the first tick >= a restart time every
+    // node waits for that node's rejoin announcement and for discovery to be whole again, so
+    // the new process misses nothing stamped at or after its restart time (host/topology.h).
+    const SimTime from = rejoin ? rejoin->join_at : kZeroTime;
+    SimTime stop = end;
+    for (const auto& w : topo.ScheduleOf(node.id()).absent) {
+      if (w.from >= from) {
+        stop = std::min(stop, w.from);
+        break;
+      }
+    }
+    LockstepRunResult result;
+    SimTime at = from;
+    for (const auto& other : topo.rejoins) {
+      if (other.node_id == node.id() || other.restart_at < from || other.restart_at >= stop) continue;
+      LockstepRunResult part = RunLockstep(node, gate, other.restart_at, at);
+      result.ticks += part.ticks;
+      result.failure = part.failure;
+      if (result.failure) break;
+      at = other.restart_at;
+      if (!member.WaitForRejoin(other.node_id, other.restart_at, milliseconds(180'000)) ||
+          !bus.WaitForMatched(milliseconds(60'000))) {
+        spdlog::error("{}: '{}' did not rejoin", node.name(), other.node_name);
+        return 3;
+      }
+      spdlog::info("{}: '{}' rejoined (restart at {})", node.name(), other.node_name, other.restart_at.ToString());
+    }
+    if (!result.failure) {
+      LockstepRunResult part = RunLockstep(node, gate, stop, at);
+      result.ticks += part.ticks;
+      result.failure = part.failure;
+    }
+    if (!result.failure && stop < end) return PlayDead(node, stop);
     spdlog::info("{}: {} ticks in {:.3f} s wall, {} blocking waits", node.name(), result.ticks,
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(),
                  gate.blocking_waits());
@@ -102,7 +150,13 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
   member.AnnounceDone(rc == 0 ? "" : "failed");
   // The DONE sample must reach the master before this participant goes away.
   bus.WaitForAcknowledgments(milliseconds(5'000));
-  if (master) master->WaitForDone(topo.node_ids, milliseconds(180'000));
+  if (master) {
+    std::vector<std::uint32_t> alive;  // nodes killed for good never say DONE
+    for (auto id : topo.node_ids) {
+      if (std::find(topo.dead_at_end.begin(), topo.dead_at_end.end(), id) == topo.dead_at_end.end()) alive.push_back(id);
+    }
+    master->WaitForDone(alive, milliseconds(180'000));
+  }
   return rc;
 }
 
@@ -122,6 +176,10 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
   app.add_option("--partition", partition, "DDS partition isolating this run from others on the domain");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+  std::optional<double> rejoin_at_s;
+  std::uint64_t first_seq = 0;
+  app.add_option("--rejoin-at", rejoin_at_s, "restarted process: the scenario restart time [s] (set by hpp_launch)");
+  app.add_option("--first-seq", first_seq, "restarted process: first sequence number of its writers (set by hpp_launch)");
   app.add_option("--stats-out", stats_out, "write the run statistics (ticks, overruns, bus counters, latencies) "
                                           "as JSON to this file at the end");
   if (spec.add_options) spec.add_options(app);
@@ -132,6 +190,8 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
   std::optional<Scenario> sc;
   std::unique_ptr<DdsBus> bus;
   std::unique_ptr<EmulatorNode> node;
+  std::optional<Topology> topology;
+  const Topology::Rejoin* rejoin = nullptr;
   try {
     sc.emplace(LoadScenario(scenario_path, overrides));
     const OperatingPoint start = InitialOperatingPoint(*sc);
@@ -140,7 +200,21 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
     opts.participant_name = spec.executable;
     if (!partition.empty()) opts.partitions.push_back(partition);
     bus = std::make_unique<DdsBus>(MakeBusConfig(*sc), opts);
+    if (rejoin_at_s) {
+      if (sc->timing.mode != TimeModeSpec::kLockstep) throw ConfigError("--rejoin-at: restarts run in lockstep mode only");
+      bus->IgnoreInputsBefore(SimTime::FromSeconds(*rejoin_at_s));
+      bus->SetFirstSeq(first_seq);
+    }
     node = spec.make_node(*sc, start, *bus);
+    if (rejoin_at_s) {
+      topology.emplace(*sc);
+      rejoin = topology->RejoinAt(node->id(), SimTime::FromSeconds(*rejoin_at_s));
+      if (rejoin == nullptr) {
+        throw ConfigError("--rejoin-at " + std::to_string(*rejoin_at_s) + ": the scenario has no restart of '" +
+                          node->name() + "' at that time");
+      }
+      node->PrepareRejoin(rejoin->join_at);
+    }
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "%s: %s\n", spec.executable.c_str(), e.what());
     return 2;
@@ -151,7 +225,7 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
     std::fprintf(stderr, "%s: %s\n", spec.executable.c_str(), e.what());
     return 3;
   }
-  const int rc = RunHosted(*sc, spec, *bus, *node, stats_out);
+  const int rc = RunHosted(*sc, spec, *bus, *node, stats_out, rejoin);
   node.reset();  // endpoints before the bus
   return rc;
 }

@@ -1,5 +1,7 @@
 #include "host/topology.h"
 
+#include <algorithm>
+
 namespace hpp {
 
 Topology::Topology(const Scenario& sc) {
@@ -20,6 +22,44 @@ Topology::Topology(const Scenario& sc) {
   asset_schedule = {sc.timing.asset_period, kZeroTime};
   plant_schedule = {sc.timing.plant_period, kZeroTime};
   hppc_schedule = {sc.timing.hppc_period, kZeroTime};
+
+  const SimTime lag = std::max({sc.timing.asset_period, sc.timing.plant_period, sc.timing.hppc_period}) +
+                      sc.timing.base_step;
+  std::map<std::uint32_t, SimTime> killed;  // node -> kill time of its current outage
+  for (const ProcessFault& f : sc.process_faults) {  // in time order (the loader sorts them)
+    if (f.kind == ProcessFault::Kind::kKill) {
+      killed[f.node_id] = f.at;
+      continue;
+    }
+    const SimTime join = ScheduleOf(f.node_id).NextTickAtOrAfter(f.at + lag);
+    absent_[f.node_id].push_back({killed.at(f.node_id), join});
+    rejoins.push_back({f.node_id, f.node_name, killed.at(f.node_id), f.at, join});
+    killed.erase(f.node_id);
+  }
+  for (const auto& [node, at] : killed) {
+    absent_[node].push_back({at, kMaxSimTime});
+    dead_at_end.push_back(node);
+  }
+}
+
+NodeSchedule Topology::ScheduleOf(std::uint32_t node_id) const {
+  NodeSchedule s = asset_schedule;
+  if (node_id == kHppcNodeId) {
+    s = hppc_schedule;
+  } else if (node_id == kGridNodeId) {
+    s = grid_schedule;
+  } else if (node_id >= 1 && node_id <= kPlantCount) {
+    s = plant_schedule;
+  }
+  if (const auto it = absent_.find(node_id); it != absent_.end()) s.absent = it->second;
+  return s;
+}
+
+const Topology::Rejoin* Topology::RejoinAt(std::uint32_t node_id, SimTime restart_at) const {
+  for (const auto& r : rejoins) {
+    if (r.node_id == node_id && r.restart_at == restart_at) return &r;
+  }
+  return nullptr;
 }
 
 BusConfig MakeBusConfig(const Scenario& sc) {

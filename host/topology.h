@@ -4,6 +4,8 @@
 // with before the run starts. One place, so that nodes cannot disagree.
 
 #include <cstdint>
+#include <map>
+#include <string>
 #include <vector>
 
 #include "bus/bus.h"
@@ -25,6 +27,27 @@ struct Topology {
   NodeSchedule plant_schedule;
   NodeSchedule hppc_schedule;
 
+  // Process faults (scenario `kill` / `restart`, issue #7), the same for every node:
+  //   a node killed at t_k produces nothing at its ticks >= t_k; restarted at t_r, its new
+  //   process ignores inputs stamped < t_r and ticks again from its first tick
+  //   t_join >= t_r + rejoin_lag, rejoin_lag = the longest node period + one base step, so that
+  //   at t_join every producer has published at least once at or after t_r (the restarted node
+  //   starts from fresh inputs only, which keeps lockstep runs deterministic).
+  struct Rejoin {
+    std::uint32_t node_id = 0;
+    std::string node_name;
+    SimTime killed_at;
+    SimTime restart_at;
+    SimTime join_at;
+  };
+  std::vector<Rejoin> rejoins;
+  // Schedule of the node `node_id` with its absence windows (what receivers expect from it).
+  NodeSchedule ScheduleOf(std::uint32_t node_id) const;
+  // Nodes that are dead at the end of the run (killed, never restarted).
+  std::vector<std::uint32_t> dead_at_end;
+  // The rejoin of `node_id` whose new process starts at t_r (nullptr if none).
+  const Rejoin* RejoinAt(std::uint32_t node_id, SimTime restart_at) const;
+
   // Remote endpoints per topic (recorder included).
   int readers_of_grid_frequency() const { return asset_count + 1; }
   int readers_of_meter() const { return plant_count + 2; }           // plants, hppc, recorder
@@ -35,6 +58,9 @@ struct Topology {
   int readers_of_plant_reference() const { return plant_count + 1; }
   int readers_of_plant_measurement() const { return 2; }             // hppc, recorder
   int readers_of_plant_diagnostics() const { return 1; }
+
+ private:
+  std::map<std::uint32_t, std::vector<NodeSchedule::Window>> absent_;
 };
 
 // Endpoint options: the default QoS profile of the mode, `min_matched` remote peers, and (readers)

@@ -35,10 +35,15 @@ HppcNode::HppcNode(const Scenario& sc, const OperatingPoint& start, Bus& bus)
     capability_[i] = start.plant[i].capability;
     p_ref_now[i] = start.plant[i].dispatch.p_ref_mw;
   }
-  for (PlantId p : topology_.plants) plants_in_->ExpectProducer(PlantEntityId(p), topology_.plant_schedule);
+  for (PlantId p : topology_.plants) plants_in_->ExpectProducer(PlantEntityId(p), topology_.ScheduleOf(PlantEntityId(p)));
   y_m_mw_ = start.p_hpp_mw;
   f_hz_ = sc.grid.power_system.f_nominal_hz;
   controller_.Reset(state_, y_m_mw_, p_ref_now, 0.0);
+}
+
+void HppcNode::PrepareRejoin(SimTime join_at) {
+  (void)join_at;
+  rejoin_pending_ = true;
 }
 
 std::vector<const ReaderBase*> HppcNode::gated_inputs() const {
@@ -58,11 +63,20 @@ void HppcNode::Tick(SimTime t) {
       c.present = true;
       c.p_available_mw = r->p_available_mw();
       c.p_charge_max_mw = std::max(0.0, -r->p_min_mw());
+      held_ref_mw_[static_cast<std::size_t>(p)] = r->p_ref_mw();
     }
   }
   if (const auto* cmd = LatestOf(operator_in_->Take(t), kHppId)) {
     agc_on_ = cmd->agc_on();
     p_frr_set_mw_ = cmd->p_frr_set_mw();
+  }
+
+  if (rejoin_pending_) {
+    rejoin_pending_ = false;
+    double sum = 0.0;
+    for (double p : held_ref_mw_) sum += p;
+    const double p_frr = agc_on_ ? std::max(0.0, sum - scenario_.hpp.p_ref_mw) : 0.0;
+    controller_.ResetAtReference(state_, y_m_mw_, held_ref_mw_, p_frr, scenario_.hpp.p_ref_mw + p_frr);
   }
 
   // 2. Controller.

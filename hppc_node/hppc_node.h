@@ -33,6 +33,9 @@ class HppcNode final : public EmulatorNode {
   NodeSchedule schedule() const override { return topology_.hppc_schedule; }
   std::vector<const ReaderBase*> gated_inputs() const override;
   void Tick(SimTime t) override;
+  // Restarted HPPC: at its first tick it starts bumplessly from the references the plants report
+  // holding (HppController::ResetAtReference; P_FRR = Σ P*_i − P*_HPP while the AGC is on).
+  void PrepareRejoin(SimTime join_at) override;
 
  private:
   const Scenario& scenario_;
@@ -40,6 +43,8 @@ class HppcNode final : public EmulatorNode {
   HppController controller_;
   HppControllerState state_;
   std::array<PlantCapability, kPlantCount> capability_{};
+  std::array<double, kPlantCount> held_ref_mw_{};  // per plant, as its measurement reports
+  bool rejoin_pending_ = false;
   double y_m_mw_ = 0.0;
   double f_hz_ = 50.0;
   bool agc_on_ = false;

@@ -1,6 +1,7 @@
 #include "launch/inprocess_run.h"
 
 #include <chrono>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -25,31 +26,63 @@ InProcessRunResult RunInProcess(const Scenario& sc, const std::string& out_dir,
   Recorder recorder(sc, bus);
 
   std::vector<std::unique_ptr<EmulatorNode>> nodes;
-  nodes.push_back(std::make_unique<GridNode>(sc, start, bus));
-  nodes.push_back(std::make_unique<HppcNode>(sc, start, bus));
-  for (PlantId p : topo.plants) nodes.push_back(std::make_unique<PlantNode>(sc, start, p, bus));
-  for (const auto& a : sc.Assets()) nodes.push_back(std::make_unique<AssetNode>(sc, start, a.id, bus));
+  const auto make = [&](std::uint32_t id) -> std::unique_ptr<EmulatorNode> {
+    if (id == kGridNodeId) return std::make_unique<GridNode>(sc, start, bus);
+    if (id == kHppcNodeId) return std::make_unique<HppcNode>(sc, start, bus);
+    if (id >= 1 && id <= kPlantCount) return std::make_unique<PlantNode>(sc, start, static_cast<PlantId>(id - 1), bus);
+    return std::make_unique<AssetNode>(sc, start, id, bus);
+  };
+  nodes.push_back(make(kGridNodeId));
+  nodes.push_back(make(kHppcNodeId));
+  for (PlantId p : topo.plants) nodes.push_back(make(PlantEntityId(p)));
+  for (const auto& a : sc.Assets()) nodes.push_back(make(a.id));
 
   // Gates check (without waiting: everything is delivered synchronously) that every node's
   // inputs follow the declared schedules; a violation is a logic error, not a silent default.
   std::vector<std::unique_ptr<LockstepGate>> gates;
   InProcessScheduler scheduler(sc.timing.base_step);
-  for (auto& n : nodes) {
+  const auto add = [&](EmulatorNode& n, SimTime from) {
     gates.push_back(std::make_unique<LockstepGate>(bus.signal(), std::chrono::milliseconds(0)));
-    for (const ReaderBase* r : n->gated_inputs()) gates.back()->Watch(*r);
-    scheduler.Add(*n, gates.back().get());
-  }
+    for (const ReaderBase* r : n.gated_inputs()) gates.back()->Watch(*r);
+    scheduler.Add(n, gates.back().get(), from);
+  };
+  for (auto& n : nodes) add(*n, kZeroTime);
+
+  // Process faults as the multi-process run has them (host/topology.h): a killed node ticks no
+  // more from its kill time; at its restart time a new node object (fresh state, fresh readers:
+  // it only ever sees samples written from then on) is built and ticks from its rejoin tick.
+  std::map<std::uint32_t, EmulatorNode*> live;
+  for (auto& n : nodes) live[n->id()] = n.get();
+  std::vector<std::unique_ptr<EmulatorNode>> reborn_nodes;  // killed objects stay too (their readers)
+  std::size_t next_fault = 0;
 
   InProcessRunResult result;
   const SimTime chunk = SimTime::FromWholeSeconds(10);
   for (SimTime t = kZeroTime; t < sc.timing.duration;) {
-    const SimTime next = std::min(t + chunk, sc.timing.duration);
+    SimTime next = std::min(t + chunk, sc.timing.duration);
+    if (next_fault < sc.process_faults.size()) next = std::min(next, sc.process_faults[next_fault].at);
     result.node_ticks += scheduler.Run(next);
     recorder.Drain();
+    while (next_fault < sc.process_faults.size() && sc.process_faults[next_fault].at <= next) {
+      const ProcessFault& f = sc.process_faults[next_fault++];
+      if (f.kind == ProcessFault::Kind::kKill) {
+        scheduler.Remove(*live.at(f.node_id));
+        live.erase(f.node_id);
+        continue;
+      }
+      const Topology::Rejoin* r = topo.RejoinAt(f.node_id, f.at);
+      bus.SetFirstSeq(static_cast<std::uint64_t>(topo.ScheduleOf(f.node_id).TickIndex(r->join_at)));
+      auto reborn = make(f.node_id);
+      bus.SetFirstSeq(0);
+      reborn->PrepareRejoin(r->join_at);
+      add(*reborn, r->join_at);
+      live[f.node_id] = reborn.get();
+      reborn_nodes.push_back(std::move(reborn));
+    }
     t = next;
     if (progress) progress(t.seconds());
   }
-  for (auto& n : nodes) n->Finish();
+  for (auto& [id, n] : live) n->Finish();
   recorder.Drain();
   result.manifest = recorder.Write(out_dir);
   result.summary = ComputeSummary(sc, recorder, result.manifest);

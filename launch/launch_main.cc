@@ -4,10 +4,12 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <thread>
 #include <string>
@@ -68,7 +70,13 @@ struct MultiProcessOutcome {
   std::string failure;
   nlohmann::json processes = nlohmann::json::array();
   std::vector<std::pair<std::string, std::string>> stats_files;  // (node, --stats-out path)
+  nlohmann::json process_faults = nlohmann::json::array();       // what the launcher did
 };
+
+// A killed participant leaves the others' matched lists when its lease (3 s, dds/qos_profiles.xml)
+// runs out; the restarted process must not start before, or its peers would count the dead
+// endpoints as matched and could write before the new ones are known.
+constexpr auto kLeaseWait = std::chrono::milliseconds(4500);
 
 MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& scenario_file,
                                     const std::string& out_dir, const std::string& bin_dir, int domain,
@@ -111,11 +119,58 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
   hpp::DdsBus bus(hpp::MakeBusConfig(sc), opts);
   auto freq = bus.CreateReader<hpp::msg::GridFrequency>(hpp::kTopicGridFrequency, "recorder", hpp::Peers(0));
 
+  // Process faults (scenario kill / restart, issue #7): the node stops by itself at its kill
+  // time (host/node_host.cc); the launcher sends SIGKILL once the run has reached that time and
+  // starts the new process after the lease wait, with --rejoin-at and --first-seq.
+  std::map<std::uint32_t, std::string> process_name{{hpp::kHppcNodeId, "hppc"}};
+  for (hpp::PlantId p : topo.plants) process_name[hpp::PlantEntityId(p)] = hpp::PlantName(p);
+  for (const auto& a : sc.Assets()) process_name[a.id] = a.name;
+  struct PendingFault {
+    hpp::ProcessFault fault;
+    bool done = false;
+  };
+  std::vector<PendingFault> faults;
+  for (const auto& f : sc.process_faults) faults.push_back({f, false});
+  std::map<std::string, std::chrono::steady_clock::time_point> reaped_kill;  // name -> when its kill was reaped
+  std::size_t expected_exits = specs.size();
+  for (const auto& f : sc.process_faults) expected_exits += f.kind == hpp::ProcessFault::Kind::kRestart ? 1 : 0;
+
+  std::map<std::string, hpp::ProcessSpec> sup_specs;
+  for (const auto& s : specs) sup_specs[s.name] = s;
   for (const auto& s : specs) sup.Start(s);
   std::size_t finished = 0;
   double sim_t = 0.0;
   const auto t0 = std::chrono::steady_clock::now();
-  while (finished < specs.size()) {
+  while (finished < expected_exits) {
+    for (auto& pf : faults) {
+      if (pf.done) continue;
+      const std::string& name = process_name.at(pf.fault.node_id);
+      if (pf.fault.kind == hpp::ProcessFault::Kind::kKill) {
+        if (sim_t + 1e-9 < pf.fault.at.seconds()) break;  // in time order: later faults wait too
+        const pid_t pid = sup.Pid(name);
+        sup.Kill(name, SIGKILL);
+        spdlog::warn("scenario kill: '{}' (pid {}) at sim {:.3f} s (kill time {:.3f} s)", name, pid, sim_t,
+                     pf.fault.at.seconds());
+        outcome.process_faults.push_back({{"kind", "kill"}, {"node", name}, {"at_s", pf.fault.at.seconds()},
+                                          {"executed_at_sim_s", sim_t}, {"pid", pid}});
+        pf.done = true;
+        continue;
+      }
+      const auto reaped = reaped_kill.find(name);
+      if (reaped == reaped_kill.end() || std::chrono::steady_clock::now() < reaped->second + kLeaseWait) break;
+      const hpp::Topology::Rejoin* r = topo.RejoinAt(pf.fault.node_id, pf.fault.at);
+      hpp::ProcessSpec again = sup_specs.at(name);
+      const auto first_seq = topo.ScheduleOf(pf.fault.node_id).TickIndex(r->join_at);
+      again.argv.insert(again.argv.end(), {"--rejoin-at", std::to_string(pf.fault.at.seconds()), "--first-seq",
+                                           std::to_string(first_seq)});
+      const pid_t pid = sup.Start(again);
+      spdlog::warn("scenario restart: '{}' (pid {}) restarts at {:.3f} s, rejoins at {:.3f} s", name, pid,
+                   pf.fault.at.seconds(), r->join_at.seconds());
+      outcome.process_faults.push_back({{"kind", "restart"}, {"node", name}, {"at_s", pf.fault.at.seconds()},
+                                        {"join_at_s", r->join_at.seconds()}, {"pid", pid}});
+      reaped_kill.erase(reaped);
+      pf.done = true;
+    }
     if (hpp::StopRequested()) {
       outcome.ok = false;
       outcome.failure = "stopped by signal " + std::to_string(hpp::StopSignal());
@@ -123,6 +178,10 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
     }
     for (const auto& e : sup.Poll()) {
       ++finished;
+      if (e.requested && e.signal == SIGKILL) {  // a scenario kill: expected, not a failure
+        reaped_kill[e.name] = std::chrono::steady_clock::now();
+        continue;
+      }
       if (e.exit_code != 0) {
         outcome.ok = false;
         outcome.failure = "node '" + e.name + "' (pid " + std::to_string(e.pid) + ") ended with " +
@@ -214,6 +273,12 @@ int main(int argc, char** argv) {
     if (inprocess && sc->timing.mode == hpp::TimeModeSpec::kRealTime) {
       throw hpp::ConfigError("--inprocess runs in lockstep only (drop --realtime / time.mode)");
     }
+    for (const auto& f : sc->process_faults) {
+      if (f.kind == hpp::ProcessFault::Kind::kRestart && sc->timing.mode == hpp::TimeModeSpec::kRealTime) {
+        throw hpp::ConfigError("events: restart of '" + f.node_name +
+                               "': restarts run in lockstep mode only (a kill works in both modes)");
+      }
+    }
     if (domain) hpp::ResolveDomainId(domain);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hpp_launch: %s\n", e.what());
@@ -256,6 +321,7 @@ int main(int argc, char** argv) {
       }
     }
     summary["processes"] = outcome.processes;
+    summary["process_faults_executed"] = outcome.process_faults;
     summary["domain_id"] = d;
     hpp::AddToSummary(summary, hpp::MergeNodeStatsFiles(outcome.stats_files));
   }

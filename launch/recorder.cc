@@ -50,10 +50,12 @@ std::string Columns(const msg::MeterSample*) { return ",p_mw,f_hz"; }
 void Fields(Row& r, const msg::MeterSample& m) { r.Num(m.p_mw()).Num(m.f_hz()); }
 std::string Columns(const msg::OperatorCommand*) { return ",agc_on,p_frr_set_mw"; }
 void Fields(Row& r, const msg::OperatorCommand& m) { r.Bool(m.agc_on()).Num(m.p_frr_set_mw()); }
-std::string Columns(const msg::AssetMeasurement*) { return ",p_mw,p_available_mw,p_min_mw,soc_pu,status,status_code,f_hz"; }
+std::string Columns(const msg::AssetMeasurement*) {
+  return ",p_mw,p_available_mw,p_min_mw,soc_pu,status,status_code,f_hz,p_setpoint_mw";
+}
 void Fields(Row& r, const msg::AssetMeasurement& m) {
   r.Num(m.p_mw()).Num(m.p_available_mw()).Num(m.p_min_mw()).Num(m.soc_pu()).Int(static_cast<std::int64_t>(m.status()));
-  r.Int(m.status_code()).Num(m.f_hz());
+  r.Int(m.status_code()).Num(m.f_hz()).Num(m.p_setpoint_mw());
 }
 std::string Columns(const msg::AssetDiagnostics*) { return ",p_d_mw,p_ffr_mw,p_fcr_mw,malfunction"; }
 void Fields(Row& r, const msg::AssetDiagnostics& m) {
@@ -77,11 +79,11 @@ void Fields(Row& r, const msg::PlantReference& m) {
 }
 std::string Columns(const msg::PlantMeasurement*) {
   return ",p_mw,p_available_mw,p_min_mw" + ReserveColumns("reserve_capability_up") +
-         ReserveColumns("reserve_capability_down") + ",y_d_hat_mw";
+         ReserveColumns("reserve_capability_down") + ",y_d_hat_mw,p_ref_mw";
 }
 void Fields(Row& r, const msg::PlantMeasurement& m) {
   r.Num(m.p_mw()).Num(m.p_available_mw()).Num(m.p_min_mw()).Reserve(m.reserve_capability_up());
-  r.Reserve(m.reserve_capability_down()).Num(m.y_d_hat_mw());
+  r.Reserve(m.reserve_capability_down()).Num(m.y_d_hat_mw()).Num(m.p_ref_mw());
 }
 std::string Columns(const msg::PlantDiagnostics*) {
   return ",y_d_hat_mw,p_ref_mw,u_mw,frob_estimate_mw,y_d_model_mw,p_frr_mw";
@@ -130,18 +132,28 @@ void Pull(Reader<T>& reader, std::vector<Recorded<T>>& into) {
   for (auto& s : reader.TakeArrivedRaw()) into.push_back({std::move(s), now});
 }
 
+// Seq k of a key is expected when tick k of its producer (offset 0: t_k = k·period) lies before
+// the run end and outside the producer's absence windows (a scenario kill, host/topology.h).
+bool SeqExpected(const NodeSchedule& producer, std::uint64_t seq, std::uint64_t per_key) {
+  return seq < per_key && !producer.IsAbsent(producer.period * static_cast<std::int64_t>(seq));
+}
+
 template <class T>
 TopicCompleteness CheckTopic(const std::string& topic, const std::vector<Recorded<T>>& v,
-                             const std::vector<std::uint32_t>& keys, std::uint64_t per_key) {
+                             const std::vector<std::uint32_t>& keys, std::uint64_t per_key,
+                             const std::map<std::uint32_t, NodeSchedule>& producer) {
   TopicCompleteness c;
   c.topic = topic;
-  c.expected = keys.size() * per_key;
   c.received = v.size();
+  for (auto key : keys) {
+    const NodeSchedule& p = producer.at(key);
+    for (std::uint64_t k = 0; k < per_key; ++k) c.expected += SeqExpected(p, k, per_key) ? 1 : 0;
+  }
   std::map<std::uint32_t, std::set<std::uint64_t>> seen;
   const std::set<std::uint32_t> key_set(keys.begin(), keys.end());
   for (const auto& r : v) {
     const std::uint32_t key = r.sample.id();
-    if (key_set.count(key) == 0 || r.sample.seq() >= per_key) {
+    if (key_set.count(key) == 0 || !SeqExpected(producer.at(key), r.sample.seq(), per_key)) {
       ++c.unexpected;
       continue;
     }
@@ -185,17 +197,31 @@ Recorder::Recorder(const Scenario& sc, Bus& bus) : scenario_(sc), topology_(sc) 
     plant_ids.push_back(PlantEntityId(p));
     meter_ids.push_back(PlantEntityId(p));
   }
-  expected_["grid_frequency"] = {{kHppId}, n_grid};
-  expected_["meter_sample"] = {meter_ids, n_grid};
-  expected_["operator_command"] = {{kHppId}, n_grid};
-  expected_["asset_measurement"] = {asset_ids, n_asset};
-  expected_["asset_diagnostics"] = {asset_ids, n_asset};
-  expected_["asset_reference"] = {asset_ids, n_plant};
-  expected_["plant_reference"] = {plant_ids, n_hppc};
-  expected_["plant_measurement"] = {plant_ids, n_plant};
-  expected_["plant_diagnostics_plants"] = {plant_ids, n_plant};
-  expected_["plant_diagnostics_hppc"] = {{kHppId}, n_hppc};
-  for (const auto& [name, e] : expected_) expected_total_ += e.keys.size() * e.per_key;
+  // Producer of each key (with its absence windows) per topic.
+  const auto of = [&](const std::vector<std::uint32_t>& keys, auto producer_of) {
+    std::map<std::uint32_t, NodeSchedule> m;
+    for (auto k : keys) m[k] = topology_.ScheduleOf(producer_of(k));
+    return m;
+  };
+  const auto grid = [](std::uint32_t) { return kGridNodeId; };
+  const auto self = [](std::uint32_t k) { return k; };
+  const auto hppc = [](std::uint32_t) { return kHppcNodeId; };
+  const auto plant_of = [](std::uint32_t asset) { return PlantEntityId(PlantOfAsset(asset)); };
+  expected_["grid_frequency"] = {{kHppId}, n_grid, of({kHppId}, grid)};
+  expected_["meter_sample"] = {meter_ids, n_grid, of(meter_ids, grid)};
+  expected_["operator_command"] = {{kHppId}, n_grid, of({kHppId}, grid)};
+  expected_["asset_measurement"] = {asset_ids, n_asset, of(asset_ids, self)};
+  expected_["asset_diagnostics"] = {asset_ids, n_asset, of(asset_ids, self)};
+  expected_["asset_reference"] = {asset_ids, n_plant, of(asset_ids, plant_of)};
+  expected_["plant_reference"] = {plant_ids, n_hppc, of(plant_ids, hppc)};
+  expected_["plant_measurement"] = {plant_ids, n_plant, of(plant_ids, self)};
+  expected_["plant_diagnostics_plants"] = {plant_ids, n_plant, of(plant_ids, self)};
+  expected_["plant_diagnostics_hppc"] = {{kHppId}, n_hppc, of({kHppId}, hppc)};
+  for (const auto& [name, e] : expected_) {
+    for (auto k : e.keys) {
+      for (std::uint64_t i = 0; i < e.per_key; ++i) expected_total_ += SeqExpected(e.producer.at(k), i, e.per_key) ? 1 : 0;
+    }
+  }
 }
 
 void Recorder::Drain() {
@@ -219,7 +245,7 @@ std::uint64_t Recorder::total_samples() const {
 RecordManifest Recorder::Check() const {
   RecordManifest m;
   auto add = [&](const std::string& topic, const auto& v, const Expectation& e) {
-    m.topics.push_back(CheckTopic(topic, v, e.keys, e.per_key));
+    m.topics.push_back(CheckTopic(topic, v, e.keys, e.per_key, e.producer));
   };
   add("grid_frequency", grid_frequency_, expected_.at("grid_frequency"));
   add("meter_sample", meter_, expected_.at("meter_sample"));

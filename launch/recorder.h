@@ -4,7 +4,9 @@
 // end it writes one CSV per topic, rows sorted by (stamp_ns, id, seq), and a manifest that says
 // whether the record is complete: for every expected (topic, key) the number of samples is the
 // number of producer ticks in [0, end), and the sequence numbers are 0, 1, 2, ... without gaps
-// or repeats. Missing samples are counted per topic ("lost"), never papered over.
+// or repeats. Missing samples are counted per topic ("lost"), never papered over. A producer
+// killed by the scenario is not expected while it is dead (its absence windows, host/topology.h):
+// the gap in its sequence numbers is the outage, and summary.json lists the process faults.
 //
 // CSV columns: stamp_ns, t_s, id, seq, the message fields (nested structs flattened with "_"),
 // wall_send_ns, wall_recv_ns. Numbers are printed with 17 significant digits, so two runs with
@@ -75,7 +77,8 @@ class Recorder {
  private:
   struct Expectation {
     std::vector<std::uint32_t> keys;
-    std::uint64_t per_key = 0;
+    std::uint64_t per_key = 0;                         // producer ticks in [0, end)
+    std::map<std::uint32_t, NodeSchedule> producer;    // per key: its producer's schedule
   };
 
   const Scenario& scenario_;

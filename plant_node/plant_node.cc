@@ -64,16 +64,17 @@ PlantNode::PlantNode(const Scenario& sc, const OperatingPoint& start, PlantId pl
                                                          return ids;
                                                        }()));
   reference_in_ = bus.CreateReader<msg::PlantReference>(kTopicPlantReference, "hppc->plant", Peers(1, {id()}));
-  reference_in_->ExpectProducer(id(), topology_.hppc_schedule);
+  reference_in_->ExpectProducer(id(), topology_.ScheduleOf(kHppcNodeId));
 
   double y0 = 0.0;
   for (const AssetInfo& a : assets_) {
-    assets_in_->ExpectProducer(a.id, topology_.asset_schedule);
+    assets_in_->ExpectProducer(a.id, topology_.ScheduleOf(a.id));
     const AssetOperatingPoint& op = start.asset(a.id);
     capability_.push_back({op.p_available_mw, -op.p_min_mw});
     y0 += op.p_setpoint_mw;
   }
   dispatch_.resize(assets_.size());
+  held_setpoint_mw_.assign(assets_.size(), 0.0);
   y_m_mw_ = y0;
   f_poc_hz_ = sc.grid.power_system.f_nominal_hz;
 
@@ -112,6 +113,11 @@ AssetFcSettings PlantNode::SettingsForAsset(std::size_t i) const {
   return s;
 }
 
+void PlantNode::PrepareRejoin(SimTime join_at) {
+  (void)join_at;
+  rejoin_pending_ = true;
+}
+
 std::vector<const ReaderBase*> PlantNode::gated_inputs() const {
   return {meter_in_.get(), assets_in_.get(), reference_in_.get()};
 }
@@ -126,6 +132,7 @@ void PlantNode::Tick(SimTime t) {
   for (std::size_t i = 0; i < assets_.size(); ++i) {
     if (const auto* a = LatestOf(measurements, assets_[i].id)) {
       capability_[i] = {a->p_available_mw(), -a->p_min_mw()};
+      held_setpoint_mw_[i] = a->p_setpoint_mw();
     }
   }
   bool settings_changed = false;
@@ -136,6 +143,15 @@ void PlantNode::Tick(SimTime t) {
                        r->reserve_down().fcr_mw() != reference_.reserve_down().fcr_mw() ||
                        r->db_ffr_hz() != reference_.db_ffr_hz() || r->db_fcr_hz() != reference_.db_fcr_hz();
     reference_ = *r;
+  }
+
+  if (rejoin_pending_) {
+    rejoin_pending_ = false;
+    double u_now = 0.0;
+    for (double p : held_setpoint_mw_) u_now += p;
+    estimator_.emplace(EstimatorParams());
+    estimator_->Reset(estimator_state_);
+    controller_.ResetAtReference(state_, y_m_mw_, u_now, reference_.p_ref_mw() + reference_.p_offset_mw());
   }
 
   // 2. Controller.
@@ -189,6 +205,7 @@ void PlantNode::Tick(SimTime t) {
   pm.reserve_capability_up(reference_.reserve_up());
   pm.reserve_capability_down(reference_.reserve_down());
   pm.y_d_hat_mw(out.frob_estimate_mw);
+  pm.p_ref_mw(reference_.p_ref_mw());
   measurement_out_.Write(pm, t);
 
   msg::PlantDiagnostics diag;

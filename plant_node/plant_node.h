@@ -39,6 +39,9 @@ class PlantNode final : public EmulatorNode {
   NodeSchedule schedule() const override { return topology_.plant_schedule; }
   std::vector<const ReaderBase*> gated_inputs() const override;
   void Tick(SimTime t) override;
+  // Restarted plant controller: at its first tick it starts bumplessly from what it measures
+  // (PlantController::ResetAtReference with u_now = Σ the setpoints its assets report holding).
+  void PrepareRejoin(SimTime join_at) override;
 
   const PlantController& controller() const { return controller_; }
 
@@ -58,6 +61,8 @@ class PlantNode final : public EmulatorNode {
   double y_m_mw_ = 0.0;
   double f_poc_hz_ = 50.0;
   std::vector<AssetCapability> capability_;
+  std::vector<double> held_setpoint_mw_;  // per asset, as its measurement reports
+  bool rejoin_pending_ = false;
   std::vector<AssetDispatch> dispatch_;
 
   std::shared_ptr<Reader<msg::MeterSample>> meter_in_;

@@ -210,4 +210,18 @@ void HppController::Reset(HppControllerState& state, double y_m_mw,
   pi_.Reset(state.pi, u_now, e_now);
 }
 
+void HppController::ResetAtReference(HppControllerState& state, double y_m_mw,
+                                     const std::array<double, kPlantCount>& p_ref_now_mw, double p_frr_now_mw,
+                                     double reference_mw) const {
+  Reset(state, y_m_mw, p_ref_now_mw, p_frr_now_mw);
+  double u_now = 0.0, model_now = 0.0;
+  for (std::size_t i = 0; i < kPlantCount; ++i) {
+    u_now += p_ref_now_mw[i];
+    model_now += dc_gain_[i] * p_ref_now_mw[i];
+  }
+  // Feedback of the first Step: y_m − ŷ_F = Σ G_yry,i(0) u_i for the FROB in steady state.
+  const double feedback = params_.strategy == CompensationStrategy::kFrob ? model_now : y_m_mw;
+  pi_.Reset(state.pi, u_now, reference_mw - feedback);
+}
+
 }  // namespace hpp

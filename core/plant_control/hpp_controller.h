@@ -142,6 +142,10 @@ class HppController {
   // PI integrator is set so that the first Step with r = y_m returns u_hpp = Σ p_ref_now.
   void Reset(HppControllerState& state, double y_m_mw,
              const std::array<double, kPlantCount>& p_ref_now_mw, double p_frr_now_mw = 0.0) const;
+  // The same for an HPPC restarted while the plants run (issue #7): the first Step returns
+  // Σ p_ref_now when its reference r = P*_HPP + P_FRR equals reference_mw.
+  void ResetAtReference(HppControllerState& state, double y_m_mw, const std::array<double, kPlantCount>& p_ref_now_mw,
+                        double p_frr_now_mw, double reference_mw) const;
 
   const HppControllerParams& params() const { return params_; }
   double kp() const { return pi_.params().kp; }

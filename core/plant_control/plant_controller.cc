@@ -166,4 +166,19 @@ void PlantController::Reset(PlantControllerState& state, double y_m_mw, double u
   pi_.Reset(state.pi, u_now_mw, e_now);
 }
 
+void PlantController::ResetAtReference(PlantControllerState& state, double y_m_mw, double u_now_mw,
+                                       double reference_mw, double y_d_model_mw) const {
+  Reset(state, y_m_mw, u_now_mw, y_d_model_mw);
+  // Feedback the first Step computes: y_m − ŷ_d, with ŷ_d = y_m − G_n(0) u_now for the FROB in
+  // steady state.
+  double feedback = y_m_mw;
+  switch (params_.strategy) {
+    case CompensationStrategy::kFrob: feedback = dc_gain_ * u_now_mw; break;
+    case CompensationStrategy::kModelBased: feedback = y_m_mw - y_d_model_mw; break;
+    case CompensationStrategy::kNone:
+    case CompensationStrategy::kOpenLoop: break;
+  }
+  pi_.Reset(state.pi, u_now_mw, reference_mw - feedback);
+}
+
 }  // namespace hpp

@@ -124,6 +124,11 @@ class PlantController {
   // (unless the output range clips it).
   void Reset(PlantControllerState& state, double y_m_mw, double u_now_mw,
              double y_d_model_mw = 0.0) const;
+  // The same for a controller restarted while the plant runs (issue #7): the first Step with
+  // reference = reference_mw (whatever it is) returns u_now. kOpenLoop has no state: it returns
+  // the reference at once.
+  void ResetAtReference(PlantControllerState& state, double y_m_mw, double u_now_mw, double reference_mw,
+                        double y_d_model_mw = 0.0) const;
 
   const PlantControllerParams& params() const { return params_; }
   double kp() const { return pi_.params().kp; }

@@ -54,6 +54,9 @@ inline constexpr SimTime kZeroTime = SimTime::FromNanoseconds(0);
 inline constexpr SimTime kOneMillisecond = SimTime::FromMilliseconds(1);
 inline constexpr SimTime kOneSecond = SimTime::FromWholeSeconds(1);
 // Default lockstep base step (SPEC R-T2).
+// "Never" (end of an open window): far beyond any run, small enough that adding a period cannot
+// overflow.
+inline constexpr SimTime kMaxSimTime = SimTime::FromNanoseconds(std::int64_t{1} << 61);
 inline constexpr SimTime kDefaultBaseStep = SimTime::FromMilliseconds(10);
 
 }  // namespace hpp
