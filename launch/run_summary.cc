@@ -202,6 +202,24 @@ nlohmann::json ComputeSummary(const Scenario& sc, const Recorder& rec, const Rec
        "> 1.2 and A_last > floor, oscillating if A_last > floor, else stable; floor = 1 % of the meter's "
        "rating; dominant_period_s = 2 x mean zero-crossing spacing in the last window "
        "(core/metrics/stability.h)"}};
+  // Process faults (scenario kill / restart): when each node was dead; the record has no samples
+  // of it there (the recorder does not expect any) and the gap in its seq numbers is the outage.
+  {
+    const Topology topo(sc);
+    nlohmann::json pf = nlohmann::json::array();
+    for (const auto& r : topo.rejoins) {
+      pf.push_back({{"node", r.node_name}, {"killed_at_s", r.killed_at.seconds()}, {"restart_at_s", r.restart_at.seconds()},
+                    {"rejoined_at_s", r.join_at.seconds()}});
+    }
+    for (const auto& f : sc.process_faults) {
+      if (f.kind != ProcessFault::Kind::kKill) continue;
+      if (std::find(topo.dead_at_end.begin(), topo.dead_at_end.end(), f.node_id) == topo.dead_at_end.end()) continue;
+      bool later_kill = false;  // only its last kill leaves it dead
+      for (const auto& g : sc.process_faults) later_kill = later_kill || (g.node_id == f.node_id && g.at > f.at);
+      if (!later_kill) pf.push_back({{"node", f.node_name}, {"killed_at_s", f.at.seconds()}, {"restart_at_s", nullptr}});
+    }
+    j["process_faults"] = pf;
+  }
   if (!metrics) return j;
 
   // Frequency and HPP power series.
