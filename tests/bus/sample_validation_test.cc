@@ -172,6 +172,9 @@ TEST(SampleValidation, AssetMeasurement) {
   m.status(static_cast<msg::AssetStatus>(17));
   ExpectRejected(ValidateSample(m), RejectReason::kOutOfRange, "status");
   m = GoodAssetMeasurement();
+  m.p_setpoint_mw(kNaN);
+  ExpectRejected(ValidateSample(m), RejectReason::kNonFinite, "p_setpoint_mw");
+  m = GoodAssetMeasurement();
   m.soc_pu(0.0);
   EXPECT_TRUE(ValidateSample(m).ok()) << "the SOC bounds are inclusive";
   m.soc_pu(1.0);
@@ -188,6 +191,9 @@ TEST(SampleValidation, PlantMeasurement) {
   m = GoodPlantMeasurement();
   m.p_available_mw(-1.5e5);
   ExpectRejected(ValidateSample(m), RejectReason::kOutOfRange, "p_available_mw");
+  m = GoodPlantMeasurement();
+  m.p_ref_mw(kInf);
+  ExpectRejected(ValidateSample(m), RejectReason::kNonFinite, "p_ref_mw");
 }
 
 TEST(SampleValidation, MeterAndGridFrequency) {
