@@ -55,14 +55,13 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
   if (master) {
     if (!master->WaitForReady(topo.node_ids, milliseconds(120'000))) return 3;
     master->Start(end);
-  } else {
-    if (!rejoin) member.AnnounceReady();
+  } else if (!rejoin) {
+    member.AnnounceReady();
     const auto run_end = member.WaitForStart(milliseconds(180'000));
     if (!run_end) return 3;
     end = *run_end;
-  }
-  if (rejoin) {
-    member.AnnounceRejoin(rejoin->restart_at);
+  } else {
+    // A restarted process does not wait for START (long gone): the run end is the scenario's.
     spdlog::info("{}: restarted at {}, rejoins at tick {}", node.name(), rejoin->restart_at.ToString(),
                  rejoin->join_at.ToString());
   }
@@ -90,6 +89,21 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
     }
     LockstepRunResult result;
     SimTime at = from;
+    if (rejoin) {
+      // Announce the rejoin until the inputs of the first tick arrive: that proves every peer
+      // saw it and went on (the announcement does not rely on durability: peers discovered
+      // after a write would miss it).
+      const auto give_up = std::chrono::steady_clock::now() + milliseconds(180'000);
+      std::uint64_t seen = bus.signal().count();
+      while (gate.Check(rejoin->join_at)) {
+        member.AnnounceRejoin(rejoin->restart_at);
+        if (std::chrono::steady_clock::now() >= give_up) {
+          spdlog::error("{}: no inputs for the rejoin tick {} within 180 s", node.name(), rejoin->join_at.ToString());
+          return 3;
+        }
+        seen = bus.signal().WaitChange(seen, std::min(give_up, std::chrono::steady_clock::now() + milliseconds(500)));
+      }
+    }
     for (const auto& other : topo.rejoins) {
       if (other.node_id == node.id() || other.restart_at < from || other.restart_at >= stop) continue;
       LockstepRunResult part = RunLockstep(node, gate, other.restart_at, at);

@@ -62,6 +62,24 @@ std::string Range::Describe() const {
 ConfigNode::ConfigNode(YAML::Node node, std::string path, std::shared_ptr<Shared> shared)
     : node_(std::move(node)), path_(std::move(path)), shared_(std::move(shared)) {}
 
+namespace {
+// Every map key must be a plain scalar ("? [a]\n: 1" is valid YAML but no setting name).
+void CheckKeys(const YAML::Node& n, const std::string& source) {
+  if (n.IsMap()) {
+    for (const auto& kv : n) {
+      if (!kv.first.IsScalar()) {
+        const YAML::Mark m = kv.first.Mark();
+        throw ConfigError(source + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1) +
+                          ": a key must be a plain name, not a list or map");
+      }
+      CheckKeys(kv.second, source);
+    }
+  } else if (n.IsSequence()) {
+    for (const auto& item : n) CheckKeys(item, source);
+  }
+}
+}  // namespace
+
 ConfigNode ConfigNode::LoadString(const std::string& text, const std::string& source_name) {
   auto shared = std::make_shared<Shared>();
   shared->source = source_name;
@@ -76,6 +94,7 @@ ConfigNode ConfigNode::LoadString(const std::string& text, const std::string& so
   if (!root.IsMap()) {
     throw ConfigError(source_name + ":1:1: expected a map of settings at the top level");
   }
+  CheckKeys(root, source_name);
   return ConfigNode(root, "", shared);
 }
 
@@ -95,7 +114,7 @@ std::string ConfigNode::ChildPath(std::string_view key) const {
 std::string ConfigNode::LocationOf(const YAML::Node& n, const std::string& path) const {
   if (shared_->overridden.count(path) != 0) return shared_->source + " (--set " + path + ")";
   const YAML::Mark m = n.Mark();
-  if (m.line < 0) return shared_->source;
+  if (m.line < 0) return shared_->source + ":1";  // no mark: an empty document
   return shared_->source + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
 }
 
@@ -367,6 +386,24 @@ void ConfigNode::FinishAt(const YAML::Node& n, const std::string& path) const {
 
 void ConfigNode::Finish() const { FinishAt(node_, path_); }
 
+ConfigNode& ConfigNode::operator=(const ConfigNode& other) {
+  if (this != &other) {
+    node_.reset(other.node_);
+    path_ = other.path_;
+    shared_ = other.shared_;
+  }
+  return *this;
+}
+
+ConfigNode& ConfigNode::operator=(ConfigNode&& other) {
+  if (this != &other) {
+    node_.reset(other.node_);
+    path_ = std::move(other.path_);
+    shared_ = std::move(other.shared_);
+  }
+  return *this;
+}
+
 void ConfigNode::ApplyOverride(const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
@@ -380,6 +417,7 @@ void ConfigNode::ApplyOverride(const std::string& assignment) {
   } catch (const YAML::Exception& e) {
     throw ConfigError("--set " + assignment + ": value is not valid YAML: " + e.msg);
   }
+  CheckKeys(value, "--set " + assignment);
   // Walk (creating maps) to the parent of the last component.
   std::vector<std::string> parts;
   std::size_t start = 0;

@@ -45,6 +45,15 @@ struct Range {
 
 class ConfigNode {
  public:
+  // Copies are handles on the same tree. Assignment rebinds the handle: yaml-cpp's own Node
+  // assignment would instead write into the tree (sorting a vector of ConfigNodes once turned one
+  // event of a scenario into an alias of another).
+  ConfigNode(const ConfigNode& other) = default;
+  ConfigNode(ConfigNode&& other) = default;
+  ConfigNode& operator=(const ConfigNode& other);
+  ConfigNode& operator=(ConfigNode&& other);
+  ~ConfigNode() = default;
+
   // Parses a file; syntax errors become ConfigError with file:line:col.
   static ConfigNode LoadFile(const std::string& path);
   static ConfigNode LoadString(const std::string& text, const std::string& source_name);

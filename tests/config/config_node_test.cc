@@ -3,7 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
+#include <vector>
 
 namespace hpp {
 namespace {
@@ -134,6 +136,38 @@ TEST(ConfigNodeTest, RangeDescriptions) {
   EXPECT_EQ(Range::HalfOpen(0, 50).Describe(), "in [0, 50)");
   EXPECT_FALSE(Range::HalfOpen(0, 50).Contains(50));
   EXPECT_TRUE(Range::HalfOpen(0, 50).Contains(0));
+}
+
+TEST(ConfigNodeTest, AssigningNodesNeverChangesTheTree) {
+  // yaml-cpp's Node assignment writes into the tree; ConfigNode's rebinds the handle, so sorting
+  // a list of entries (as the scenario loader does with kill/restart events) leaves the file's
+  // content alone.
+  ConfigNode root = ConfigNode::LoadString("events: [{at_s: 2, n: a}, {at_s: 1, n: b}]\n", "t.yaml");
+  std::vector<ConfigNode> events = root.Sequence("events");
+  const std::string before = root.Dump();
+  std::swap(events[0], events[1]);
+  std::sort(events.begin(), events.end(), [](const ConfigNode& x, const ConfigNode& y) {
+    return x.Number("at_s") < y.Number("at_s");
+  });
+  EXPECT_EQ(root.Dump(), before);
+  EXPECT_EQ(events[0].String("n"), "b");
+  EXPECT_EQ(events[1].String("n"), "a");
+}
+
+TEST(ConfigNodeTest, ComplexKeysAndEmptyDocumentsAreLocatedErrors) {
+  try {
+    ConfigNode::LoadString("? [a]\n: 1\n", "t.yaml");
+    FAIL() << "a list as a key was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("t.yaml:1:"));
+  }
+  const ConfigNode empty = ConfigNode::LoadString("# nothing\n", "e.yaml");
+  try {
+    (void)empty.String("name");
+    FAIL() << "missing key accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("e.yaml:1"));
+  }
 }
 
 }  // namespace

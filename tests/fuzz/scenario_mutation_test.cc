@@ -261,7 +261,7 @@ TEST(ScenarioMutationTest, CheckerRejectsWrongExceptionsAndUnlocatedMessages) {
 
 // Minimal reproducers of the known loader defects (known_loader_issues.h). Disabled until the
 // loader is fixed; run with --gtest_also_run_disabled_tests to see them fail.
-TEST(ScenarioMutationTest, DISABLED_KnownLoaderDefectsAreFixed) {
+TEST(ScenarioMutationTest, KnownLoaderDefectsAreFixed) {
   const std::string base = "name: x\nplants:\n  ess: {count: 1}\n";
   for (const std::string& text : {base + "duration_s: 1e308\n", std::string("# only a comment\n"), std::string(),
                                   std::string("? [a]\n: 1\n"), base + "? {b: 1}\n: 2\n"}) {

@@ -1,0 +1,172 @@
+#!/usr/bin/env python3
+"""End-to-end fault-injection tests (issue #7) on the small plant, 60 s, load step at 20 s:
+
+  fault_test.py --bin BUILD/bin --launch LAUNCH_DIR --work DIR --case NAME
+
+Cases:
+  kill_ess          the ESS plant controller is killed 1 s before the event (separate processes):
+                    its assets still deliver FFR and FCR like the fault-free run, the run completes,
+                    the record marks the outage; restarted at 40 s it takes over without a bump
+  kill_hppc         the same with the HPPC
+  outage            10 s outage of plant->asset during FCR: FCR unchanged, tracking recovers
+  loss              30 % random loss on plant->asset: the HPP response stays with the lossless one
+  determinism       one scenario with kills, restarts and link faults: two multi-process runs
+                    and an in-process run give identical records
+Tolerances are stated in each check. Standard library only.
+"""
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import record_tools as rt  # noqa: E402
+
+STEP = "{at_s: 20, kind: load_step, pu: 0.05}"
+S = 1_000_000_000
+
+
+def run(args, name, events=(), extra=(), inprocess=True):
+    out = os.path.join(args.work, name)
+    ev = "events=[" + ", ".join((STEP,) + tuple(events)) + "]"
+    cmd = [os.path.join(args.bin, "hpp_launch"), os.path.join(args.launch, "benchmark_wpp_ess_small.yaml"),
+           "--out", out, "--no-plots", "--set", "duration_s=60", "--set", ev] + list(extra)
+    if inprocess:
+        cmd.append("--inprocess")
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
+    if proc.returncode != 0:
+        raise AssertionError(f"{' '.join(cmd)} failed with {proc.returncode}:\n{proc.stdout}\n{proc.stderr}")
+    return out
+
+
+def expect(cond, what):
+    if not cond:
+        raise AssertionError(what)
+    print("ok:", what)
+
+
+def sums(run_dir, topic, field, keep):
+    out = {}
+    for r in rt.read_topic(run_dir, topic):
+        if keep(r["id"]):
+            out[r["stamp_ns"]] = out.get(r["stamp_ns"], 0.0) + r[field]
+    return out
+
+
+def ess(i):
+    return i // 1000 == 3
+
+
+def fc_delivery(run_dir, keep):
+    """(FFR peak, FCR energy over 20..60 s) of the assets kept, from the ground truth."""
+    ffr = sums(run_dir, "asset_diagnostics", "p_ffr_mw", keep)
+    fcr = sums(run_dir, "asset_diagnostics", "p_fcr_mw", keep)
+    energy = sum(v for t, v in fcr.items() if t >= 20 * S) * 0.02
+    return max(ffr.values()), energy
+
+
+def check_fc_like(fault, clean, keep, what):
+    (ffr_f, fcr_f), (ffr_c, fcr_c) = fc_delivery(fault, keep), fc_delivery(clean, keep)
+    expect(abs(ffr_f - ffr_c) <= 0.01 * ffr_c, f"{what}: FFR peak {ffr_f:.4f} MW within 1 % of the fault-free {ffr_c:.4f}")
+    expect(abs(fcr_f - fcr_c) <= 0.02 * abs(fcr_c), f"{what}: FCR energy {fcr_f:.3f} MW s within 2 % of the fault-free {fcr_c:.3f}")
+
+
+def hpp_power(run_dir):
+    return {r["stamp_ns"]: r["p_mw"] for r in rt.read_topic(run_dir, "meter_sample") if r["id"] == 0}
+
+
+def rms_diff(a, b, t0, t1):
+    d = [(a[t] - b[t]) ** 2 for t in a if t0 * S <= t < t1 * S and t in b]
+    return (sum(d) / len(d)) ** 0.5
+
+
+def kill_case(args, node, ref_topic, keep_ref):
+    clean = run(args, "clean")
+    killed = run(args, "killed", [f"{{at_s: 19, kind: kill, node: {node}}}"], inprocess=False)
+    s = rt.summary(killed)
+    expect(s["complete"] and s["lost_samples"] == 0, f"{node} killed: the run completes, record complete")
+    expect(s["process_faults"] == [{"node": node, "killed_at_s": 19.0, "restart_at_s": None}],
+           f"summary.json marks the outage: {s['process_faults']}")
+    refs = sums(killed, ref_topic, "p_ref_mw", keep_ref)
+    expect(max(refs) < 19 * S, f"no {ref_topic} sample from the dead {node} after 19 s (last at {max(refs) / S:.1f} s)")
+    check_fc_like(killed, clean, ess, f"{node} killed: ESS assets")
+    check_fc_like(killed, clean, lambda i: True, f"{node} killed: all assets")
+
+    back = run(args, "restarted", [f"{{at_s: 19, kind: kill, node: {node}}}", f"{{at_s: 40, kind: restart, node: {node}}}"],
+               inprocess=False)
+    s = rt.summary(back)
+    expect(s["complete"] and s["process_faults"][0]["rejoined_at_s"] > 40.0, f"restarted: complete, {s['process_faults']}")
+    refs = sums(back, ref_topic, "p_ref_mw", keep_ref)
+    before = max(t for t in refs if t < 19 * S)
+    after = min(t for t in refs if t >= 40 * S)
+    bump = abs(refs[after] - refs[before])
+    # Bound: 0.01 MW (0.05 % of the 20 MW HPP): what the dead controller's assets held is what
+    # the new one commands first.
+    expect(bump <= 0.01, f"bumpless restart: first command at {after / S:.1f} s differs by {bump:.2e} MW from the held one")
+    check_fc_like(back, clean, ess, f"{node} killed and restarted: ESS assets")
+
+
+def case_kill_ess(args):
+    kill_case(args, "ess", "asset_reference", ess)
+
+
+def case_kill_hppc(args):
+    kill_case(args, "hppc", "plant_reference", lambda i: True)
+
+
+def case_outage(args):
+    clean = run(args, "clean")
+    out = run(args, "outage", ["{at_s: 25, kind: link_outage, link: plant->asset, until_s: 35}"])
+    expect(rt.summary(out)["complete"], "outage run complete")
+    check_fc_like(out, clean, lambda i: True, "plant->asset outage 25..35 s: assets")
+    a, b = hpp_power(out), hpp_power(clean)
+    during, after = rms_diff(a, b, 25, 35), rms_diff(a, b, 50, 60)
+    print(f"HPP power vs fault-free: rms {during:.4f} MW during, {after:.4f} MW in 50..60 s")
+    expect(after < 0.05, f"tracking recovers after the outage: rms difference {after:.4f} MW < 0.05 MW in 50..60 s")
+
+
+def case_loss(args):
+    long_run = ["--set", "duration_s=120"]  # the stability verdict needs 40 s after the event
+    clean = run(args, "clean", extra=long_run)
+    lossy = run(args, "lossy", extra=long_run + ["--set", "links.plant->asset.loss=0.3"])
+    s, c = rt.summary(lossy), rt.summary(clean)
+    expect(s["complete"], "lossy run complete (the record is what was sent)")
+    e_l, e_c = s["response_energy_30s_mws"], c["response_energy_30s_mws"]
+    expect(abs(e_l - e_c) <= 0.05 * e_c, f"30 s response energy {e_l:.2f} MW s within 5 % of the lossless {e_c:.2f}")
+    d = rms_diff(hpp_power(lossy), hpp_power(clean), 20, 60)
+    expect(d < 0.05 * c["response_peak_mw"], f"HPP power rms difference {d:.4f} MW < 5 % of the response peak")
+    verdict = s["stability"]["HPP"]["verdict"]
+    expect(verdict in ("stable", "oscillating") and verdict == c["stability"]["HPP"]["verdict"],
+           f"stability verdict of the HPP with loss: {verdict} (lossless: {c['stability']['HPP']['verdict']})")
+
+
+def case_determinism(args):
+    events = ["{at_s: 19, kind: kill, node: ess}", "{at_s: 40, kind: restart, node: ess}",
+              "{at_s: 30, kind: kill, node: wt01}", "{at_s: 45, kind: restart, node: wt01}",
+              "{at_s: 22, kind: link_loss, link: plant->asset, loss: 0.3, until_s: 32}",
+              "{at_s: 33, kind: link_delay, link: hppc->plant, uniform_delay_s: [0, 0.5], until_s: 50}"]
+    runs = [run(args, "mp1", events, inprocess=False), run(args, "mp2", events, inprocess=False),
+            run(args, "ip", events)]
+    for r in runs:
+        expect(rt.summary(r)["complete"], f"{os.path.basename(r)}: record complete")
+    expect(rt.compare_records(runs[0], runs[1]) == [], "two multi-process runs with faults: identical records")
+    expect(rt.compare_records(runs[0], runs[2]) == [], "multi-process and in-process with faults: identical records")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--bin", required=True)
+    ap.add_argument("--launch", required=True)
+    ap.add_argument("--work", required=True)
+    ap.add_argument("--case", required=True)
+    args = ap.parse_args()
+    args.work = os.path.join(os.path.abspath(args.work), "fault_" + args.case)
+    args.bin, args.launch = os.path.abspath(args.bin), os.path.abspath(args.launch)
+    shutil.rmtree(args.work, ignore_errors=True)
+    os.makedirs(args.work)
+    globals()["case_" + args.case](args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
