@@ -20,13 +20,19 @@ std::optional<MissingInput> LockstepGate::WaitForInputs(SimTime t) {
   if (!missing) return std::nullopt;
   ++blocking_waits_;
   const auto deadline = std::chrono::steady_clock::now() + grace_;
+  const auto start = std::chrono::steady_clock::now();
+  bool reported = false;
   while (missing) {
+    if (!reported && std::chrono::steady_clock::now() - start >= std::chrono::seconds(5)) {
+      spdlog::warn("lockstep: at tick {} still waiting after 5 s for {}", t.ToString(), missing->ToString());
+      reported = true;
+    }
     if (std::chrono::steady_clock::now() >= deadline) {
       spdlog::error("lockstep: at tick {} gave up after {} ms waiting for {}", t.ToString(),
                     grace_.count(), missing->ToString());
       return missing;
     }
-    seen = signal_.WaitChange(seen, deadline);
+    seen = signal_.WaitChange(seen, std::min(deadline, std::chrono::steady_clock::now() + std::chrono::seconds(1)));
     missing = Check(t);
   }
   return std::nullopt;

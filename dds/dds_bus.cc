@@ -235,6 +235,7 @@ DdsBus::DdsBus(BusConfig config, DdsBusOptions options) : Bus(std::move(config))
     throw std::runtime_error("DdsBus: profile 'hpp_participant' missing in " + impl_->qos_file);
   }
   pqos.name(options.participant_name);
+  if (options.participant_id >= 0) pqos.wire_protocol().participant_id = options.participant_id;
   impl_->participant = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain_id), pqos);
   if (impl_->participant == nullptr) {
     throw std::runtime_error("DdsBus: cannot create participant on domain " + std::to_string(options.domain_id));

@@ -25,6 +25,10 @@ struct DdsBusOptions {
   std::string qos_file;                 // empty: FindQosProfilesFile()
   std::vector<std::string> partitions;  // isolates runs (and tests) sharing a domain
   bool disable_heartbeat_piggyback = true;
+  // RTPS participant id (ports and shared-memory port names); -1: the lowest free one. A
+  // restarted node takes one nobody else uses, so it never inherits the ports of the process
+  // it replaces (reusing them stalled the transport for about 20 s in our runs).
+  int participant_id = -1;
 
   void Validate() const;
 };

@@ -39,15 +39,6 @@
           <transport_id>hpp_udp</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
-        <!-- A participant that stops announcing itself for 3 s is dead (default 20 s): a killed
-             node's endpoints leave everybody's matched lists soon after its SIGKILL, so a
-             restarted process is matched afresh (hpp_launch waits kLeaseWait before restarting). -->
-        <builtin>
-          <discovery_config>
-            <leaseDuration><sec>3</sec></leaseDuration>
-            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
-          </discovery_config>
-        </builtin>
       </rtps>
     </participant>
 

@@ -31,12 +31,17 @@ void WriteStatsFile(const std::string& path, const NodeRunStats& stats) {
   if (!f) spdlog::error("cannot write the statistics file {}", path);
 }
 
-// A node killed by the scenario stops at its kill time and plays dead (publishes nothing more,
-// keeps its participant alive so nothing blocks on it) until the launcher's SIGKILL arrives.
-int PlayDead(const EmulatorNode& node, SimTime killed_at) {
-  spdlog::warn("{}: dead from {} (scenario kill): waiting for SIGKILL", node.name(), killed_at.ToString());
+// A node killed by the scenario (lockstep) stops at its kill time: RunHosted returns kKilled
+// after every sample it wrote was acknowledged, RunNodeMain then deletes its endpoints and DDS
+// participant (so its peers drop it at once: no ghost readers that would hold their writers'
+// history until a lease ran out), touches --left-marker and waits for the launcher's SIGKILL.
+constexpr int kKilled = 100;
+
+int PlayDead(const std::string& name, const std::string& marker) {
+  if (!marker.empty()) std::ofstream(marker) << "left DDS\n";
+  spdlog::warn("{}: dead (scenario kill), left DDS: waiting for SIGKILL", name);
   for (int i = 0; i < 3000; ++i) std::this_thread::sleep_for(milliseconds(100));
-  spdlog::error("{}: no SIGKILL within 300 s of the kill time", node.name());
+  spdlog::error("{}: no SIGKILL within 300 s of leaving", name);
   return 3;
 }
 
@@ -47,7 +52,13 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
   std::optional<LifecycleMaster> master;
   if (spec.lifecycle_master) master.emplace(bus, node.id());
 
-  if (!bus.WaitForMatched(milliseconds(60'000))) {
+  if (rejoin) {
+    // Peers killed for now (a scenario kill without restart yet) never match: wait a bounded
+    // time for the rest, the rejoin announcement below then proves the data path.
+    if (!bus.WaitForMatched(milliseconds(10'000))) {
+      spdlog::warn("{}: rejoining with some peers unmatched after 10 s (nodes dead now?)", node.name());
+    }
+  } else if (!bus.WaitForMatched(milliseconds(60'000))) {
     spdlog::error("{}: discovery incomplete after 60 s (some peer processes are missing)", node.name());
     return 3;
   }
@@ -111,9 +122,17 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
       result.failure = part.failure;
       if (result.failure) break;
       at = other.restart_at;
-      if (!member.WaitForRejoin(other.node_id, other.restart_at, milliseconds(180'000)) ||
-          !bus.WaitForMatched(milliseconds(60'000))) {
+      if (!member.WaitForRejoin(other.node_id, other.restart_at, milliseconds(180'000))) {
         spdlog::error("{}: '{}' did not rejoin", node.name(), other.node_name);
+        return 3;
+      }
+      // The new process's endpoints must be matched before this node writes past the restart
+      // time. Nodes that are dead right now never match, hence the bounded wait.
+      bool others_dead = false;
+      for (const auto& w : topo.rejoins) others_dead = others_dead || (w.node_id != other.node_id && w.killed_at <= other.restart_at && w.join_at > other.restart_at);
+      for (auto id : topo.dead_at_end) others_dead = true, (void)id;
+      if (!bus.WaitForMatched(milliseconds(others_dead ? 10'000 : 60'000)) && !others_dead) {
+        spdlog::error("{}: '{}' rejoined but its endpoints were not matched within 60 s", node.name(), other.node_name);
         return 3;
       }
       spdlog::info("{}: '{}' rejoined (restart at {})", node.name(), other.node_name, other.restart_at.ToString());
@@ -123,7 +142,13 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
       result.ticks += part.ticks;
       result.failure = part.failure;
     }
-    if (!result.failure && stop < end) return PlayDead(node, stop);
+    if (!result.failure && stop < end) {
+      spdlog::warn("{}: dead from {} (scenario kill)", node.name(), stop.ToString());
+      if (!bus.WaitForAcknowledgments(milliseconds(120'000))) {
+        spdlog::warn("{}: not every sample was acknowledged before the kill", node.name());
+      }
+      return kKilled;
+    }
     spdlog::info("{}: {} ticks in {:.3f} s wall, {} blocking waits", node.name(), result.ticks,
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(),
                  gate.blocking_waits());
@@ -190,14 +215,22 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
   app.add_option("--partition", partition, "DDS partition isolating this run from others on the domain");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+  std::string left_marker;
+  app.add_option("--left-marker", left_marker, "scenario kill: file written once this node has left DDS (set by hpp_launch)");
   std::optional<double> rejoin_at_s;
   std::uint64_t first_seq = 0;
+  int participant_id = -1;
+  app.add_option("--participant-id", participant_id, "RTPS participant id (restarted process; set by hpp_launch)")
+      ->check(CLI::Range(0, 119));
   app.add_option("--rejoin-at", rejoin_at_s, "restarted process: the scenario restart time [s] (set by hpp_launch)");
   app.add_option("--first-seq", first_seq, "restarted process: first sequence number of its writers (set by hpp_launch)");
   app.add_option("--stats-out", stats_out, "write the run statistics (ticks, overruns, bus counters, latencies) "
                                           "as JSON to this file at the end");
   if (spec.add_options) spec.add_options(app);
   CLI11_PARSE(app, argc, argv);
+  // Logs go to files (hpp_launch redirects): line buffering keeps them live for `tail -f` and
+  // complete when a node is killed.
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
   spdlog::set_level(spdlog::level::from_str(log_level));
   spdlog::set_pattern("[%H:%M:%S.%e] [" + spec.executable + "] [%l] %v");
 
@@ -213,6 +246,7 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
     opts.domain_id = ResolveDomainId(domain);
     opts.participant_name = spec.executable;
     if (!partition.empty()) opts.partitions.push_back(partition);
+    opts.participant_id = participant_id;
     bus = std::make_unique<DdsBus>(MakeBusConfig(*sc), opts);
     if (rejoin_at_s) {
       if (sc->timing.mode != TimeModeSpec::kLockstep) throw ConfigError("--rejoin-at: restarts run in lockstep mode only");
@@ -240,7 +274,12 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
     return 3;
   }
   const int rc = RunHosted(*sc, spec, *bus, *node, stats_out, rejoin);
+  const std::string name = node->name();
   node.reset();  // endpoints before the bus
+  if (rc == kKilled) {
+    bus.reset();
+    return PlayDead(name, left_marker);
+  }
   return rc;
 }
 

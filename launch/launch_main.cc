@@ -73,10 +73,10 @@ struct MultiProcessOutcome {
   nlohmann::json process_faults = nlohmann::json::array();       // what the launcher did
 };
 
-// A killed participant leaves the others' matched lists when its lease (3 s, dds/qos_profiles.xml)
-// runs out; the restarted process must not start before, or its peers would count the dead
-// endpoints as matched and could write before the new ones are known.
-constexpr auto kLeaseWait = std::chrono::milliseconds(4500);
+// A scenario kill in lockstep: the node stops at its kill time, leaves DDS (so its peers drop its
+// endpoints at once) and writes its --left-marker file; the launcher sends SIGKILL after that
+// (or after kLeaveWait at the latest). In real time the SIGKILL comes at once.
+constexpr auto kLeaveWait = std::chrono::seconds(60);
 
 MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& scenario_file,
                                     const std::string& out_dir, const std::string& bin_dir, int domain,
@@ -132,9 +132,20 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
   std::vector<PendingFault> faults;
   for (const auto& f : sc.process_faults) faults.push_back({f, false});
   std::map<std::string, std::chrono::steady_clock::time_point> reaped_kill;  // name -> when its kill was reaped
+  std::map<std::string, std::chrono::steady_clock::time_point> kill_due;     // name -> when its kill time came
+  const bool lockstep = sc.timing.mode == hpp::TimeModeSpec::kLockstep;
   std::size_t expected_exits = specs.size();
   for (const auto& f : sc.process_faults) expected_exits += f.kind == hpp::ProcessFault::Kind::kRestart ? 1 : 0;
 
+  for (const auto& f : sc.process_faults) {
+    if (f.kind != hpp::ProcessFault::Kind::kKill) continue;
+    for (auto& s : specs) {
+      if (s.name == process_name.at(f.node_id) &&
+          std::find(s.argv.begin(), s.argv.end(), "--left-marker") == s.argv.end()) {
+        s.argv.insert(s.argv.end(), {"--left-marker", logs + "/" + s.name + ".left"});
+      }
+    }
+  }
   std::map<std::string, hpp::ProcessSpec> sup_specs;
   for (const auto& s : specs) sup_specs[s.name] = s;
   for (const auto& s : specs) sup.Start(s);
@@ -147,6 +158,12 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
       const std::string& name = process_name.at(pf.fault.node_id);
       if (pf.fault.kind == hpp::ProcessFault::Kind::kKill) {
         if (sim_t + 1e-9 < pf.fault.at.seconds()) break;  // in time order: later faults wait too
+        if (lockstep) {
+          if (!kill_due.count(name)) kill_due[name] = std::chrono::steady_clock::now();
+          const bool left = fs::exists(logs + "/" + name + ".left");
+          if (!left && std::chrono::steady_clock::now() < kill_due[name] + kLeaveWait) break;
+          fs::remove(logs + "/" + name + ".left");
+        }
         const pid_t pid = sup.Pid(name);
         sup.Kill(name, SIGKILL);
         spdlog::warn("scenario kill: '{}' (pid {}) at sim {:.3f} s (kill time {:.3f} s)", name, pid, sim_t,
@@ -157,12 +174,19 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
         continue;
       }
       const auto reaped = reaped_kill.find(name);
-      if (reaped == reaped_kill.end() || std::chrono::steady_clock::now() < reaped->second + kLeaseWait) break;
+      // Start the new process once the run waits for it at the restart time: joining a quiet
+      // run (everybody at the rejoin barrier) instead of one in full flow. Joining in full flow
+      // slowed the transport down to a crawl now and then in our runs (Fast DDS 2.9, SHM).
+      if (reaped == reaped_kill.end() || sim_t + 1e-9 < (pf.fault.at - sc.timing.asset_period).seconds()) break;
       const hpp::Topology::Rejoin* r = topo.RejoinAt(pf.fault.node_id, pf.fault.at);
       hpp::ProcessSpec again = sup_specs.at(name);
       const auto first_seq = topo.ScheduleOf(pf.fault.node_id).TickIndex(r->join_at);
+      // A participant id nobody holds (auto ids count up from 0): the new process must not reuse
+      // the ports of the one it replaces.
+      const int participant_id = 119 - static_cast<int>(outcome.process_faults.size());
       again.argv.insert(again.argv.end(), {"--rejoin-at", std::to_string(pf.fault.at.seconds()), "--first-seq",
-                                           std::to_string(first_seq)});
+                                           std::to_string(first_seq), "--participant-id",
+                                           std::to_string(participant_id)});
       const pid_t pid = sup.Start(again);
       spdlog::warn("scenario restart: '{}' (pid {}) restarts at {:.3f} s, rejoins at {:.3f} s", name, pid,
                    pf.fault.at.seconds(), r->join_at.seconds());

@@ -115,6 +115,7 @@ StudySpec LoadStudy(const std::string& path) {
     for (const std::string& k : ref->Keys()) spec.reference[k] = ref->String(k);
   }
   spec.deviation_meter = s.Choice("deviation_meter", "hpp", {"hpp", "wpp", "spp", "ess"});
+  if (s.Has("latency_columns")) spec.latency_columns = s.Strings("latency_columns");
   if (const auto paper = s.OptionalChild("paper")) {
     spec.paper_source = paper->String("source", "");
     spec.paper_metric = paper->String("metric");
@@ -302,6 +303,21 @@ nlohmann::json CaseRow(const StudySpec& spec, const StudyCase& c, const std::str
     }
   }
   Take(row, "lost_samples", summary, "/lost_samples");
+  for (const auto& cls : spec.latency_columns) {
+    if (!summary.contains("latency_ms") || !summary["latency_ms"].contains(cls)) continue;
+    const auto& l = summary["latency_ms"][cls];
+    for (const char* k : {"p50", "p99", "max", "injected_mean"}) {
+      if (l.contains(k)) row["latency_" + cls + "_" + k + "_ms"] = l[k];
+    }
+  }
+  if (summary.contains("overruns") && summary["overruns"].is_object()) {
+    std::int64_t total = 0;
+    for (const auto& [node, n] : summary["overruns"].items()) {
+      (void)node;
+      if (n.is_number_integer()) total += n.get<std::int64_t>();
+    }
+    row["overruns_total"] = total;
+  }
   if (c.reference_index && *c.reference_index != c.index) {
     const std::string ref_dir = study_dir + "/" + cases.at(static_cast<std::size_t>(*c.reference_index)).folder;
     try {
@@ -379,7 +395,7 @@ void WriteStudyTable(const StudySpec& spec, const std::vector<StudyCase>& cases,
     }
   };
   for (const char* c : kFirst) add(c);
-  for (const char* prefix : {"frob_rmse_", "stability_", "nordic_"}) {
+  for (const char* prefix : {"latency_", "overruns_", "frob_rmse_", "stability_", "nordic_"}) {
     for (const auto& c : columns) {
       if (c.rfind(prefix, 0) == 0) add(c);
     }

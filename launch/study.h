@@ -21,6 +21,8 @@
 //        `labels: [upper, ...]` naming each value for tables and folders)
 //     reference: {strategy: open_loop}      # optional: the case each case is compared with
 //     deviation_meter: hpp                  # meter compared against the reference (hpp|wpp|spp|ess)
+//     latency_columns: [plant->asset]       # real-time studies: measured one-way latency p50/p99
+//                                           # and the injected mean of these link classes
 //     paper:                                # optional: the paper's numbers for the report
 //       source: "Table I"
 //       metric: rise_time_s
@@ -63,6 +65,7 @@ struct StudySpec {
   std::vector<StudyVariable> variables;
   std::map<std::string, std::string> reference;  // variable -> value
   std::string deviation_meter = "hpp";
+  std::vector<std::string> latency_columns;  // link classes whose measured latency goes in the table
   std::string paper_source;
   std::string paper_metric;
   std::vector<PaperRow> paper_rows;
