@@ -45,6 +45,14 @@ int PlayDead(const std::string& name, const std::string& marker) {
   return 3;
 }
 
+// True when a node other than `self` is dead (between its kill and its rejoin) at time t.
+bool OthersDeadAt(const Topology& topo, std::uint32_t self, SimTime t) {
+  for (auto id : topo.node_ids) {
+    if (id != self && topo.ScheduleOf(id).IsAbsent(t)) return true;
+  }
+  return false;
+}
+
 int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNode& node,
               const std::string& stats_out, const Topology::Rejoin* rejoin) {
   const Topology topo(sc);
@@ -52,11 +60,11 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
   std::optional<LifecycleMaster> master;
   if (spec.lifecycle_master) master.emplace(bus, node.id());
 
-  if (rejoin) {
-    // Peers killed for now (a scenario kill without restart yet) never match: wait a bounded
-    // time for the rest, the rejoin announcement below then proves the data path.
+  if (rejoin && OthersDeadAt(topo, node.id(), rejoin->restart_at)) {
+    // Peers dead right now never match: wait a bounded time for the rest; the rejoin
+    // announcement below then proves the data path.
     if (!bus.WaitForMatched(milliseconds(10'000))) {
-      spdlog::warn("{}: rejoining with some peers unmatched after 10 s (nodes dead now?)", node.name());
+      spdlog::warn("{}: rejoining with the endpoints of dead peers unmatched (10 s)", node.name());
     }
   } else if (!bus.WaitForMatched(milliseconds(60'000))) {
     spdlog::error("{}: discovery incomplete after 60 s (some peer processes are missing)", node.name());
@@ -128,9 +136,7 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
       }
       // The new process's endpoints must be matched before this node writes past the restart
       // time. Nodes that are dead right now never match, hence the bounded wait.
-      bool others_dead = false;
-      for (const auto& w : topo.rejoins) others_dead = others_dead || (w.node_id != other.node_id && w.killed_at <= other.restart_at && w.join_at > other.restart_at);
-      for (auto id : topo.dead_at_end) others_dead = true, (void)id;
+      const bool others_dead = OthersDeadAt(topo, other.node_id, other.restart_at);
       if (!bus.WaitForMatched(milliseconds(others_dead ? 10'000 : 60'000)) && !others_dead) {
         spdlog::error("{}: '{}' rejoined but its endpoints were not matched within 60 s", node.name(), other.node_name);
         return 3;

@@ -71,6 +71,7 @@ struct MultiProcessOutcome {
   nlohmann::json processes = nlohmann::json::array();
   std::vector<std::pair<std::string, std::string>> stats_files;  // (node, --stats-out path)
   nlohmann::json process_faults = nlohmann::json::array();       // what the launcher did
+  std::vector<std::string> shutdown_aborts;                      // nodes that aborted after their run
 };
 
 // A scenario kill in lockstep: the node stops at its kill time, leaves DDS (so its peers drop its
@@ -206,6 +207,17 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
         reaped_kill[e.name] = std::chrono::steady_clock::now();
         continue;
       }
+      // Fast DDS 2.9 sometimes aborts in participant deletion at the very end
+      // (PDP.cpp:1140 check_remote_participant_liveliness, about 1 in 8 runs of 40 processes
+      // here): a node that wrote its statistics had finished its ticks and its acknowledgments,
+      // so its data is complete; the recorder's check decides about the record.
+      if (e.signal == SIGABRT && fs::exists(logs + "/" + e.name + ".stats.json")) {
+        spdlog::warn("node '{}' aborted while leaving DDS after finishing its run (Fast DDS shutdown assertion); "
+                     "its data is complete, see {}/{}.log",
+                     e.name, logs, e.name);
+        outcome.shutdown_aborts.push_back(e.name);
+        continue;
+      }
       if (e.exit_code != 0) {
         outcome.ok = false;
         outcome.failure = "node '" + e.name + "' (pid " + std::to_string(e.pid) + ") ended with " +
@@ -309,7 +321,14 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (out_dir.empty()) out_dir = DefaultOutDir(sc->name);
-  fs::create_directories(out_dir + "/logs");
+  {
+    std::error_code ec;
+    fs::create_directories(out_dir + "/logs", ec);
+    if (ec) {
+      std::fprintf(stderr, "hpp_launch: --out %s: cannot create the run folder: %s\n", out_dir.c_str(), ec.message().c_str());
+      return 2;
+    }
+  }
   const std::string resolved = out_dir + "/scenario.resolved.yaml";
   {
     std::ofstream f(resolved);
@@ -346,6 +365,7 @@ int main(int argc, char** argv) {
     }
     summary["processes"] = outcome.processes;
     summary["process_faults_executed"] = outcome.process_faults;
+    summary["shutdown_aborts"] = outcome.shutdown_aborts;
     summary["domain_id"] = d;
     hpp::AddToSummary(summary, hpp::MergeNodeStatsFiles(outcome.stats_files));
   }

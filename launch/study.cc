@@ -296,12 +296,15 @@ nlohmann::json CaseRow(const StudySpec& spec, const StudyCase& c, const std::str
       if (v.is_object() && v.contains("verdict")) row["stability_" + k] = v["verdict"];
     }
   }
-  if (summary.contains("nordic")) {
-    for (const auto& [k, v] : summary["nordic"].items()) {
-      if (!v.is_object()) continue;
-      if (v.contains("verdict")) row["nordic_" + k] = v["verdict"];
-    }
-  }
+  // Nordic checks (run_summary.h): pass/fail and the measured value of each, ground truth first.
+  Take(row, "nordic_pass", summary, "/nordic/pass");
+  Take(row, "nordic_ffr_pass", summary, "/nordic/ffr/ground_truth/pass");
+  Take(row, "nordic_ffr_activation_s", summary, "/nordic/ffr/ground_truth/activation_time_s/measured");
+  Take(row, "nordic_ffr_poc_activation_s", summary, "/nordic/ffr/poc/activation_time_s/measured");
+  Take(row, "nordic_ffr_support_s", summary, "/nordic/ffr/ground_truth/support_duration_s/measured");
+  Take(row, "nordic_fcr_pass", summary, "/nordic/fcr_d/ground_truth/pass");
+  Take(row, "nordic_fcr_t50_s", summary, "/nordic/fcr_d/ground_truth/t50_s/measured");
+  Take(row, "nordic_fcr_t100_s", summary, "/nordic/fcr_d/ground_truth/t100_s/measured");
   Take(row, "lost_samples", summary, "/lost_samples");
   for (const auto& cls : spec.latency_columns) {
     if (!summary.contains("latency_ms") || !summary["latency_ms"].contains(cls)) continue;

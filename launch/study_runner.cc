@@ -54,7 +54,13 @@ int RunStudy(const StudySpec& spec, const StudyRunOptions& options) {
     std::fprintf(stderr, "hpp_launch: %s\n", e.what());
     return 2;
   }
-  fs::create_directories(options.out_dir + "/cases");
+  std::error_code ec;
+  fs::create_directories(options.out_dir + "/cases", ec);
+  if (ec) {
+    std::fprintf(stderr, "hpp_launch: --out %s: cannot create the study folder: %s\n", options.out_dir.c_str(),
+                 ec.message().c_str());
+    return 2;
+  }
   std::printf("study %s: %zu cases -> %s\n", spec.name.c_str(), cases.size(), options.out_dir.c_str());
   std::fflush(stdout);
 
