@@ -23,7 +23,10 @@ std::string MissingInput::ToString() const {
 }
 
 ReaderBase::ReaderBase(std::string topic, std::string link_class, ReaderContext context)
-    : topic_(std::move(topic)), link_class_(std::move(link_class)), context_(context) {}
+    : topic_(std::move(topic)),
+      link_class_(std::move(link_class)),
+      context_(context),
+      lifecycle_channel_(link_class_ == "clock") {}
 
 void ReaderBase::SetKeyFilter(std::vector<std::uint32_t> keys) {
   std::sort(keys.begin(), keys.end());
@@ -34,6 +37,7 @@ void ReaderBase::SetKeyFilter(std::vector<std::uint32_t> keys) {
 void ReaderBase::ExpectProducer(std::uint32_t key, const NodeSchedule& schedule) {
   schedule.Validate(context_.base_step);
   expected_.emplace_back(key, schedule);
+  any_absence_ = any_absence_ || !schedule.absent.empty();
 }
 
 std::optional<MissingInput> ReaderBase::FirstMissing(SimTime t) const {
@@ -81,9 +85,9 @@ std::uint64_t ReaderBase::rejected_count(RejectReason reason) const {
 bool ReaderBase::SkipLocked(std::uint32_t key, std::int64_t stamp_ns) {
   if (context_.mode != TimeMode::kLockstep) return false;
   // The lifecycle channel ("clock": START, READY, DONE are stamped 0) is never skipped.
-  bool skip = context_.ignore_before_ns != nullptr && stamp_ns < context_.ignore_before_ns->load(std::memory_order_relaxed) &&
-              link_class_ != "clock";
-  if (!skip) {
+  bool skip = !lifecycle_channel_ && context_.ignore_before_ns != nullptr &&
+              stamp_ns < context_.ignore_before_ns->load(std::memory_order_relaxed);
+  if (!skip && any_absence_) {
     for (const auto& [k, schedule] : expected_) {
       if (k == key && schedule.IsAbsent(SimTime::FromNanoseconds(stamp_ns))) skip = true;
     }

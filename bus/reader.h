@@ -141,6 +141,8 @@ class ReaderBase {
   ReaderContext context_;
   std::vector<std::pair<std::uint32_t, NodeSchedule>> expected_;
   std::uint64_t skipped_ = 0;
+  bool any_absence_ = false;      // some expected producer has absence windows
+  bool lifecycle_channel_;        // link class "clock": never skipped
   std::vector<std::uint32_t> key_filter_;  // sorted
   mutable std::mutex mutex_;  // guards the inbox of the derived class and highest_, arrived_
   std::unordered_map<std::uint32_t, std::int64_t> highest_;

@@ -6,9 +6,7 @@
 Cases: inprocess_physics, strategies, multiprocess_identical, bad_input, node_killed.
 Only the Python standard library is used (no numpy), so any python3 runs it.
 """
-import argparse
 import os
-import shutil
 import signal
 import subprocess
 import sys
@@ -16,6 +14,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import record_tools as rt  # noqa: E402
+from record_tools import expect  # noqa: E402
 
 EVENT_ONLY = "events=[{at_s: 150, kind: load_step, pu: 0.05}]"
 
@@ -27,12 +26,6 @@ def launch(args, out, extra=(), check=True, timeout=900):
     if check and proc.returncode != 0:
         raise AssertionError(f"{' '.join(cmd)} failed with {proc.returncode}:\n{proc.stdout}\n{proc.stderr}")
     return proc
-
-
-def expect(cond, what):
-    if not cond:
-        raise AssertionError(what)
-    print("ok:", what)
 
 
 def sums_by_stamp(rows, field, keep):
@@ -149,18 +142,5 @@ def case_node_killed(args):
     expect(s["complete"] is False and "wt02" in s.get("failure", ""), "summary.json says the record is incomplete and why")
 
 
-def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--bin", required=True)
-    ap.add_argument("--launch", required=True)
-    ap.add_argument("--work", required=True)
-    ap.add_argument("--case", required=True)
-    args = ap.parse_args()
-    args.work = os.path.join(args.work, args.case)
-    shutil.rmtree(args.work, ignore_errors=True)
-    os.makedirs(args.work)
-    globals()["case_" + args.case](args)
-
-
 if __name__ == "__main__":
-    main()
+    rt.run_case(globals(), "")

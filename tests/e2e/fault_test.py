@@ -14,14 +14,13 @@ Cases:
                     and an in-process run give identical records
 Tolerances are stated in each check. Standard library only.
 """
-import argparse
 import os
-import shutil
 import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import record_tools as rt  # noqa: E402
+from record_tools import expect  # noqa: E402
 
 STEP = "{at_s: 20, kind: load_step, pu: 0.05}"
 S = 1_000_000_000
@@ -38,12 +37,6 @@ def run(args, name, events=(), extra=(), inprocess=True):
     if proc.returncode != 0:
         raise AssertionError(f"{' '.join(cmd)} failed with {proc.returncode}:\n{proc.stdout}\n{proc.stderr}")
     return out
-
-
-def expect(cond, what):
-    if not cond:
-        raise AssertionError(what)
-    print("ok:", what)
 
 
 def sums(run_dir, topic, field, keep):
@@ -154,19 +147,5 @@ def case_determinism(args):
     expect(rt.compare_records(runs[0], runs[2]) == [], "multi-process and in-process with faults: identical records")
 
 
-def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--bin", required=True)
-    ap.add_argument("--launch", required=True)
-    ap.add_argument("--work", required=True)
-    ap.add_argument("--case", required=True)
-    args = ap.parse_args()
-    args.work = os.path.join(os.path.abspath(args.work), "fault_" + args.case)
-    args.bin, args.launch = os.path.abspath(args.bin), os.path.abspath(args.launch)
-    shutil.rmtree(args.work, ignore_errors=True)
-    os.makedirs(args.work)
-    globals()["case_" + args.case](args)
-
-
 if __name__ == "__main__":
-    sys.exit(main())
+    rt.run_case(globals(), "fault_")

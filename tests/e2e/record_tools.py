@@ -1,7 +1,10 @@
-"""Helpers shared by the end-to-end tests: read a run's record, compare two records."""
+"""Helpers shared by the end-to-end tests: read a run's record, compare two records, check and
+report, and the common command line (--bin --launch --work --case) of the test scripts."""
+import argparse
 import csv
 import json
 import os
+import shutil
 
 
 def read_topic(run_dir, topic):
@@ -57,3 +60,26 @@ def compare_records(run_a, run_b):
         first = next(i for i in range(len(la)) if la[i] != lb[i])
         diffs.append(f"{name}: first difference at line {first + 1}: {la[first][:120]} | {lb[first][:120]}")
     return diffs
+
+
+def expect(cond, what):
+    """Fails the case with `what` unless cond; prints it otherwise."""
+    if not cond:
+        raise AssertionError(what)
+    print("ok:", what)
+
+
+def run_case(cases, work_prefix=""):
+    """Command line of the e2e scripts: runs cases["case_" + --case] with args whose bin, launch
+    and work (a fresh folder work/<prefix><case>) are absolute paths."""
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--bin", required=True)
+    ap.add_argument("--launch", required=True)
+    ap.add_argument("--work", required=True)
+    ap.add_argument("--case", required=True)
+    args = ap.parse_args()
+    args.work = os.path.join(os.path.abspath(args.work), work_prefix + args.case)
+    args.bin, args.launch = os.path.abspath(args.bin), os.path.abspath(args.launch)
+    shutil.rmtree(args.work, ignore_errors=True)
+    os.makedirs(args.work)
+    cases["case_" + args.case](args)

@@ -13,12 +13,14 @@ Cases:
   bad_study         a study file with a mistake is refused with file:line and field
 Tolerances are stated in each check. Standard library only.
 """
-import argparse
 import csv
 import os
-import shutil
 import subprocess
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import record_tools as rt  # noqa: E402
+from record_tools import expect  # noqa: E402
 
 SMALL = "benchmark_wpp_ess_small.yaml"
 
@@ -48,12 +50,6 @@ def pick(rows, **values):
     if len(match) != 1:
         raise AssertionError(f"expected one row for {values}, got {len(match)}")
     return match[0]
-
-
-def expect(cond, what):
-    if not cond:
-        raise AssertionError(what)
-    print("ok:", what)
 
 
 def case_delay_comparison(args):
@@ -156,19 +152,5 @@ def case_bad_study(args):
     expect(p.returncode == 2 and "--sweep" in p.stderr, f"a malformed --sweep is refused: {p.stderr.strip()}")
 
 
-def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--bin", required=True)
-    ap.add_argument("--launch", required=True)
-    ap.add_argument("--work", required=True)
-    ap.add_argument("--case", required=True)
-    args = ap.parse_args()
-    args.work = os.path.join(os.path.abspath(args.work), "study_" + args.case)
-    args.bin, args.launch = os.path.abspath(args.bin), os.path.abspath(args.launch)
-    shutil.rmtree(args.work, ignore_errors=True)
-    os.makedirs(args.work)
-    globals()["case_" + args.case](args)
-
-
 if __name__ == "__main__":
-    sys.exit(main())
+    rt.run_case(globals(), "study_")

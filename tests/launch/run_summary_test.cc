@@ -1,6 +1,7 @@
 // The "nordic" and "stability" blocks of summary.json: from plain series (NordicSummary,
 // StabilitySummary) and end to end from a recorder fed with synthetic samples (ComputeSummary).
 #include "launch/run_summary.h"
+#include "tests/metrics/series_sampling.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -16,16 +17,7 @@
 namespace hpp {
 namespace {
 
-Series Sample(double t0, double t1, double dt, const std::function<double(double)>& f) {
-  Series s;
-  const int n = static_cast<int>(std::lround((t1 - t0) / dt));
-  for (int k = 0; k <= n; ++k) {
-    const double t = t0 + k * dt;
-    s.t_s.push_back(t);
-    s.v.push_back(f(t));
-  }
-  return s;
-}
+using hpp::test_support::Sample;
 
 // Frequency: 50 Hz, from 150 s down at 0.1 Hz/s to 49.6 Hz (49.9 Hz at 151 s, 49.7 Hz at 153 s),
 // back to 50 Hz from 400 s.

@@ -1,4 +1,5 @@
 #include "core/metrics/event_metrics.h"
+#include "tests/metrics/series_sampling.h"
 
 #include <gtest/gtest.h>
 
@@ -9,16 +10,7 @@
 namespace hpp {
 namespace {
 
-Series Sample(double t0, double t1, double dt, const std::function<double(double)>& f) {
-  Series s;
-  const int n = static_cast<int>(std::lround((t1 - t0) / dt));
-  for (int k = 0; k <= n; ++k) {
-    const double t = t0 + k * dt;
-    s.t_s.push_back(t);
-    s.v.push_back(f(t));
-  }
-  return s;
-}
+using hpp::test_support::Sample;
 
 TEST(EventMetricsTest, MinimumOfClosedFormDip) {
   // f = 50 - 0.4 (t-1) e^{-(t-1)} for t >= 1: minimum at t = 2 of 50 - 0.4/e.

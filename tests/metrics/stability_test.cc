@@ -1,4 +1,5 @@
 #include "core/metrics/stability.h"
+#include "tests/metrics/series_sampling.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -13,16 +14,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-Series Sample(double t0, double t1, double dt, const std::function<double(double)>& f) {
-  Series s;
-  const int n = static_cast<int>(std::lround((t1 - t0) / dt));
-  for (int k = 0; k <= n; ++k) {
-    const double t = t0 + k * dt;
-    s.t_s.push_back(t);
-    s.v.push_back(f(t));
-  }
-  return s;
-}
+using hpp::test_support::Sample;
 
 constexpr double kPeriod = 5.0;  // two periods per 10 s moving average: the trend of a sinusoid is ~0
 constexpr double kEvent = 100.0;

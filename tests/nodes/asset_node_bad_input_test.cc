@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "asset_node/asset_node.h"
+#include "tests/nodes/asset_reference_testing.h"
 #include "bus/in_process_bus.h"
 #include "host/topology.h"
 
@@ -29,20 +30,8 @@ TEST(AssetNodeBadInput, NanSetpointsAndFrequenciesAreRejectedAndTheLastValidValu
   for (int k = 0; k < 300; ++k) {  // 6 s of 20 ms ticks
     const SimTime t = SimTime::FromMilliseconds(20 * k);
     if (k % 5 == 0) {  // plant at 100 ms: a valid step to +1 MW, then NaN setpoints from 2 s on
-      msg::AssetReference r;
-      r.id(3001);
-      r.p_ref_mw(k >= 100 ? nan : a.p_setpoint_mw + 1.0);
-      msg::ReserveVector up;
-      up.fcr_mw(a.reserve_up.fcr_mw);
-      up.ffr_mw(a.reserve_up.ffr_mw);
-      r.reserve_up(up);
-      msg::FfrTiming tf;
-      tf.rise_s(1.0);
-      tf.duration_s(5.0);
-      tf.fall_s(5.0);
-      r.t_ffr(tf);
-      r.db_ffr_hz(0.3);
-      r.db_fcr_hz(0.1);
+      msg::AssetReference r = test_support::ReferenceOf(a, 1.0);
+      if (k >= 100) r.p_ref_mw(nan);
       ref_out.Write(r, t);
       if (k >= 100) ++bad_refs;
     }

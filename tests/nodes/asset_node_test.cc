@@ -1,4 +1,5 @@
 #include "asset_node/asset_node.h"
+#include "tests/nodes/asset_reference_testing.h"
 
 #include <gtest/gtest.h>
 
@@ -26,20 +27,7 @@ TEST(AssetNodeTest, FollowsReferenceAndAnswersFrequency) {
   for (int k = 0; k < 300; ++k) {  // 6 s of 20 ms ticks
     const SimTime t = SimTime::FromMilliseconds(20 * k);
     if (k % 5 == 0) {  // plant at 100 ms
-      msg::AssetReference r;
-      r.id(3001);
-      r.p_ref_mw(k >= 50 ? a.p_setpoint_mw + 1.0 : a.p_setpoint_mw);
-      msg::ReserveVector up;
-      up.fcr_mw(a.reserve_up.fcr_mw);
-      up.ffr_mw(a.reserve_up.ffr_mw);
-      r.reserve_up(up);
-      msg::FfrTiming tf;
-      tf.rise_s(1.0);
-      tf.duration_s(5.0);
-      tf.fall_s(5.0);
-      r.t_ffr(tf);
-      r.db_ffr_hz(0.3);
-      r.db_fcr_hz(0.1);
+      msg::AssetReference r = test_support::ReferenceOf(a, k >= 50 ? 1.0 : 0.0);
       ref_out.Write(r, t);
     }
     if (k == 200) f_hz = 49.8;  // inside the FFR deadband, outside the FCR one

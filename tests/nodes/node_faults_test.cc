@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "asset_node/asset_node.h"
+#include "tests/nodes/asset_reference_testing.h"
 #include "bus/in_process_bus.h"
 #include "grid_node/grid_node.h"
 #include "host/topology.h"
@@ -28,24 +29,7 @@ Scenario Small(const std::vector<std::string>& overrides) {
 
 SimTime Ms(std::int64_t ms) { return SimTime::FromMilliseconds(ms); }
 
-// The reference a plant would send an asset at its operating point (setpoint + offset).
-msg::AssetReference ReferenceOf(const AssetOperatingPoint& a, double offset_mw = 0.0) {
-  msg::AssetReference r;
-  r.id(a.info.id);
-  r.p_ref_mw(a.p_setpoint_mw + offset_mw);
-  msg::ReserveVector up;
-  up.fcr_mw(a.reserve_up.fcr_mw);
-  up.ffr_mw(a.reserve_up.ffr_mw);
-  r.reserve_up(up);
-  msg::FfrTiming tf;
-  tf.rise_s(1.0);
-  tf.duration_s(5.0);
-  tf.fall_s(5.0);
-  r.t_ffr(tf);
-  r.db_ffr_hz(0.3);
-  r.db_fcr_hz(0.1);
-  return r;
-}
+using test_support::ReferenceOf;
 
 // All asset nodes of a scenario on one bus, driven by a test plant (references every 100 ms)
 // and a test grid (frequency every 20 ms). Keeps the latest measurement and diagnostics.
