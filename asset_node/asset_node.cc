@@ -49,14 +49,13 @@ AssetNode::AssetNode(const Scenario& sc, const OperatingPoint& start, std::uint3
       setpoint_mw_(start.asset(asset_id).p_setpoint_mw),
       faults_(sc.FaultsOfAsset(asset_id)),
       measurement_(bus.CreateWriter<msg::AssetMeasurement>(
-          kTopicAssetMeasurement, Peers(Topology(sc).readers_of_asset_measurement()))),
+          AssetMeasurementTopic(info_.plant), Peers(Topology(sc).readers_of_asset_measurement()))),
       diagnostics_(bus.CreateWriter<msg::AssetDiagnostics>(
-          kTopicAssetDiagnostics, Peers(Topology(sc).readers_of_asset_diagnostics()))) {
+          kTopicAssetDiagnostics, Diagnostics(Topology(sc).readers_of_asset_diagnostics()))) {
   const Topology topo(sc);
   grid_frequency_ = bus.CreateReader<msg::GridFrequency>(kTopicGridFrequency, "grid->asset", Peers(1));
   grid_frequency_->ExpectProducer(kHppId, topo.grid_schedule);
-  reference_ = bus.CreateReader<msg::AssetReference>(kTopicAssetReference, "plant->asset",
-                                                     Peers(topo.plant_count, {info_.id}));
+  reference_ = bus.CreateReader<msg::AssetReference>(AssetReferenceTopic(info_.id), "plant->asset", Peers(1));
   reference_->ExpectProducer(info_.id, topo.ScheduleOf(PlantEntityId(info_.plant)));
 
   device_.Initialise(setpoint_mw_);

@@ -26,6 +26,7 @@
 #include "bus/input_signal.h"
 #include "bus/link_model.h"
 #include "bus/reader.h"
+#include "bus/record_sink.h"
 #include "bus/writer.h"
 
 namespace hpp {
@@ -73,7 +74,8 @@ class Bus {
 
   template <BusMessage T>
   Writer<T> CreateWriter(const std::string& topic, const EndpointOptions& options = {}) {
-    return Writer<T>(CreateRawWriter(EndpointSpec{topic, std::type_index(typeid(T)), options}), topic, first_seq_);
+    return Writer<T>(CreateRawWriter(EndpointSpec{topic, std::type_index(typeid(T)), options}), topic, first_seq_,
+                     record_sink_);
   }
 
   // `link_class` names the link model class of this input ("plant->asset", ...; see link_model.h).
@@ -101,6 +103,9 @@ class Bus {
   // Writers created afterwards number every key from `seq` (a restarted node continues the
   // tick-index numbering of its first life, so link draws and the record stay deterministic).
   void SetFirstSeq(std::uint64_t seq) { first_seq_ = seq; }
+  // Writers created afterwards hand every sample they send to `sink` (bus/record_sink.h; null:
+  // none). The sink must outlive those writers.
+  void SetRecordSink(RecordSink* sink) { record_sink_ = sink; }
   // Statistics of every reader this bus created (bus/bus_stats.h). Call from the node thread
   // (the one that calls Take), or after the run.
   BusStats Stats() const;
@@ -126,6 +131,7 @@ class Bus {
   std::atomic<std::int64_t> run_end_ns_{std::numeric_limits<std::int64_t>::max()};
   std::atomic<std::int64_t> ignore_before_ns_{std::numeric_limits<std::int64_t>::min()};
   std::uint64_t first_seq_ = 0;
+  RecordSink* record_sink_ = nullptr;
   mutable std::mutex readers_mutex_;
   std::vector<std::shared_ptr<const ReaderBase>> readers_;  // every reader created, for Stats
 };

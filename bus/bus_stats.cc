@@ -26,6 +26,7 @@ void BusStats::Merge(const BusStats& other) {
     mine.rejected += t.rejected;
     mine.dropped += t.dropped;
     mine.deadline_missed += t.deadline_missed;
+    mine.filtered_out += t.filtered_out;
   }
   for (const auto& [cls, l] : other.links) {
     LinkClassStats& mine = links[cls];
@@ -35,11 +36,19 @@ void BusStats::Merge(const BusStats& other) {
   }
 }
 
+std::string TopicKind(const std::string& topic) {
+  const auto first = topic.find('/');
+  if (first == std::string::npos) return topic;
+  const auto second = topic.find('/', first + 1);
+  return second == std::string::npos ? topic : topic.substr(0, second);
+}
+
 BusStats CollectBusStats(const std::vector<const ReaderBase*>& readers) {
   BusStats s;
   for (const ReaderBase* r : readers) {
     if (r->link_class() == "recorder") continue;
-    TopicStats& t = s.topics[r->topic()];
+    TopicStats& t = s.topics[TopicKind(r->topic())];
+    t.filtered_out += r->filtered_out_count();
     t.arrived += r->arrived_count();
     t.rejected += r->rejected_count();
     t.dropped += r->dropped_count();
@@ -89,7 +98,7 @@ nlohmann::json ToJson(const BusStats& s) {
   nlohmann::json topics = nlohmann::json::object();
   for (const auto& [name, t] : s.topics) {
     topics[name] = {{"arrived", t.arrived}, {"rejected", t.rejected}, {"dropped", t.dropped},
-                    {"deadline_missed", t.deadline_missed}};
+                    {"deadline_missed", t.deadline_missed}, {"filtered_out", t.filtered_out}};
   }
   nlohmann::json links = nlohmann::json::object();
   for (const auto& [name, l] : s.links) {
@@ -107,7 +116,8 @@ BusStats BusStatsFromJson(const nlohmann::json& j) {
     const std::string what = "bus stats topic '" + name + "'";
     s.topics[name] = {Get<std::uint64_t>(t, "arrived", what.c_str()), Get<std::uint64_t>(t, "rejected", what.c_str()),
                       Get<std::uint64_t>(t, "dropped", what.c_str()),
-                      Get<std::uint64_t>(t, "deadline_missed", what.c_str())};
+                      Get<std::uint64_t>(t, "deadline_missed", what.c_str()),
+                      Get<std::uint64_t>(t, "filtered_out", what.c_str())};
   }
   const auto links = Get<nlohmann::json>(j, "links", "bus stats");
   for (const auto& [name, l] : links.items()) {
@@ -127,6 +137,9 @@ nlohmann::json ToJson(const NodeRunStats& s) {
           {"overruns", s.overruns},
           {"max_start_late_ns", s.max_start_late_ns},
           {"blocking_waits", s.blocking_waits},
+          {"kind", s.kind},
+          {"cpu_s", s.cpu_s},
+          {"max_rss_mb", s.max_rss_mb},
           {"bus", ToJson(s.bus)}};
 }
 
@@ -140,6 +153,9 @@ NodeRunStats NodeRunStatsFromJson(const nlohmann::json& j) {
   s.overruns = Get<std::int64_t>(j, "overruns", what);
   s.max_start_late_ns = Get<std::int64_t>(j, "max_start_late_ns", what);
   s.blocking_waits = Get<std::uint64_t>(j, "blocking_waits", what);
+  s.kind = Get<std::string>(j, "kind", what);
+  s.cpu_s = Get<double>(j, "cpu_s", what);
+  s.max_rss_mb = Get<double>(j, "max_rss_mb", what);
   s.bus = BusStatsFromJson(Get<nlohmann::json>(j, "bus", what));
   return s;
 }

@@ -40,6 +40,9 @@ struct TopicStats {
   std::uint64_t rejected = 0;
   std::uint64_t dropped = 0;
   std::uint64_t deadline_missed = 0;
+  // Samples the transport handed to a reader that its key filter then dropped (SPEC R-S2: 0
+  // when every process receives only what it uses). arrived + filtered_out = deliveries.
+  std::uint64_t filtered_out = 0;
   friend bool operator==(const TopicStats&, const TopicStats&) = default;
 };
 
@@ -58,8 +61,12 @@ struct BusStats {
   friend bool operator==(const BusStats&, const BusStats&) = default;
 };
 
-// Sums the readers' counters and histograms (skipping link class "recorder"). Call from the
-// thread that owns the readers (the node thread), or after the run.
+// Sums the readers' counters and histograms (skipping link class "recorder"), per topic kind
+// (TopicKind: "hpp/asset_reference/3001" counts as "hpp/asset_reference") and per link class.
+// Call from the thread that owns the readers (the node thread), or after the run.
+// The kind of a topic: its name up to the second '/' ("hpp/meter_sample/wpp" -> "hpp/meter_sample").
+std::string TopicKind(const std::string& topic);
+
 BusStats CollectBusStats(const std::vector<const ReaderBase*>& readers);
 
 struct NodeRunStats {
@@ -71,6 +78,11 @@ struct NodeRunStats {
   std::int64_t max_start_late_ns = 0;
   std::uint64_t blocking_waits = 0;
   BusStats bus;
+  // The process (getrusage at the end of the run; 0 in process): executable name, CPU seconds
+  // (user + system) and peak resident set.
+  std::string kind;
+  double cpu_s = 0.0;
+  double max_rss_mb = 0.0;
 };
 
 nlohmann::json ToJson(const LatencyHistogram& h);

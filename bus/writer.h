@@ -6,10 +6,12 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <typeindex>
 #include <utility>
 #include <vector>
 
 #include "bus/message_traits.h"
+#include "bus/record_sink.h"
 #include "core/time/sim_time.h"
 
 namespace hpp {
@@ -24,15 +26,17 @@ class RawWriter {
 template <BusMessage T>
 class Writer {
  public:
-  Writer(std::unique_ptr<RawWriter> raw, std::string topic, std::uint64_t first_seq = 0)
-      : raw_(std::move(raw)), topic_(std::move(topic)), first_seq_(first_seq) {}
+  Writer(std::unique_ptr<RawWriter> raw, std::string topic, std::uint64_t first_seq = 0, RecordSink* sink = nullptr)
+      : raw_(std::move(raw)), topic_(std::move(topic)), first_seq_(first_seq), sink_(sink) {}
 
   // Stamps the sample with the producer tick time `stamp`, the next seq of its key and the wall
-  // clock, then sends it.
+  // clock, records it (bus/record_sink.h), then sends it.
   void Write(T& sample, SimTime stamp) {
     sample.stamp_ns(stamp.ns());
     sample.seq(NextSeq(sample.id()));
-    sample.wall_send_ns(WallNowNs());
+    const std::int64_t wall = WallNowNs();
+    sample.wall_send_ns(wall);
+    if (sink_ != nullptr) sink_->Record(std::type_index(typeid(T)), &sample, wall);
     raw_->WriteRaw(&sample);
   }
 
@@ -50,6 +54,7 @@ class Writer {
   std::unique_ptr<RawWriter> raw_;
   std::string topic_;
   std::uint64_t first_seq_ = 0;
+  RecordSink* sink_ = nullptr;
   std::vector<std::pair<std::uint32_t, std::uint64_t>> seq_;
 };
 

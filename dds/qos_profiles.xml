@@ -39,6 +39,17 @@
           <transport_id>hpp_udp</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
+        <!-- No lease timer: under heavy CPU load announcements were starved, remote leases
+             expired and Debian's Fast DDS 2.9.1 (assertions on) aborted in
+             PDP.cpp check_remote_participant_liveliness. Nodes leave DDS explicitly (a
+             participant deletion announces itself), and the launcher sees dead processes
+             through waitpid, so liveliness by lease is not needed on one host. -->
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>DURATION_INFINITY</sec></leaseDuration>
+            <leaseAnnouncement><sec>5</sec><nanosec>0</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
       </rtps>
     </participant>
 
@@ -59,8 +70,11 @@
         </reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
+      <!-- Every heartbeat makes each matched reader answer with an ACKNACK (a wake-up on both
+           sides): at 50 ms that was nearly one extra message per data sample. 250 ms keeps the
+           unacknowledged backlog far below max_samples_per_instance at 10x real time. -->
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><sec>0</sec><nanosec>250000000</nanosec></heartbeatPeriod>
       </times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
@@ -180,6 +194,37 @@
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <deadline><period><sec>0</sec><nanosec>500000000</nanosec></period></deadline>
+      </qos>
+    </data_reader>
+
+    <!-- Diagnostics (ground truth, only for tools that subscribe: the record is written by the
+         producers themselves): best effort, last sample, no deadline. -->
+    <data_writer profile_name="hpp_diagnostics">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>1000</max_samples>
+          <max_instances>1000</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="hpp_diagnostics">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>1000</max_samples>
+          <max_instances>1000</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
       </qos>
     </data_reader>
 

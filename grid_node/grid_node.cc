@@ -26,19 +26,23 @@ GridNode::GridNode(const Scenario& sc, const OperatingPoint& start, Bus& bus)
       state_(power_system_.InitialState(start.p_hpp_mw)),
       frequency_out_(bus.CreateWriter<msg::GridFrequency>(kTopicGridFrequency,
                                                           Peers(topology_.readers_of_grid_frequency()))),
-      meter_out_(bus.CreateWriter<msg::MeterSample>(kTopicMeterSample, Peers(topology_.readers_of_meter()))),
       operator_out_(bus.CreateWriter<msg::OperatorCommand>(kTopicOperatorCommand,
                                                            Peers(topology_.readers_of_operator()))) {
-  assets_in_ = bus.CreateReader<msg::AssetMeasurement>(kTopicAssetMeasurement, "asset->grid",
-                                                       Peers(topology_.asset_count));
+  for (PlantId p : topology_.plants) {
+    const auto n = static_cast<int>(sc.AssetsOf(p).size());
+    assets_in_.push_back(bus.CreateReader<msg::AssetMeasurement>(AssetMeasurementTopic(p), "asset->grid", Peers(n)));
+  }
   for (const auto& a : start.assets) {
-    assets_in_->ExpectProducer(a.info.id, topology_.ScheduleOf(a.info.id));
+    for (auto& r : assets_in_) {
+      if (r->topic() == AssetMeasurementTopic(a.info.plant)) r->ExpectProducer(a.info.id, topology_.ScheduleOf(a.info.id));
+    }
     asset_p_mw_[a.info.id] = a.p_setpoint_mw;
   }
   auto add_meter = [&](std::uint32_t id, double rating_mw) {
     PocMeter meter(MeterParams(sc, rating_mw));
     PocMeterState st = meter.InitialState(DeriveSeed(sc.seed, 0x6d657465720000ULL + id));
-    meters_.push_back({id, meter, st, sc.FaultsOfMeter(id), 0.0, 0.0, false});
+    meters_.push_back({id, meter, st, sc.FaultsOfMeter(id), 0.0, 0.0, false,
+                       bus.CreateWriter<msg::MeterSample>(MeterSampleTopic(id), Peers(topology_.readers_of_meter()))});
   };
   add_meter(kHppId, sc.hpp.rating_mw);
   for (PlantId p : topology_.plants) add_meter(PlantEntityId(p), sc.PlantRatingMw(p));
@@ -46,7 +50,9 @@ GridNode::GridNode(const Scenario& sc, const OperatingPoint& start, Bus& bus)
 
 void GridNode::Tick(SimTime t) {
   // 1. Asset powers visible now.
-  for (const auto& item : assets_in_->Take(t)) asset_p_mw_[item.sample.id()] = item.sample.p_mw();
+  for (auto& r : assets_in_) {
+    for (const auto& item : r->Take(t)) asset_p_mw_[item.sample.id()] = item.sample.p_mw();
+  }
 
   // Operator events due by t (the AGC itself is a scheduled event of the power system).
   for (const auto& e : scenario_.events) {
@@ -92,7 +98,7 @@ void GridNode::Tick(SimTime t) {
     m.published = true;
     s.p_mw(p_mw);
     s.f_hz(f_hz);
-    meter_out_.Write(s, t);
+    m.out.Write(s, t);
   }
   msg::OperatorCommand cmd;
   cmd.id(kHppId);

@@ -39,7 +39,11 @@ class GridNode final : public EmulatorNode {
   std::string name() const override { return "grid"; }
   std::uint32_t id() const override { return kGridNodeId; }
   NodeSchedule schedule() const override { return topology_.grid_schedule; }
-  std::vector<const ReaderBase*> gated_inputs() const override { return {assets_in_.get()}; }
+  std::vector<const ReaderBase*> gated_inputs() const override {
+    std::vector<const ReaderBase*> in;
+    for (const auto& r : assets_in_) in.push_back(r.get());
+    return in;
+  }
   void Tick(SimTime t) override;
 
  private:
@@ -51,6 +55,7 @@ class GridNode final : public EmulatorNode {
     double last_p_mw = 0.0;         // last published sample (held by a freeze)
     double last_f_hz = 0.0;
     bool published = false;
+    Writer<msg::MeterSample> out;   // its own topic (host/topology.h, routing)
   };
 
   const Scenario& scenario_;
@@ -62,9 +67,8 @@ class GridNode final : public EmulatorNode {
   bool agc_on_ = false;
   double p_frr_set_mw_ = 0.0;
 
-  std::shared_ptr<Reader<msg::AssetMeasurement>> assets_in_;
+  std::vector<std::shared_ptr<Reader<msg::AssetMeasurement>>> assets_in_;  // per plant topic
   Writer<msg::GridFrequency> frequency_out_;
-  Writer<msg::MeterSample> meter_out_;
   Writer<msg::OperatorCommand> operator_out_;
 };
 

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
 
 #include "bus/bus_stats.h"
 #include "bus/lifecycle.h"
@@ -15,6 +16,7 @@
 #include "bus/periodic_loop.h"
 #include "dds/dds_bus.h"
 #include "dds/domain_id.h"
+#include "host/record_shard.h"
 #include "host/topology.h"
 
 namespace hpp {
@@ -181,6 +183,13 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
   node.Finish();
   if (!stats_out.empty()) {
     run_stats.bus = bus.Stats();
+    run_stats.kind = spec.executable;
+    rusage usage{};
+    if (getrusage(RUSAGE_SELF, &usage) == 0) {
+      const auto secs = [](const timeval& tv) { return static_cast<double>(tv.tv_sec) + 1e-6 * static_cast<double>(tv.tv_usec); };
+      run_stats.cpu_s = secs(usage.ru_utime) + secs(usage.ru_stime);
+      run_stats.max_rss_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;
+    }
     WriteStatsFile(stats_out, run_stats);
   }
   const auto ack0 = std::chrono::steady_clock::now();
@@ -230,6 +239,11 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
       ->check(CLI::Range(0, 119));
   app.add_option("--rejoin-at", rejoin_at_s, "restarted process: the scenario restart time [s] (set by hpp_launch)");
   app.add_option("--first-seq", first_seq, "restarted process: first sequence number of its writers (set by hpp_launch)");
+  std::string record_shard, progress_file;
+  app.add_option("--record-shard", record_shard, "write every sample this node sends to this record shard file "
+                                                 "(merged into the run record by hpp_launch; host/record_shard.h)");
+  app.add_option("--progress-file", progress_file, "with --record-shard: keep the highest stamp sent in this file "
+                                                   "(the launcher's progress bar)");
   app.add_option("--stats-out", stats_out, "write the run statistics (ticks, overruns, bus counters, latencies) "
                                           "as JSON to this file at the end");
   if (spec.add_options) spec.add_options(app);
@@ -241,6 +255,7 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
   spdlog::set_pattern("[%H:%M:%S.%e] [" + spec.executable + "] [%l] %v");
 
   std::optional<Scenario> sc;
+  std::unique_ptr<ShardWriter> shard;  // outlives the bus and the node's writers
   std::unique_ptr<DdsBus> bus;
   std::unique_ptr<EmulatorNode> node;
   std::optional<Topology> topology;
@@ -254,6 +269,10 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
     if (!partition.empty()) opts.partitions.push_back(partition);
     opts.participant_id = participant_id;
     bus = std::make_unique<DdsBus>(MakeBusConfig(*sc), opts);
+    if (!record_shard.empty()) {
+      shard = std::make_unique<ShardWriter>(record_shard, progress_file);
+      bus->SetRecordSink(shard.get());
+    }
     if (rejoin_at_s) {
       if (sc->timing.mode != TimeModeSpec::kLockstep) throw ConfigError("--rejoin-at: restarts run in lockstep mode only");
       bus->IgnoreInputsBefore(SimTime::FromSeconds(*rejoin_at_s));
@@ -282,6 +301,7 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
   const int rc = RunHosted(*sc, spec, *bus, *node, stats_out, rejoin);
   const std::string name = node->name();
   node.reset();  // endpoints before the bus
+  if (shard) shard->Flush();
   if (rc == kKilled) {
     bus.reset();
     return PlayDead(name, left_marker);

@@ -4,6 +4,16 @@
 
 namespace hpp {
 
+std::string AssetReferenceTopic(std::uint32_t asset_id) {
+  return std::string(kTopicAssetReference) + "/" + std::to_string(asset_id);
+}
+std::string AssetMeasurementTopic(PlantId plant) { return std::string(kTopicAssetMeasurement) + "/" + PlantName(plant); }
+std::string PlantReferenceTopic(PlantId plant) { return std::string(kTopicPlantReference) + "/" + PlantName(plant); }
+std::string MeterSampleTopic(std::uint32_t meter_id) {
+  return std::string(kTopicMeterSample) + "/" +
+         (meter_id == kHppId ? std::string("hpp") : std::string(PlantName(static_cast<PlantId>(meter_id - 1))));
+}
+
 Topology::Topology(const Scenario& sc) {
   for (std::size_t p = 0; p < kPlantCount; ++p) {
     const auto id = static_cast<PlantId>(p);
@@ -17,7 +27,6 @@ Topology::Topology(const Scenario& sc) {
     ++asset_count;
   }
   node_ids.push_back(kHppcNodeId);
-  node_ids.push_back(kRecorderNodeId);
   grid_schedule = {sc.timing.asset_period, kZeroTime};
   asset_schedule = {sc.timing.asset_period, kZeroTime};
   plant_schedule = {sc.timing.plant_period, kZeroTime};

@@ -20,7 +20,7 @@ struct Topology {
   int asset_count = 0;
   int plant_count = 0;                 // plants with at least one asset
   std::vector<PlantId> plants;         // present plants
-  std::vector<std::uint32_t> node_ids; // every node's lifecycle id (assets, plants, hppc, recorder; not grid)
+  std::vector<std::uint32_t> node_ids; // every node's lifecycle id (assets, plants, hppc; not grid)
 
   NodeSchedule grid_schedule;
   NodeSchedule asset_schedule;
@@ -48,20 +48,35 @@ struct Topology {
   // The rejoin of `node_id` whose new process starts at t_r (nullptr if none).
   const Rejoin* RejoinAt(std::uint32_t node_id, SimTime restart_at) const;
 
-  // Remote endpoints per topic (recorder included).
-  int readers_of_grid_frequency() const { return asset_count + 1; }
-  int readers_of_meter() const { return plant_count + 2; }           // plants, hppc, recorder
-  int readers_of_operator() const { return 2; }                      // hppc, recorder
-  int readers_of_asset_measurement() const { return plant_count + 2; }  // grid, plants, recorder
-  int readers_of_asset_diagnostics() const { return 1; }
-  int readers_of_asset_reference() const { return asset_count + 1; }
-  int readers_of_plant_reference() const { return plant_count + 1; }
-  int readers_of_plant_measurement() const { return 2; }             // hppc, recorder
-  int readers_of_plant_diagnostics() const { return 1; }
+  // Remote readers per topic (routing below). The record does not travel over DDS (bus/record_sink.h):
+  // diagnostics have no reader in a run (external tools may subscribe; nothing waits for them).
+  int readers_of_grid_frequency() const { return asset_count; }
+  int readers_of_meter() const { return 1; }                 // per meter topic: its plant or the HPPC
+  int readers_of_operator() const { return 1; }              // hppc
+  int readers_of_asset_measurement() const { return 2; }     // per plant topic: grid and the plant
+  int readers_of_asset_diagnostics() const { return 0; }
+  int readers_of_asset_reference() const { return 1; }       // per asset topic: the asset
+  int readers_of_plant_reference() const { return 1; }       // per plant topic: the plant
+  int readers_of_plant_measurement() const { return 1; }     // hppc
+  int readers_of_plant_diagnostics() const { return 0; }
 
  private:
   std::map<std::uint32_t, std::vector<NodeSchedule::Window>> absent_;
 };
+
+// Routing (SPEC R-S2: a process receives only what it uses). Data with one consumer per key goes
+// on a topic per destination, so the transport never hands a process a sample it would drop:
+//   hpp/asset_reference/<asset id>    plant -> that asset
+//   hpp/asset_measurement/<plant>     the plant's assets -> that plant and the grid
+//   hpp/plant_reference/<plant>       HPPC -> that plant
+//   hpp/meter_sample/<hpp|plant>      grid -> the HPPC (hpp) or that plant
+// Every sample keeps its key (asset or plant id), so link names, draws, sequence numbers and the
+// record are those of one keyed topic per kind. Grid frequency (one sample for every asset),
+// operator commands, plant measurements (HPPC only) and diagnostics keep a single topic each.
+std::string AssetReferenceTopic(std::uint32_t asset_id);
+std::string AssetMeasurementTopic(PlantId plant);
+std::string PlantReferenceTopic(PlantId plant);
+std::string MeterSampleTopic(std::uint32_t meter_id);
 
 // Endpoint options: the default QoS profile of the mode, `min_matched` remote peers, and (readers)
 // an optional key filter so a node receives only the keys it uses.
@@ -69,6 +84,15 @@ inline EndpointOptions Peers(int min_matched, std::vector<std::uint32_t> keys = 
   EndpointOptions o;
   o.min_matched = min_matched;
   o.keys = std::move(keys);
+  return o;
+}
+
+// Diagnostics writers (ground truth, R-D3): best effort, last sample only, so that a reader that
+// subscribes (an external tool) can never slow a producer; the run record has them anyway.
+inline EndpointOptions Diagnostics(int min_matched) {
+  EndpointOptions o;
+  o.qos_profile = "hpp_diagnostics";
+  o.min_matched = min_matched;
   return o;
 }
 

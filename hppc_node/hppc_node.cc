@@ -20,11 +20,13 @@ HppcNode::HppcNode(const Scenario& sc, const OperatingPoint& start, Bus& bus)
     : scenario_(sc),
       topology_(sc),
       controller_(HppControllerParamsFor(sc)),
-      reference_out_(bus.CreateWriter<msg::PlantReference>(kTopicPlantReference,
-                                                           Peers(topology_.readers_of_plant_reference()))),
       diagnostics_out_(bus.CreateWriter<msg::PlantDiagnostics>(kTopicPlantDiagnostics,
-                                                               Peers(topology_.readers_of_plant_diagnostics()))) {
-  meter_in_ = bus.CreateReader<msg::MeterSample>(kTopicMeterSample, "meter->hppc", Peers(1, {kHppId}));
+                                                               Diagnostics(topology_.readers_of_plant_diagnostics()))) {
+  for (PlantId p : topology_.plants) {
+    reference_out_.emplace(PlantEntityId(p), bus.CreateWriter<msg::PlantReference>(
+                                                 PlantReferenceTopic(p), Peers(topology_.readers_of_plant_reference())));
+  }
+  meter_in_ = bus.CreateReader<msg::MeterSample>(MeterSampleTopic(kHppId), "meter->hppc", Peers(1));
   meter_in_->ExpectProducer(kHppId, topology_.grid_schedule);
   plants_in_ = bus.CreateReader<msg::PlantMeasurement>(kTopicPlantMeasurement, "plant->hppc",
                                                        Peers(topology_.plant_count));
@@ -112,7 +114,7 @@ void HppcNode::Tick(SimTime t) {
                                                                      scenario_.fc.fcr_full_activation_hz)
                                  : 0.0);
     r.p_offset_mw(c.p_offset_mw);
-    reference_out_.Write(r, t);
+    reference_out_.at(PlantEntityId(p)).Write(r, t);
   }
   msg::PlantDiagnostics d;
   d.id(kHppId);

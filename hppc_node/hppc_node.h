@@ -11,6 +11,7 @@
 //   3. send each present plant its reference (paper eqs. 1-3) and publish the HPPC diagnostics
 //      (key 0 of the plant-diagnostics topic).
 
+#include <map>
 #include <array>
 #include <memory>
 #include <string>
@@ -53,7 +54,7 @@ class HppcNode final : public EmulatorNode {
   std::shared_ptr<Reader<msg::MeterSample>> meter_in_;
   std::shared_ptr<Reader<msg::PlantMeasurement>> plants_in_;
   std::shared_ptr<Reader<msg::OperatorCommand>> operator_in_;
-  Writer<msg::PlantReference> reference_out_;
+  std::map<std::uint32_t, Writer<msg::PlantReference>> reference_out_;  // per plant id (topic per plant)
   Writer<msg::PlantDiagnostics> diagnostics_out_;
 };
 

@@ -1,4 +1,4 @@
-# The launcher (hpp_launch), the recorder (hpp_recorder), the in-process runner, and the
+# The launcher (hpp_launch, which also merges the record shards), the in-process runner, and the
 # scenario files of the product (*.yaml in this folder and in studies/).
 include(${CMAKE_CURRENT_SOURCE_DIR}/supervisor.cmake)
 
@@ -9,9 +9,6 @@ target_link_libraries(hpp_record PUBLIC hpp_host nlohmann_json::nlohmann_json PR
 add_library(hpp_inprocess STATIC inprocess_run.cc)
 target_link_libraries(hpp_inprocess PUBLIC hpp_record hpp_asset_node hpp_plant_node hpp_hppc_node hpp_grid_node
                       PRIVATE hpp_warnings)
-
-add_executable(hpp_recorder recorder_main.cc)
-target_link_libraries(hpp_recorder PRIVATE hpp_record hpp_supervisor hpp_dds CLI11::CLI11 hpp_warnings)
 
 add_library(hpp_study STATIC study.cc study_runner.cc)
 target_link_libraries(hpp_study PUBLIC hpp_record hpp_supervisor PRIVATE hpp_warnings)

@@ -62,7 +62,6 @@ InProcessRunResult RunInProcess(const Scenario& sc, const std::string& out_dir,
     SimTime next = std::min(t + chunk, sc.timing.duration);
     if (next_fault < sc.process_faults.size()) next = std::min(next, sc.process_faults[next_fault].at);
     result.node_ticks += scheduler.Run(next);
-    recorder.Drain();
     while (next_fault < sc.process_faults.size() && sc.process_faults[next_fault].at <= next) {
       const ProcessFault& f = sc.process_faults[next_fault++];
       if (f.kind == ProcessFault::Kind::kKill) {
@@ -83,7 +82,6 @@ InProcessRunResult RunInProcess(const Scenario& sc, const std::string& out_dir,
     if (progress) progress(t.seconds());
   }
   for (auto& [id, n] : live) n->Finish();
-  recorder.Drain();
   result.manifest = recorder.Write(out_dir);
   result.summary = ComputeSummary(sc, recorder, result.manifest);
   // One process, one bus: its statistics stand for every node (no real-time loop, no waits).
@@ -92,7 +90,9 @@ InProcessRunResult RunInProcess(const Scenario& sc, const std::string& out_dir,
   stats.mode = "inprocess";
   stats.ticks = result.node_ticks;
   stats.bus = bus.Stats();
-  AddToSummary(result.summary, SummarizeNodeStats({stats}, {}));
+  const std::int64_t grid_ticks =
+      (sc.timing.duration.ns() + topo.grid_schedule.period.ns() - 1) / topo.grid_schedule.period.ns();
+  AddToSummary(result.summary, SummarizeNodeStats({stats}, {}, grid_ticks));
   return result;
 }
 

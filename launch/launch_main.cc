@@ -24,7 +24,9 @@
 #include "dds/dds_bus.h"
 #include "dds/domain_id.h"
 #include "host/topology.h"
+#include "host/record_shard.h"
 #include "launch/inprocess_run.h"
+#include "launch/recorder.h"
 #include "launch/node_stats.h"
 #include "launch/process_supervisor.h"
 #include "launch/progress.h"
@@ -65,6 +67,76 @@ int RunPlots(const std::string& out_dir) {
   return rc;
 }
 
+// The last line of a node's log that says why it failed (an assertion, an error), for the
+// failure report: the first failure should be named by its cause, not by a consequence.
+std::string LastErrorLine(const std::string& log_path) {
+  std::ifstream in(log_path);
+  std::string line, found;
+  while (std::getline(in, line)) {
+    if (line.find("Assertion") != std::string::npos || line.find("[error]") != std::string::npos ||
+        line.find("terminate called") != std::string::npos) {
+      found = line;
+    }
+  }
+  if (found.size() > 300) found = found.substr(0, 300) + "...";
+  return found;
+}
+
+// Merges the record shards of every node process (host/record_shard.h) into the record and
+// computes summary.json's metrics. Runs after the nodes ended, also after a failure or a stop:
+// the record then holds every sample flushed up to that point and says what misses.
+nlohmann::json MergeRecord(const hpp::Scenario& sc, const std::string& out_dir) {
+  const fs::path shard_dir = fs::path(out_dir) / "record" / "shards";
+  hpp::Recorder rec(sc);
+  nlohmann::json shards = nlohmann::json::array();
+  std::vector<fs::path> files;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(shard_dir, ec)) {
+    if (e.path().extension() == ".shard") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  bool shard_trouble = false;
+  for (const auto& f : files) {
+    const hpp::ShardReadResult r = hpp::ReadShard(f.string(), rec);
+    nlohmann::json j = {{"file", f.filename().string()}, {"samples", r.samples}, {"truncated_bytes", r.truncated_bytes}};
+    if (!r.error.empty()) j["error"] = r.error;
+    if (!r.error.empty() || r.truncated_bytes > 0) {
+      shard_trouble = true;
+      spdlog::warn("record shard {}: {} samples{}{}", f.string(), r.samples,
+                   r.truncated_bytes ? ", truncated last entry (" + std::to_string(r.truncated_bytes) + " bytes)" : "",
+                   r.error.empty() ? "" : ", " + r.error);
+    }
+    shards.push_back(j);
+  }
+  const hpp::RecordManifest manifest = rec.Write(out_dir);
+  nlohmann::json summary;
+  try {
+    summary = hpp::ComputeSummary(sc, rec, manifest);
+  } catch (const std::exception& e) {
+    // An incomplete record may not hold what a metric needs: keep the manifest, say why.
+    summary = hpp::ComputeSummary(sc, rec, manifest, /*metrics=*/false);
+    summary["metrics_error"] = e.what();
+  }
+  summary["record_shards"] = shards;
+  // Simulated time reached: the grid's last exchange in the record (the whole run if complete).
+  double reached = 0.0;
+  for (const auto& f : rec.grid_frequency()) reached = std::max(reached, static_cast<double>(f.sample.stamp_ns()) * 1e-9);
+  if (!rec.grid_frequency().empty()) reached += sc.timing.asset_period.seconds();
+  summary["sim_time_reached_s"] = std::min(reached, sc.timing.duration.seconds());
+  if (!shard_trouble && manifest.complete) fs::remove_all(shard_dir, ec);  // the CSVs hold it all now
+  spdlog::info("record: {} samples from {} shard(s), complete: {}, lost: {}", rec.total_samples(), files.size(),
+               manifest.complete, manifest.lost_samples);
+  return summary;
+}
+
+// Highest stamp the grid has sent (its --progress-file), in seconds; `last` if unreadable.
+double ReadProgress(const std::string& path, double last) {
+  std::ifstream in(path);
+  long long ns = -1;
+  if (in >> ns && ns >= 0) return std::max(last, static_cast<double>(ns) * 1e-9);
+  return last;
+}
+
 struct MultiProcessOutcome {
   bool ok = true;
   std::string failure;
@@ -99,26 +171,22 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
   hpp::ProcessSupervisor sup;
   const hpp::Topology topo(sc);
   std::vector<hpp::ProcessSpec> specs;
-  specs.push_back(spec("recorder", "hpp_recorder", {"--out", out_dir}));
-  specs.push_back(spec("grid", "grid_node", {}));
+  const std::string shard_dir = out_dir + "/record/shards";
+  fs::create_directories(shard_dir);
+  const std::string progress_file = logs + "/grid.progress";
+  specs.push_back(spec("grid", "grid_node", {"--progress-file", progress_file}));
   specs.push_back(spec("hppc", "hppc_node", {}));
   for (hpp::PlantId p : topo.plants) specs.push_back(spec(hpp::PlantName(p), "plant_node", {"--plant", hpp::PlantName(p)}));
   for (const auto& a : sc.Assets()) {
     specs.push_back(spec(a.name, "asset_node", {"--id", std::to_string(a.id), "--kind", hpp::ToString(a.kind)}));
   }
-  for (auto& s : specs) {  // every node host writes its run statistics (launch/node_stats.h)
-    if (s.name == "recorder") continue;
+  for (auto& s : specs) {
+    // Every node host writes its run statistics (launch/node_stats.h) and its record shard.
     outcome.stats_files.emplace_back(s.name, logs + "/" + s.name + ".stats.json");
-    s.argv.insert(s.argv.end(), {"--stats-out", outcome.stats_files.back().second});
+    s.argv.insert(s.argv.end(), {"--stats-out", outcome.stats_files.back().second, "--record-shard",
+                                 shard_dir + "/" + s.name + ".shard"});
   }
-
-  // The launcher watches the grid frequency for the progress bar (a passive participant).
-  hpp::DdsBusOptions opts;
-  opts.domain_id = domain;
-  opts.participant_name = "hpp_launch";
-  opts.partitions = {partition};
-  hpp::DdsBus bus(hpp::MakeBusConfig(sc), opts);
-  auto freq = bus.CreateReader<hpp::msg::GridFrequency>(hpp::kTopicGridFrequency, "recorder", hpp::Peers(0));
+  // The launcher is no DDS participant: progress comes from the grid's progress file.
 
   // Process faults (scenario kill / restart, issue #7): the node stops by itself at its kill
   // time (host/node_host.cc); the launcher sends SIGKILL once the run has reached that time and
@@ -181,6 +249,11 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
       if (reaped == reaped_kill.end() || sim_t + 1e-9 < (pf.fault.at - sc.timing.asset_period).seconds()) break;
       const hpp::Topology::Rejoin* r = topo.RejoinAt(pf.fault.node_id, pf.fault.at);
       hpp::ProcessSpec again = sup_specs.at(name);
+      for (std::size_t i = 0; i + 1 < again.argv.size(); ++i) {  // the new life writes a shard of its own
+        if (again.argv[i] == "--record-shard") {
+          again.argv[i + 1] = shard_dir + "/" + name + ".restart" + std::to_string(outcome.process_faults.size()) + ".shard";
+        }
+      }
       const auto first_seq = topo.ScheduleOf(pf.fault.node_id).TickIndex(r->join_at);
       // A participant id nobody holds (auto ids count up from 0): the new process must not reuse
       // the ports of the one it replaces.
@@ -218,20 +291,22 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
         outcome.shutdown_aborts.push_back(e.name);
         continue;
       }
-      if (e.exit_code != 0) {
+      if (e.exit_code != 0 || e.signal != 0) {
         outcome.ok = false;
+        const std::string why = LastErrorLine(logs + "/" + e.name + ".log");
         outcome.failure = "node '" + e.name + "' (pid " + std::to_string(e.pid) + ") ended with " +
-                          hpp::DescribeExit(e.exit_code, e.signal) + "; see " + logs + "/" + e.name + ".log";
+                          hpp::DescribeExit(e.exit_code, e.signal) + (why.empty() ? "" : ": " + why) + "; see " +
+                          logs + "/" + e.name + ".log";
       }
     }
     if (!outcome.ok) break;
-    for (auto& s : freq->TakeArrivedRaw()) sim_t = std::max(sim_t, static_cast<double>(s.stamp_ns()) * 1e-9);
+    sim_t = ReadProgress(progress_file, sim_t);
     progress.Update(sim_t, WallSeconds(t0));
     std::this_thread::sleep_for(100ms);
   }
   if (!outcome.ok) {
     spdlog::error("{}", outcome.failure);
-    // Let the recorder write what it has: it flushes on SIGTERM.
+    // Every node flushes its shard on SIGTERM; the record is merged from what they wrote.
     sup.StopAll(std::chrono::milliseconds(5000));
   }
   for (const auto& r : sup.History()) {
@@ -355,13 +430,12 @@ int main(int argc, char** argv) {
     const auto outcome = RunMultiProcess(*sc, resolved, out_dir, BinDir(argv[0]), d, progress);
     ok = outcome.ok;
     failure = outcome.failure;
-    std::ifstream in(out_dir + "/summary.json");
-    if (in) {
-      try {
-        in >> summary;
-      } catch (const std::exception&) {
-        summary = nlohmann::json::object();
-      }
+    try {
+      summary = MergeRecord(*sc, out_dir);
+    } catch (const std::exception& e) {
+      summary = nlohmann::json::object();
+      summary["record_error"] = e.what();
+      spdlog::error("record: {}", e.what());
     }
     summary["processes"] = outcome.processes;
     summary["process_faults_executed"] = outcome.process_faults;
@@ -373,7 +447,10 @@ int main(int argc, char** argv) {
   const double wall_s = WallSeconds(t0);
   summary["mode"] = inprocess ? "inprocess" : (sc->timing.mode == hpp::TimeModeSpec::kLockstep ? "lockstep" : "realtime");
   summary["wall_time_s"] = wall_s;
-  summary["real_time_factor"] = sc->timing.duration.seconds() / wall_s;
+  // Simulated time reached per wall second (a failed run reached less than the duration).
+  if (!summary.contains("sim_time_reached_s")) summary["sim_time_reached_s"] = ok ? sc->timing.duration.seconds() : 0.0;
+  const double reached_s = summary["sim_time_reached_s"].get<double>();
+  summary["real_time_factor"] = reached_s / wall_s;
   if (!ok) {
     summary["complete"] = false;
     summary["failure"] = failure;
@@ -389,7 +466,7 @@ int main(int argc, char** argv) {
                 summary["nadir_hz"].get<double>(), summary["rocof_max_hz_per_s"].get<double>(),
                 summary["rise_time_s"].is_number() ? std::to_string(summary["rise_time_s"].get<double>()).c_str() : "n/a",
                 summary.contains("lost_samples") ? summary["lost_samples"].dump().c_str() : "?", wall_s,
-                sc->timing.duration.seconds() / wall_s);
+                reached_s / wall_s);
   }
   if (!ok) {
     std::fprintf(stderr, "hpp_launch: run failed: %s (record marked incomplete)\n", failure.c_str());

@@ -1,5 +1,6 @@
 #include "launch/node_stats.h"
 
+#include <algorithm>
 #include <fstream>
 #include <stdexcept>
 
@@ -12,8 +13,12 @@ double Ms(double ns) { return ns * 1e-6; }
 
 }  // namespace
 
-nlohmann::json SummarizeNodeStats(const std::vector<NodeRunStats>& nodes, const std::vector<std::string>& missing) {
+nlohmann::json SummarizeNodeStats(const std::vector<NodeRunStats>& nodes, const std::vector<std::string>& missing,
+                                  std::int64_t grid_ticks) {
   BusStats all;
+  nlohmann::json cpu = nlohmann::json::object();
+  nlohmann::json rss = nlohmann::json::object();
+  double rss_sum = 0.0;
   nlohmann::json overruns = nlohmann::json::object();
   nlohmann::json lateness = nlohmann::json::object();
   nlohmann::json waits = nlohmann::json::object();
@@ -22,6 +27,12 @@ nlohmann::json SummarizeNodeStats(const std::vector<NodeRunStats>& nodes, const 
     overruns[n.node] = n.overruns;
     lateness[n.node] = Ms(static_cast<double>(n.max_start_late_ns));
     waits[n.node] = n.blocking_waits;
+    if (grid_ticks < 0 && n.node == "grid") grid_ticks = n.ticks;
+    if (!n.kind.empty()) {
+      cpu[n.kind] = cpu.value(n.kind, 0.0) + n.cpu_s;
+      rss[n.kind] = std::max(rss.value(n.kind, 0.0), n.max_rss_mb);
+      rss_sum += n.max_rss_mb;
+    }
   }
   nlohmann::json latency = nlohmann::json::object();
   for (const auto& [cls, l] : all.links) {
@@ -47,7 +58,24 @@ nlohmann::json SummarizeNodeStats(const std::vector<NodeRunStats>& nodes, const 
     total_rejected += t.rejected;
   }
   rejected["total"] = total_rejected;
-  return {{"latency_ms", latency},
+  // Deliveries: samples the transport handed to node readers (a sample read by k processes
+  // counts k times), and those a key filter then threw away (SPEC R-S2).
+  std::uint64_t delivered = 0, filtered = 0;
+  nlohmann::json by_topic = nlohmann::json::object();
+  for (const auto& [topic, t] : all.topics) {
+    delivered += t.arrived + t.filtered_out;
+    filtered += t.filtered_out;
+    by_topic[topic] = t.arrived + t.filtered_out;
+  }
+  nlohmann::json deliveries = {{"total", delivered}, {"filtered_out", filtered}, {"by_topic", by_topic},
+                               {"grid_ticks", grid_ticks}};
+  deliveries["per_grid_tick"] = grid_ticks > 0 ? nlohmann::json(static_cast<double>(delivered) / static_cast<double>(grid_ticks))
+                                               : nlohmann::json(nullptr);
+  return {{"deliveries", deliveries},
+          {"cpu_s_by_kind", cpu},
+          {"max_rss_mb_by_kind", rss},
+          {"max_rss_mb_sum", rss_sum},
+          {"latency_ms", latency},
           {"rejected_samples", rejected},
           {"dropped_samples", dropped},
           {"deadline_missed", deadline},
@@ -74,7 +102,7 @@ nlohmann::json MergeNodeStatsFiles(const std::vector<std::pair<std::string, std:
       missing.push_back(name);
     }
   }
-  return SummarizeNodeStats(nodes, missing);
+  return SummarizeNodeStats(nodes, missing, -1);
 }
 
 void AddToSummary(nlohmann::json& summary, const nlohmann::json& block) {

@@ -18,6 +18,12 @@
 //   worst_start_lateness_ms: {<node>: x}               real-time loop, worst tick start lateness
 //   lockstep_blocking_waits: {<node>: n}
 //   stats_missing:     [<node>, ...]                   nodes whose file is missing or unreadable
+//   deliveries:        {total, filtered_out, by_topic: {<topic kind>: n}, grid_ticks, per_grid_tick}
+//                      samples the transport handed to node readers (one per receiving process),
+//                      per grid (grid <-> asset exchange) tick; filtered_out: thrown away by a key
+//                      filter after delivery (SPEC R-S2: should be 0)
+//   cpu_s_by_kind:     {<executable>: CPU seconds user+system summed over its processes}
+//   max_rss_mb_by_kind:{<executable>: largest peak RSS of one process}, max_rss_mb_sum: sum of peaks
 // Counts of a topic are summed over its consuming readers (a sample read by two nodes counts
 // twice); the recorder is not counted.
 
@@ -31,7 +37,10 @@
 
 namespace hpp {
 
-nlohmann::json SummarizeNodeStats(const std::vector<NodeRunStats>& nodes, const std::vector<std::string>& missing);
+// grid_ticks: ticks of the grid node (for deliveries.per_grid_tick); -1: the ticks of the node
+// named "grid".
+nlohmann::json SummarizeNodeStats(const std::vector<NodeRunStats>& nodes, const std::vector<std::string>& missing,
+                                  std::int64_t grid_ticks = -1);
 
 // Reads each (node name, file path); a missing or unreadable file (the reason is logged) puts
 // its node under stats_missing. Returns SummarizeNodeStats of the rest.

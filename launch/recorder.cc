@@ -126,12 +126,6 @@ void WriteCsv(const std::filesystem::path& path, const std::vector<Recorded<T>>&
   if (!out.flush()) throw std::runtime_error("recorder: write failed for " + path.string());
 }
 
-template <class T>
-void Pull(Reader<T>& reader, std::vector<Recorded<T>>& into) {
-  const std::int64_t now = WallNowNs();
-  for (auto& s : reader.TakeArrivedRaw()) into.push_back({std::move(s), now});
-}
-
 // Seq k of a key is expected when tick k of its producer (offset 0: t_k = k·period) lies before
 // the run end and outside the producer's absence windows (a scenario kill, host/topology.h).
 bool SeqExpected(const NodeSchedule& producer, std::uint64_t seq, std::uint64_t per_key) {
@@ -171,21 +165,9 @@ std::uint64_t TicksBefore(SimTime end, SimTime period) {
 
 }  // namespace
 
-Recorder::Recorder(const Scenario& sc, Bus& bus) : scenario_(sc), topology_(sc) {
-  const EndpointOptions one = Peers(1);
-  const EndpointOptions assets = Peers(topology_.asset_count);
-  const EndpointOptions plants = Peers(topology_.plant_count);
-  const EndpointOptions plants_and_hppc = Peers(topology_.plant_count + 1);
-  grid_frequency_in_ = bus.CreateReader<msg::GridFrequency>(kTopicGridFrequency, "recorder", one);
-  meter_in_ = bus.CreateReader<msg::MeterSample>(kTopicMeterSample, "recorder", one);
-  operator_in_ = bus.CreateReader<msg::OperatorCommand>(kTopicOperatorCommand, "recorder", one);
-  asset_measurement_in_ = bus.CreateReader<msg::AssetMeasurement>(kTopicAssetMeasurement, "recorder", assets);
-  asset_diagnostics_in_ = bus.CreateReader<msg::AssetDiagnostics>(kTopicAssetDiagnostics, "recorder", assets);
-  asset_reference_in_ = bus.CreateReader<msg::AssetReference>(kTopicAssetReference, "recorder", plants);
-  plant_reference_in_ = bus.CreateReader<msg::PlantReference>(kTopicPlantReference, "recorder", one);
-  plant_measurement_in_ = bus.CreateReader<msg::PlantMeasurement>(kTopicPlantMeasurement, "recorder", plants);
-  plant_diagnostics_in_ = bus.CreateReader<msg::PlantDiagnostics>(kTopicPlantDiagnostics, "recorder", plants_and_hppc);
+Recorder::Recorder(const Scenario& sc, Bus& bus) : Recorder(sc) { bus.SetRecordSink(this); }
 
+Recorder::Recorder(const Scenario& sc) : scenario_(sc), topology_(sc) {
   const SimTime end = sc.timing.duration;
   const std::uint64_t n_grid = TicksBefore(end, topology_.grid_schedule.period);
   const std::uint64_t n_asset = TicksBefore(end, topology_.asset_schedule.period);
@@ -224,16 +206,16 @@ Recorder::Recorder(const Scenario& sc, Bus& bus) : scenario_(sc), topology_(sc) 
   }
 }
 
-void Recorder::Drain() {
-  Pull(*grid_frequency_in_, grid_frequency_);
-  Pull(*meter_in_, meter_);
-  Pull(*operator_in_, operator_);
-  Pull(*asset_measurement_in_, asset_measurement_);
-  Pull(*asset_diagnostics_in_, asset_diagnostics_);
-  Pull(*asset_reference_in_, asset_reference_);
-  Pull(*plant_reference_in_, plant_reference_);
-  Pull(*plant_measurement_in_, plant_measurement_);
-  Pull(*plant_diagnostics_in_, plant_diagnostics_);
+void Recorder::Record(std::type_index type, const void* sample, std::int64_t wall_ns) {
+  const auto keep = [&]<class T>(std::vector<Recorded<T>>& into) {
+    if (type != std::type_index(typeid(T))) return false;
+    into.push_back({*static_cast<const T*>(sample), wall_ns});
+    return true;
+  };
+  // Most frequent types first; the lifecycle (and any other type) is not recorded.
+  keep(asset_measurement_) || keep(asset_diagnostics_) || keep(grid_frequency_) || keep(meter_) ||
+      keep(asset_reference_) || keep(operator_) || keep(plant_measurement_) || keep(plant_diagnostics_) ||
+      keep(plant_reference_);
 }
 
 std::uint64_t Recorder::total_samples() const {

@@ -1,7 +1,9 @@
 #pragma once
-// The run recorder (like a bag recorder): subscribes to every topic and keeps every sample as it
-// arrived, bypassing the link models (the record is the ground truth of what was sent). At the
-// end it writes one CSV per topic, rows sorted by (stamp_ns, id, seq), and a manifest that says
+// The run recorder (like a bag recorder): keeps every sample the producers sent, before any link
+// model (the record is the ground truth of what was sent). It is a RecordSink
+// (bus/record_sink.h): in process the bus's writers hand it their samples directly; over DDS
+// every node process writes its own record shard (launch/record_shard.h) and the launcher feeds
+// the shards to a Recorder after (or when stopping) the run. At the end it writes one CSV per topic, rows sorted by (stamp_ns, id, seq), and a manifest that says
 // whether the record is complete: for every expected (topic, key) the number of samples is the
 // number of producer ticks in [0, end), and the sequence numbers are 0, 1, 2, ... without gaps
 // or repeats. Missing samples are counted per topic ("lost"), never papered over. A producer
@@ -46,12 +48,14 @@ struct RecordManifest {
   std::vector<TopicCompleteness> topics;
 };
 
-class Recorder {
+class Recorder final : public RecordSink {
  public:
+  explicit Recorder(const Scenario& scenario);
+  // Also the record sink of `bus`: every writer created on it afterwards records here.
   Recorder(const Scenario& scenario, Bus& bus);
 
-  // Moves every arrived sample into the recorder (node thread; cheap, call often).
-  void Drain();
+  // RecordSink: keeps one sample (wall_ns goes into the wall_recv_ns column).
+  void Record(std::type_index type, const void* sample, std::int64_t wall_ns) override;
   // True when every expected sample has arrived (a full check).
   bool HasEverything() const;
   // Cheap necessary condition for HasEverything: enough samples have arrived.
@@ -85,16 +89,6 @@ class Recorder {
   Topology topology_;
   std::map<std::string, Expectation> expected_;
   std::uint64_t expected_total_ = 0;
-
-  std::shared_ptr<Reader<msg::GridFrequency>> grid_frequency_in_;
-  std::shared_ptr<Reader<msg::MeterSample>> meter_in_;
-  std::shared_ptr<Reader<msg::OperatorCommand>> operator_in_;
-  std::shared_ptr<Reader<msg::AssetMeasurement>> asset_measurement_in_;
-  std::shared_ptr<Reader<msg::AssetDiagnostics>> asset_diagnostics_in_;
-  std::shared_ptr<Reader<msg::AssetReference>> asset_reference_in_;
-  std::shared_ptr<Reader<msg::PlantReference>> plant_reference_in_;
-  std::shared_ptr<Reader<msg::PlantMeasurement>> plant_measurement_in_;
-  std::shared_ptr<Reader<msg::PlantDiagnostics>> plant_diagnostics_in_;
 
   std::vector<Recorded<msg::GridFrequency>> grid_frequency_;
   std::vector<Recorded<msg::MeterSample>> meter_;

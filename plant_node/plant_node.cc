@@ -48,22 +48,20 @@ PlantNode::PlantNode(const Scenario& sc, const OperatingPoint& start, PlantId pl
       assets_(sc.AssetsOf(plant)),
       controller_(PlantControllerParamsFor(sc, plant)),
       reference_(InitialPlantReference(sc, start, plant)),
-      asset_reference_out_(bus.CreateWriter<msg::AssetReference>(kTopicAssetReference,
-                                                                 Peers(topology_.readers_of_asset_reference()))),
       measurement_out_(bus.CreateWriter<msg::PlantMeasurement>(kTopicPlantMeasurement,
                                                                Peers(topology_.readers_of_plant_measurement()))),
       diagnostics_out_(bus.CreateWriter<msg::PlantDiagnostics>(kTopicPlantDiagnostics,
-                                                               Peers(topology_.readers_of_plant_diagnostics()))) {
+                                                               Diagnostics(topology_.readers_of_plant_diagnostics()))) {
   if (assets_.empty()) throw std::invalid_argument(std::string("plant ") + PlantName(plant) + " has no assets");
-  meter_in_ = bus.CreateReader<msg::MeterSample>(kTopicMeterSample, "meter->plant", Peers(1, {id()}));
+  for (const AssetInfo& a : assets_) {
+    asset_reference_out_.push_back(bus.CreateWriter<msg::AssetReference>(
+        AssetReferenceTopic(a.id), Peers(topology_.readers_of_asset_reference())));
+  }
+  meter_in_ = bus.CreateReader<msg::MeterSample>(MeterSampleTopic(id()), "meter->plant", Peers(1));
   meter_in_->ExpectProducer(id(), topology_.grid_schedule);
-  assets_in_ = bus.CreateReader<msg::AssetMeasurement>(kTopicAssetMeasurement, "asset->plant",
-                                                       Peers(topology_.asset_count, [&] {
-                                                         std::vector<std::uint32_t> ids;
-                                                         for (const auto& a : assets_) ids.push_back(a.id);
-                                                         return ids;
-                                                       }()));
-  reference_in_ = bus.CreateReader<msg::PlantReference>(kTopicPlantReference, "hppc->plant", Peers(1, {id()}));
+  assets_in_ = bus.CreateReader<msg::AssetMeasurement>(AssetMeasurementTopic(plant), "asset->plant",
+                                                       Peers(static_cast<int>(assets_.size())));
+  reference_in_ = bus.CreateReader<msg::PlantReference>(PlantReferenceTopic(plant), "hppc->plant", Peers(1));
   reference_in_->ExpectProducer(id(), topology_.ScheduleOf(kHppcNodeId));
 
   double y0 = 0.0;
@@ -188,7 +186,7 @@ void PlantNode::Tick(SimTime t) {
                    ? FcrDroop::DroopForFullActivation(f_n, reference_.db_fcr_hz(), assets_[i].rated_mw,
                                                       d.reserve_up.fcr_mw, scenario_.fc.fcr_full_activation_hz)
                    : 0.0);
-    asset_reference_out_.Write(r, t);
+    asset_reference_out_[i].Write(r, t);
   }
   if (settings_changed) {
     // New FC settings reach the model-based estimator too (restart its FFR shots unarmed-safe).

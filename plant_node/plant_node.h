@@ -68,7 +68,7 @@ class PlantNode final : public EmulatorNode {
   std::shared_ptr<Reader<msg::MeterSample>> meter_in_;
   std::shared_ptr<Reader<msg::AssetMeasurement>> assets_in_;
   std::shared_ptr<Reader<msg::PlantReference>> reference_in_;
-  Writer<msg::AssetReference> asset_reference_out_;
+  std::vector<Writer<msg::AssetReference>> asset_reference_out_;  // per asset (index as assets_)
   Writer<msg::PlantMeasurement> measurement_out_;
   Writer<msg::PlantDiagnostics> diagnostics_out_;
 };

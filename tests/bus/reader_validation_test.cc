@@ -141,8 +141,8 @@ TEST(BusStats, PerTopicCountsAndPerLinkClassHistogramsWithoutTheRecorder) {
   rm->Take(SimTime::FromWholeSeconds(1));
   const BusStats dut = bus.Stats();
   ASSERT_EQ(dut.topics.size(), 2u);
-  EXPECT_EQ(dut.topics.at(kTopicGridFrequency), (TopicStats{4, 1, 0, 0})) << "the recorder reader is left out";
-  EXPECT_EQ(dut.topics.at(kTopicMeterSample), (TopicStats{1, 0, 1, 0}));
+  EXPECT_EQ(dut.topics.at(kTopicGridFrequency), (TopicStats{4, 1, 0, 0, 0})) << "the recorder reader is left out";
+  EXPECT_EQ(dut.topics.at(kTopicMeterSample), (TopicStats{1, 0, 1, 0, 0}));
   ASSERT_EQ(dut.links.count("recorder"), 0u);
   EXPECT_EQ(dut.links.at("grid->asset").latency.count(), 3u);
   EXPECT_EQ(dut.links.at("grid->asset").injected_delay.max_ns(), 0);
@@ -151,15 +151,15 @@ TEST(BusStats, PerTopicCountsAndPerLinkClassHistogramsWithoutTheRecorder) {
 
 TEST(BusStats, JsonRoundTripAndMerge) {
   BusStats a;
-  a.topics["t"] = {5, 1, 2, 3};
+  a.topics["t"] = {5, 1, 2, 3, 0};
   a.links["grid->asset"].latency.Add(123'456);
   a.links["grid->asset"].injected_delay.Add(50'000'000);
   a.links["grid->asset"].transport.Add(80'000);
   BusStats b;
-  b.topics["t"] = {1, 1, 0, 0};
-  b.topics["u"] = {2, 0, 0, 0};
+  b.topics["t"] = {1, 1, 0, 0, 0};
+  b.topics["u"] = {2, 0, 0, 0, 0};
   b.links["grid->asset"].latency.Add(7'000'000);
-  NodeRunStats node{"wt1", 3001, "realtime", 500, 4, 1'500'000, 0, a};
+  NodeRunStats node{"wt1", 3001, "realtime", 500, 4, 1'500'000, 0, a, "asset_node", 1.25, 18.5};
   const NodeRunStats back = NodeRunStatsFromJson(nlohmann::json::parse(ToJson(node).dump()));
   EXPECT_EQ(back.node, "wt1");
   EXPECT_EQ(back.id, 3001u);
@@ -168,8 +168,8 @@ TEST(BusStats, JsonRoundTripAndMerge) {
   EXPECT_EQ(back.bus, a);
   BusStats dut = a;
   dut.Merge(b);
-  EXPECT_EQ(dut.topics.at("t"), (TopicStats{6, 2, 2, 3}));
-  EXPECT_EQ(dut.topics.at("u"), (TopicStats{2, 0, 0, 0}));
+  EXPECT_EQ(dut.topics.at("t"), (TopicStats{6, 2, 2, 3, 0}));
+  EXPECT_EQ(dut.topics.at("u"), (TopicStats{2, 0, 0, 0, 0}));
   EXPECT_EQ(dut.links.at("grid->asset").latency.count(), 2u);
   EXPECT_EQ(dut.links.at("grid->asset").latency.max_ns(), 7'000'000);
   nlohmann::json bad = ToJson(a);

@@ -172,7 +172,6 @@ TEST(RunSummaryTest, ComputeSummaryHasNordicAndStabilityBlocks) {
       }
     }
   }
-  rec.Drain();
   rec.SortAll();
   const nlohmann::json dut = ComputeSummary(sc, rec, rec.Check());
 

@@ -1,0 +1,216 @@
+#include "host/record_shard.h"
+
+#include <fastcdr/Cdr.h>
+#include <fastcdr/FastBuffer.h>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <fstream>
+#include <stdexcept>
+#include <vector>
+
+#include <spdlog/spdlog.h>
+
+#include "idl/hpp_msgs.h"
+
+namespace hpp {
+namespace {
+
+constexpr char kMagic[] = "HPPSHARD 1\n";
+constexpr std::size_t kMagicLen = sizeof kMagic - 1;
+constexpr std::size_t kEntryHead = 1 + 4 + 8;
+constexpr std::size_t kMaxPayload = 1 << 16;
+
+template <class T>
+struct TagOf;
+#define HPP_SHARD_TAG(T, TAG) \
+  template <>                 \
+  struct TagOf<msg::T> {      \
+    static constexpr ShardTag value = ShardTag::TAG; \
+  };
+HPP_SHARD_TAG(GridFrequency, kGridFrequency)
+HPP_SHARD_TAG(MeterSample, kMeterSample)
+HPP_SHARD_TAG(OperatorCommand, kOperatorCommand)
+HPP_SHARD_TAG(AssetMeasurement, kAssetMeasurement)
+HPP_SHARD_TAG(AssetDiagnostics, kAssetDiagnostics)
+HPP_SHARD_TAG(AssetReference, kAssetReference)
+HPP_SHARD_TAG(PlantReference, kPlantReference)
+HPP_SHARD_TAG(PlantMeasurement, kPlantMeasurement)
+HPP_SHARD_TAG(PlantDiagnostics, kPlantDiagnostics)
+#undef HPP_SHARD_TAG
+
+// Calls f.template operator()<T>() for the recorded type with `tag`; false if none has it.
+template <class F>
+bool WithTag(ShardTag tag, F&& f) {
+  switch (tag) {
+    case ShardTag::kGridFrequency: f.template operator()<msg::GridFrequency>(); return true;
+    case ShardTag::kMeterSample: f.template operator()<msg::MeterSample>(); return true;
+    case ShardTag::kOperatorCommand: f.template operator()<msg::OperatorCommand>(); return true;
+    case ShardTag::kAssetMeasurement: f.template operator()<msg::AssetMeasurement>(); return true;
+    case ShardTag::kAssetDiagnostics: f.template operator()<msg::AssetDiagnostics>(); return true;
+    case ShardTag::kAssetReference: f.template operator()<msg::AssetReference>(); return true;
+    case ShardTag::kPlantReference: f.template operator()<msg::PlantReference>(); return true;
+    case ShardTag::kPlantMeasurement: f.template operator()<msg::PlantMeasurement>(); return true;
+    case ShardTag::kPlantDiagnostics: f.template operator()<msg::PlantDiagnostics>(); return true;
+  }
+  return false;
+}
+
+template <class T>
+bool IsType(std::type_index type) {
+  return type == std::type_index(typeid(T));
+}
+
+void PutLe(std::string& out, std::uint64_t v, int bytes) {
+  for (int i = 0; i < bytes; ++i) out.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+}
+std::uint64_t GetLe(const unsigned char* p, int bytes) {
+  std::uint64_t v = 0;
+  for (int i = 0; i < bytes; ++i) v |= static_cast<std::uint64_t>(p[i]) << (8 * i);
+  return v;
+}
+
+template <class T>
+void Append(std::string& out, const T& sample, std::int64_t wall_ns) {
+  std::array<char, 1024> buf{};
+  static_assert(sizeof(buf) >= 512, "room for every recorded message");
+  eprosima::fastcdr::FastBuffer fb(buf.data(), buf.size());
+  eprosima::fastcdr::Cdr cdr(fb, eprosima::fastcdr::Cdr::LITTLE_ENDIANNESS);
+  sample.serialize(cdr);
+  const std::size_t len = cdr.getSerializedDataLength();
+  out.push_back(static_cast<char>(TagOf<T>::value));
+  PutLe(out, len, 4);
+  PutLe(out, static_cast<std::uint64_t>(wall_ns), 8);
+  out.append(buf.data(), len);
+}
+
+}  // namespace
+
+ShardWriter::ShardWriter(std::string path, std::string progress_path)
+    : path_(std::move(path)), progress_path_(std::move(progress_path)) {
+  file_ = std::fopen(path_.c_str(), "wb");
+  if (file_ == nullptr) throw std::runtime_error("record shard: cannot create " + path_ + ": " + std::strerror(errno));
+  buffer_.assign(kMagic, kMagicLen);
+  FlushLocked();
+  flusher_ = std::thread([this] { FlusherLoop(); });
+}
+
+ShardWriter::~ShardWriter() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  flusher_.join();
+  std::lock_guard lock(mutex_);
+  FlushLocked();
+  std::fclose(file_);
+}
+
+void ShardWriter::Record(std::type_index type, const void* sample, std::int64_t wall_ns) {
+  const auto keep = [&]<class T>() {
+    if (!IsType<T>(type)) return false;
+    std::lock_guard lock(mutex_);
+    const T& m = *static_cast<const T*>(sample);
+    Append(buffer_, m, wall_ns);
+    highest_stamp_ns_ = std::max<std::int64_t>(highest_stamp_ns_, m.stamp_ns());
+    ++samples_;
+    return true;
+  };
+  // The lifecycle (and any other type) is not recorded.
+  keep.operator()<msg::AssetMeasurement>() || keep.operator()<msg::AssetDiagnostics>() ||
+      keep.operator()<msg::GridFrequency>() || keep.operator()<msg::MeterSample>() ||
+      keep.operator()<msg::AssetReference>() || keep.operator()<msg::OperatorCommand>() ||
+      keep.operator()<msg::PlantMeasurement>() || keep.operator()<msg::PlantDiagnostics>() ||
+      keep.operator()<msg::PlantReference>();
+}
+
+void ShardWriter::Flush() {
+  std::lock_guard lock(mutex_);
+  FlushLocked();
+}
+
+void ShardWriter::FlushLocked() {
+  if (!progress_path_.empty() && highest_stamp_ns_ != progress_written_ns_) {
+    const std::string tmp = progress_path_ + ".tmp";
+    if (std::FILE* f = std::fopen(tmp.c_str(), "w")) {
+      std::fprintf(f, "%lld\n", static_cast<long long>(highest_stamp_ns_));
+      std::fclose(f);
+      std::rename(tmp.c_str(), progress_path_.c_str());
+      progress_written_ns_ = highest_stamp_ns_;
+    }
+  }
+  if (buffer_.empty()) return;
+  if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size() || std::fflush(file_) != 0) {
+    if (!write_failed_) spdlog::error("record shard: write to {} failed: {}", path_, std::strerror(errno));
+    write_failed_ = true;
+  }
+  buffer_.clear();
+}
+
+void ShardWriter::FlusherLoop() {
+  std::unique_lock lock(mutex_);
+  while (!stop_) {
+    cv_.wait_for(lock, std::chrono::milliseconds(200), [this] { return stop_; });
+    FlushLocked();
+  }
+}
+
+ShardReadResult ReadShard(const std::string& path, RecordSink& sink) {
+  ShardReadResult r;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    r.error = "cannot open " + path;
+    return r;
+  }
+  std::vector<char> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (data.size() < kMagicLen || std::memcmp(data.data(), kMagic, kMagicLen) != 0) {
+    r.error = path + ": not a record shard (bad header)";
+    return r;
+  }
+  std::size_t pos = kMagicLen;
+  while (pos < data.size()) {
+    if (data.size() - pos < kEntryHead) {
+      r.truncated_bytes = data.size() - pos;
+      break;
+    }
+    const auto* head = reinterpret_cast<const unsigned char*>(data.data() + pos);
+    const auto tag = static_cast<ShardTag>(head[0]);
+    const std::size_t len = GetLe(head + 1, 4);
+    const auto wall_ns = static_cast<std::int64_t>(GetLe(head + 5, 8));
+    if (len > kMaxPayload) {
+      r.error = path + ": corrupt entry at byte " + std::to_string(pos) + " (payload length " + std::to_string(len) + ")";
+      break;
+    }
+    if (data.size() - pos - kEntryHead < len) {
+      r.truncated_bytes = data.size() - pos;
+      break;
+    }
+    char* payload = data.data() + pos + kEntryHead;
+    bool decoded = false;
+    try {
+      decoded = WithTag(tag, [&]<class T>() {
+        eprosima::fastcdr::FastBuffer fb(payload, len);
+        eprosima::fastcdr::Cdr cdr(fb, eprosima::fastcdr::Cdr::LITTLE_ENDIANNESS);
+        T sample;
+        sample.deserialize(cdr);
+        sink.Record(std::type_index(typeid(T)), &sample, wall_ns);
+      });
+    } catch (const std::exception& e) {
+      r.error = path + ": corrupt entry at byte " + std::to_string(pos) + ": " + e.what();
+      break;
+    }
+    if (!decoded) {
+      r.error = path + ": unknown type tag " + std::to_string(static_cast<int>(tag)) + " at byte " + std::to_string(pos);
+      break;
+    }
+    ++r.samples;
+    pos += kEntryHead + len;
+  }
+  return r;
+}
+
+}  // namespace hpp

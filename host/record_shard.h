@@ -1,0 +1,82 @@
+#pragma once
+// Record shards (SPEC R-S3): over DDS every node process writes the samples it sends to a shard
+// file of its own; the launcher merges the shards of a run into the record (launch/recorder.h).
+// Recording thus never sits on the data path: no process has to receive every topic, nothing
+// waits for a recorder, and a node that dies leaves its record up to its last flush.
+//
+// File layout: the line "HPPSHARD 1\n", then one entry per sample:
+//   u8 type tag (ShardTag), u32 payload length, i64 wall_ns, payload (the message in CDR,
+//   little endian, as fastcdr writes it for the generated type).
+// All integers little endian. A background thread flushes at least every 200 ms of wall time,
+// so a killed process loses at most the samples of its last 200 ms; a truncated last entry
+// (killed mid-write) is detected and reported by the reader, never read as data.
+
+#include <condition_variable>
+#include <cstdint>
+#include <cstdio>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <typeindex>
+
+#include "bus/record_sink.h"
+
+namespace hpp {
+
+enum class ShardTag : std::uint8_t {
+  kGridFrequency = 1,
+  kMeterSample,
+  kOperatorCommand,
+  kAssetMeasurement,
+  kAssetDiagnostics,
+  kAssetReference,
+  kPlantReference,
+  kPlantMeasurement,
+  kPlantDiagnostics,
+};
+
+class ShardWriter final : public RecordSink {
+ public:
+  // Creates (truncates) `path`; throws std::runtime_error naming it if it cannot. With a
+  // `progress_path`, every flush also writes the highest sample stamp recorded so far (integer
+  // ns, one line) to that file (replaced atomically): the launcher's progress bar.
+  explicit ShardWriter(std::string path, std::string progress_path = {});
+  ~ShardWriter() override;  // flushes and closes
+  ShardWriter(const ShardWriter&) = delete;
+  ShardWriter& operator=(const ShardWriter&) = delete;
+
+  void Record(std::type_index type, const void* sample, std::int64_t wall_ns) override;
+  // Writes everything buffered to the file now.
+  void Flush();
+  std::uint64_t samples() const { return samples_; }
+
+ private:
+  void FlushLocked();
+  void FlusherLoop();
+
+  std::string path_;
+  std::string progress_path_;
+  std::int64_t highest_stamp_ns_ = -1;  // guarded by mutex_
+  std::int64_t progress_written_ns_ = -1;
+  std::FILE* file_ = nullptr;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool stop_ = false;
+  std::string buffer_;  // guarded by mutex_
+  std::uint64_t samples_ = 0;
+  bool write_failed_ = false;
+  std::thread flusher_;
+};
+
+// What ReadShard found in one file.
+struct ShardReadResult {
+  std::uint64_t samples = 0;
+  std::uint64_t truncated_bytes = 0;  // a partial last entry (the writer was killed mid-write)
+  std::string error;                  // unreadable file or a corrupt entry (then reading stopped)
+};
+
+// Calls `sink.Record(type, sample, wall_ns)` for every complete entry of the shard at `path`.
+ShardReadResult ReadShard(const std::string& path, RecordSink& sink);
+
+}  // namespace hpp
