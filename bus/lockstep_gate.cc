@@ -14,6 +14,12 @@ std::optional<MissingInput> LockstepGate::Check(SimTime t) const {
   return std::nullopt;
 }
 
+std::size_t LockstepGate::CountMissing(SimTime t) const {
+  std::size_t n = 0;
+  for (const ReaderBase* r : readers_) n += r->CountMissing(t);
+  return n;
+}
+
 std::optional<MissingInput> LockstepGate::WaitForInputs(SimTime t) {
   std::uint64_t seen = signal_.count();
   auto missing = Check(t);
@@ -32,7 +38,11 @@ std::optional<MissingInput> LockstepGate::WaitForInputs(SimTime t) {
                     grace_.count(), missing->ToString());
       return missing;
     }
-    seen = signal_.WaitChange(seen, std::min(deadline, std::chrono::steady_clock::now() + std::chrono::seconds(1)));
+    // Every missing sample bumps the signal at least once when it arrives: sleep until as many
+    // arrivals as samples missing (counted after `seen` was read, so never too many).
+    const std::size_t n = std::max<std::size_t>(1, CountMissing(t));
+    signal_.WaitUntilCount(seen + n, std::min(deadline, std::chrono::steady_clock::now() + std::chrono::seconds(1)));
+    seen = signal_.count();
     missing = Check(t);
   }
   return std::nullopt;

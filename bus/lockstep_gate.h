@@ -22,6 +22,7 @@ class LockstepGate {
 
   // Non-blocking: the first input due at t that has not arrived.
   std::optional<MissingInput> Check(SimTime t) const;
+  std::size_t CountMissing(SimTime t) const;
   // Blocks until all inputs due at t have arrived (nullopt) or the grace ran out (the missing
   // input, also logged as an error).
   std::optional<MissingInput> WaitForInputs(SimTime t);

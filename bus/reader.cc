@@ -52,6 +52,18 @@ std::optional<MissingInput> ReaderBase::FirstMissing(SimTime t) const {
   return std::nullopt;
 }
 
+std::size_t ReaderBase::CountMissing(SimTime t) const {
+  std::lock_guard lock(mutex_);
+  std::size_t n = 0;
+  for (const auto& [key, schedule] : expected_) {
+    const auto need = schedule.LastTickAtOrBefore(t - context_.base_step);
+    if (!need) continue;
+    auto it = highest_.find(key);
+    if (it == highest_.end() || it->second < need->ns()) ++n;
+  }
+  return n;
+}
+
 std::optional<std::int64_t> ReaderBase::HighestStamp(std::uint32_t key) const {
   std::lock_guard lock(mutex_);
   auto it = highest_.find(key);

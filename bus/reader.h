@@ -102,6 +102,8 @@ class ReaderBase {
   void ExpectProducer(std::uint32_t key, const NodeSchedule& schedule);
   // First expected sample due at tick t (stamp <= t - base_step) that has not arrived yet.
   std::optional<MissingInput> FirstMissing(SimTime t) const;
+  // How many expected producers have not delivered their sample due at tick t yet.
+  std::size_t CountMissing(SimTime t) const;
   std::optional<std::int64_t> HighestStamp(std::uint32_t key) const;
 
   std::uint64_t arrived_count() const;
