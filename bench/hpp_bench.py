@@ -16,9 +16,11 @@ Every --set is passed on as `--set key=value`.
 While a run goes, /proc is polled every 0.2 s for all descendants of the hpp_launch process: the
 last utime+stime seen per process, grouped by executable (asset_node, plant_node, hppc_node,
 grid_node, hpp_launch, hpp_recorder, other), the sum of VmRSS over the live descendants (peak total
-RSS) and the largest VmHWM of a single process. The run's exact total CPU is the rusage that
-os.wait4 returns for hpp_launch (it includes every descendant hpp_launch reaped); the per-kind
-split comes from the polls, so it misses the last < 0.2 s of each process.
+RSS) and the largest VmHWM of a single process (both at least wait4's ru_maxrss, which a short
+run's polls can miss). The run's exact total CPU is the rusage that os.wait4 returns for
+hpp_launch (it includes every descendant hpp_launch reaped); the per-kind split comes from the
+polls, so it misses the last < 0.2 s of each process (a run that is hpp_launch alone, i.e.
+in-process, gets the exact total as hpp_launch).
 
 Per scenario it prints one row per case with medians over the successful repeats: wall time, RTF
 (simulated s / wall s; the simulated time is summary.json's sim_time_reached_s if present, else
@@ -50,6 +52,7 @@ import statistics
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -249,23 +252,18 @@ def summary_numbers(s):
     return out
 
 
-def terminate(pid, grace_s=15.0):
-    """SIGTERM, then SIGKILL after grace_s, to our own child hpp_launch; returns its wait4 result."""
-    try:
-        os.kill(pid, signal.SIGTERM)
-    except ProcessLookupError:
-        pass
-    end = time.monotonic() + grace_s
-    while time.monotonic() < end:
-        r = os.wait4(pid, os.WNOHANG)
-        if r[0] == pid:
-            return r
-        time.sleep(0.1)
-    try:
-        os.kill(pid, signal.SIGKILL)
-    except ProcessLookupError:
-        pass
-    return os.wait4(pid, 0)
+def terminate(pid, done, grace_s=15.0):
+    """SIGTERM, then SIGKILL after grace_s, to our own child hpp_launch (reaped by the reaper
+    thread, which sets `done`)."""
+    for sig in (signal.SIGTERM, signal.SIGKILL):
+        if done.is_set():
+            return
+        try:
+            os.kill(pid, sig)
+        except ProcessLookupError:
+            return
+        if done.wait(grace_s):
+            return
 
 
 def run_once(hpp_launch, scenario, case, sets, out, log_prefix, timeout_s):
@@ -284,21 +282,29 @@ def run_once(hpp_launch, scenario, case, sets, out, log_prefix, timeout_s):
         t0 = time.monotonic()
         p = subprocess.Popen(cmd, stdout=so, stderr=se, stdin=subprocess.DEVNULL)
         sampler = TreeSampler(p.pid)
+        # A thread blocks in wait4, so the wall time ends when hpp_launch does (not at a poll).
+        reaped = {}
+        done = threading.Event()
+
+        def reaper():
+            reaped["r"] = os.wait4(p.pid, 0)
+            reaped["t"] = time.monotonic()
+            done.set()
+
+        threading.Thread(target=reaper, daemon=True).start()
         timed_out = False
         next_poll = t0
-        while True:
-            r = os.wait4(p.pid, os.WNOHANG)
-            if r[0] == p.pid:
-                break
+        while not done.is_set():
             sampler.poll()
             if timeout_s and time.monotonic() - t0 > timeout_s:
                 timed_out = True
-                r = terminate(p.pid)
+                terminate(p.pid, done)
+                done.wait()
                 break
             next_poll += POLL_S
-            time.sleep(max(0.0, next_poll - time.monotonic()))
-        wall = time.monotonic() - t0
-    _, status, ru = r
+            done.wait(max(0.0, next_poll - time.monotonic()))
+        wall = reaped["t"] - t0
+    _, status, ru = reaped["r"]
     code = os.waitstatus_to_exitcode(status)
     p.returncode = code  # reaped by wait4: keep Popen from trying again
     self_after = os.times()
@@ -310,6 +316,14 @@ def run_once(hpp_launch, scenario, case, sets, out, log_prefix, timeout_s):
         summary_error = str(e)
     sim_s, sim_from = simulated_seconds(summary, out, scenario, sets)
     cpu, nproc = sampler.cpu_by_kind()
+    cpu_total = ru.ru_utime + ru.ru_stime
+    cpu_source = "polls"
+    if len(sampler.procs) <= 1:  # hpp_launch alone (in-process): wait4 gives its CPU exactly
+        cpu = {k: 0.0 for k in KINDS}
+        root = next(iter(sampler.procs.values()), {"kind": "hpp_launch"})
+        cpu[root["kind"]] = cpu_total
+        cpu_source = "wait4 (single process)"
+    maxrss = ru.ru_maxrss * 1024  # KiB on Linux: the largest of hpp_launch and its reaped descendants
     res = {
         "case": case,
         "command": cmd,
@@ -320,18 +334,20 @@ def run_once(hpp_launch, scenario, case, sets, out, log_prefix, timeout_s):
         "sim_s": sim_s,
         "sim_s_from": sim_from,
         "rtf": sim_s / wall if wall > 0 else None,
-        "cpu_total_s": ru.ru_utime + ru.ru_stime,
+        "cpu_total_s": cpu_total,
         "cpu_user_s": ru.ru_utime,
         "cpu_sys_s": ru.ru_stime,
-        "wait4_maxrss_mb": ru.ru_maxrss / 1024.0,  # KiB on Linux: largest reaped process
+        "wait4_maxrss_mb": maxrss / 1e6,
         "cpu_by_kind_s": cpu,
+        "cpu_by_kind_source": cpu_source,
         "processes_by_kind": nproc,
         "processes_seen": len(sampler.procs),
         "max_live_processes": sampler.max_live,
         "polls": sampler.polls,
         "poller_cpu_s": (self_after.user - self_before.user) + (self_after.system - self_before.system),
-        "peak_total_rss_mb": sampler.peak_rss / 1e6,
-        "max_process_rss_mb": sampler.max_process_rss() / 1e6,
+        # The polls can miss a short run's peak: wait4's ru_maxrss (exact, one process) is a floor.
+        "peak_total_rss_mb": max(sampler.peak_rss, maxrss) / 1e6,
+        "max_process_rss_mb": max(sampler.max_process_rss(), maxrss) / 1e6,
         "record_mb": dir_size(os.path.join(out, "record")) / 1e6,
         "summary_wall_time_s": summary.get("wall_time_s"),
         "stdout": stdout_path,
@@ -535,9 +551,10 @@ def main():
                     res["repetition"] = rep + 1
                     runs[case].append(res)
                     this_rep[case] = res
-                    print(f"  run {rep + 1}/{args.repeat} {case:<9}: {res['wall_s']:7.1f} s wall, "
-                          f"RTF {fmt(res['rtf'], '.2f')}, CPU {res['cpu_total_s']:.1f} s, "
-                          f"exit {res['exit_code']}" + ("" if res["ok"] else " FAILED"), flush=True)
+                    rtf = f"RTF {fmt(res['rtf'], '.2f')}, " if res["ok"] else ""
+                    print(f"  run {rep + 1}/{args.repeat} {case:<9}: {res['wall_s']:7.1f} s wall, {rtf}"
+                          f"CPU {res['cpu_total_s']:.1f} s, exit {res['exit_code']}" + ("" if res["ok"] else " FAILED"),
+                          flush=True)
                     if not res["ok"]:
                         all_ok = False
                         report_failure(res)
@@ -600,8 +617,14 @@ def main():
         bench["load_average_end"] = os.getloadavg()
         with open(os.path.join(work, "bench.json"), "w") as f:
             json.dump(bench, f, indent=1)
+    all_runs = [r for sc in bench["scenarios"] for rs in sc["runs"].values() for r in rs]
+    poller = sum(r["poller_cpu_s"] for r in all_runs)
+    measured = sum(r["cpu_total_s"] for r in all_runs)
+    if measured > 0.5:
+        print(f"\nthe /proc poller of this script used {poller:.1f} CPU s "
+              f"({100 * poller / measured if measured else 0:.1f} % of the {measured:.1f} CPU s of the runs)")
     if args.stress:
-        print(f"\nstress: {args.stress} busy-loop process(es) ran during all runs (stopped)")
+        print(f"stress: {args.stress} busy-loop process(es) ran during all runs (stopped)")
     print(f"\nper-run numbers: {os.path.join(work, 'bench.json')}" +
           ("" if not args.keep else f"; run folders kept in {work}"))
     print("result:", "OK" if all_ok else "FAILED (a run failed or records differ)")
