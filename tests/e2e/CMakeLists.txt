@@ -1,6 +1,6 @@
 # End-to-end tests of hpp_launch (separate processes over DDS and in process), label "e2e".
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-foreach(case inprocess_physics strategies multiprocess_identical bad_input node_killed)
+foreach(case inprocess_physics strategies multiprocess_identical bad_input node_killed stress)
   add_test(NAME e2e.${case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_test.py --bin ${CMAKE_BINARY_DIR}/bin
                    --launch ${PROJECT_SOURCE_DIR}/launch --work ${CMAKE_CURRENT_BINARY_DIR}/work --case ${case})
@@ -8,7 +8,7 @@ foreach(case inprocess_physics strategies multiprocess_identical bad_input node_
 endforeach()
 # The multi-process cases each start 13 processes; running them side by side on 2 cores only
 # slows both down.
-set_tests_properties(e2e.multiprocess_identical e2e.node_killed PROPERTIES RUN_SERIAL TRUE)
+set_tests_properties(e2e.multiprocess_identical e2e.node_killed e2e.stress PROPERTIES RUN_SERIAL TRUE)
 # The paper's studies on the small plant, in process (issue #6).
 foreach(case delay_comparison robust_params robust_delay robust_malfunction sweep_cli bad_study)
   add_test(NAME e2e.study_${case}

@@ -3,7 +3,7 @@
 
   e2e_test.py --bin BUILD/bin --launch LAUNCH_DIR --work DIR --case NAME
 
-Cases: inprocess_physics, strategies, multiprocess_identical, bad_input, node_killed.
+Cases: inprocess_physics, strategies, multiprocess_identical, bad_input, node_killed, stress.
 Only the Python standard library is used (no numpy), so any python3 runs it.
 """
 import os
@@ -140,6 +140,36 @@ def case_node_killed(args):
     expect(proc.returncode == 3, f"launcher stops the run with exit code 3 (got {proc.returncode})")
     expect("wt02" in stderr and "signal 9" in stderr, f"clear message: {stderr.strip().splitlines()[-1]}")
     expect(s["complete"] is False and "wt02" in s.get("failure", ""), "summary.json says the record is incomplete and why")
+    # The record up to the kill survives (every node wrote its own shard, SPEC R-S3).
+    f = rt.read_topic(out, "grid_frequency")
+    expect(len(f) > 50, f"the record keeps the samples sent before the kill ({len(f)} grid frequency rows)")
+    expect(0 < s.get("sim_time_reached_s", 0) < 600 and s["real_time_factor"] > 0,
+           f"sim time reached {s.get('sim_time_reached_s')} s of 600 and RTF from it ({s['real_time_factor']:.2f})")
+
+
+def case_stress(args):
+    """The small plant over DDS while two busy loops hold both cores (a user's busy machine): the
+    run completes, nothing is lost, no process aborts (Fast DDS assertions), and the record equals
+    the in-process one."""
+    busy = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(2)]
+    try:
+        extra = ["--set", "duration_s=200", "--set", EVENT_ONLY]
+        out = os.path.join(args.work, "stress_mp")
+        p = launch(args, out, extra, check=False, timeout=1200)
+    finally:
+        for b in busy:
+            b.kill()
+            b.wait()
+    s = rt.summary(out)
+    expect(p.returncode == 0, f"run under load exits 0 (got {p.returncode}): {p.stderr.strip()[-500:]}")
+    expect(s["complete"] and s["lost_samples"] == 0, f"record complete, 0 lost (lost {s.get('lost_samples')})")
+    expect(s.get("shutdown_aborts") == [], f"no process aborted at shutdown ({s.get('shutdown_aborts')})")
+    bad = [r for r in s["processes"] if r["signal"] != 0 or r["exit_code"] != 0]
+    expect(bad == [], f"every process exited 0 without a signal ({bad})")
+    expect(s["deliveries"]["filtered_out"] == 0, "no process received a sample it then dropped (R-S2)")
+    ip = os.path.join(args.work, "stress_ip")
+    launch(args, ip, extra + ["--inprocess"])
+    expect(rt.compare_records(out, ip) == [], "record under load identical to the in-process one (wall_ aside)")
 
 
 if __name__ == "__main__":

@@ -25,3 +25,6 @@ endif()
 # summary.json: the Nordic compliance and stability blocks (from series and through a recorder).
 hpp_add_gtest(run_summary_test SOURCES run_summary_test.cc LIBS hpp_record GTest::gmock)
 target_compile_definitions(run_summary_test PRIVATE HPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Record shards written by node processes and merged by the launcher (issue #8).
+hpp_add_gtest(record_shard_test SOURCES record_shard_test.cc LIBS hpp_record GTest::gmock)

@@ -17,9 +17,9 @@ TEST(AssetNodeBadInput, NanSetpointsAndFrequenciesAreRejectedAndTheLastValidValu
   const Scenario sc = LoadScenario(std::string(HPP_LAUNCH_DIR) + "/benchmark_wpp_ess_small.yaml");
   const OperatingPoint op = InitialOperatingPoint(sc);
   InProcessBus bus(MakeBusConfig(sc));
-  auto ref_out = bus.CreateWriter<msg::AssetReference>(kTopicAssetReference);
+  auto ref_out = bus.CreateWriter<msg::AssetReference>(AssetReferenceTopic(3001));
   auto f_out = bus.CreateWriter<msg::GridFrequency>(kTopicGridFrequency);
-  auto meas_in = bus.CreateReader<msg::AssetMeasurement>(kTopicAssetMeasurement, "recorder");
+  auto meas_in = bus.CreateReader<msg::AssetMeasurement>(AssetMeasurementTopic(PlantId::kEss), "recorder");
   AssetNode dut(sc, op, 3001, bus);
   const AssetOperatingPoint& a = op.asset(3001);
   const double nan = std::numeric_limits<double>::quiet_NaN();

@@ -16,9 +16,9 @@ TEST(AssetNodeTest, FollowsReferenceAndAnswersFrequency) {
   const Scenario sc = LoadScenario(std::string(HPP_LAUNCH_DIR) + "/benchmark_wpp_ess_small.yaml");
   const OperatingPoint op = InitialOperatingPoint(sc);
   InProcessBus bus(MakeBusConfig(sc));
-  auto ref_out = bus.CreateWriter<msg::AssetReference>(kTopicAssetReference);
+  auto ref_out = bus.CreateWriter<msg::AssetReference>(AssetReferenceTopic(3001));
   auto f_out = bus.CreateWriter<msg::GridFrequency>(kTopicGridFrequency);
-  auto meas_in = bus.CreateReader<msg::AssetMeasurement>(kTopicAssetMeasurement, "asset->plant");
+  auto meas_in = bus.CreateReader<msg::AssetMeasurement>(AssetMeasurementTopic(PlantId::kEss), "asset->plant");
   auto diag_in = bus.CreateReader<msg::AssetDiagnostics>(kTopicAssetDiagnostics, "recorder");
   AssetNode dut(sc, op, 3001, bus);
   const AssetOperatingPoint& a = op.asset(3001);

@@ -38,9 +38,9 @@ struct AssetRig {
       : sc(s),
         op(InitialOperatingPoint(sc)),
         bus(MakeBusConfig(sc)),
-        ref_out(bus.CreateWriter<msg::AssetReference>(kTopicAssetReference)),
+        ref_out(bus, [](std::uint32_t id) { return AssetReferenceTopic(id); }),
         f_out(bus.CreateWriter<msg::GridFrequency>(kTopicGridFrequency)),
-        meas_in(bus.CreateReader<msg::AssetMeasurement>(kTopicAssetMeasurement, "asset->plant")),
+        meas_in(bus, "asset->plant"),
         diag_in(bus.CreateReader<msg::AssetDiagnostics>(kTopicAssetDiagnostics, "recorder")) {
     for (const auto& a : sc.Assets()) nodes.push_back(std::make_unique<AssetNode>(sc, op, a.id, bus));
   }
@@ -57,7 +57,7 @@ struct AssetRig {
     f.f_hz(f_hz);
     f_out.Write(f, t);
     for (auto& n : nodes) n->Tick(t);
-    for (const auto& m : meas_in->Take(t + kDefaultBaseStep)) meas[m.sample.id()] = m.sample;
+    for (const auto& m : meas_in.Take(t + kDefaultBaseStep)) meas[m.sample.id()] = m.sample;
     for (const auto& d : diag_in->Take(t + kDefaultBaseStep)) diag[d.sample.id()] = d.sample;
   }
   // Ticks from `from` (inclusive) to `to` (exclusive).
@@ -68,9 +68,9 @@ struct AssetRig {
   Scenario sc;
   OperatingPoint op;
   InProcessBus bus;
-  Writer<msg::AssetReference> ref_out;
+  test_support::RoutedWriter<msg::AssetReference> ref_out;
   Writer<msg::GridFrequency> f_out;
-  std::shared_ptr<Reader<msg::AssetMeasurement>> meas_in;
+  test_support::AllAssetMeasurements meas_in;
   std::shared_ptr<Reader<msg::AssetDiagnostics>> diag_in;
   std::vector<std::unique_ptr<AssetNode>> nodes;
   std::map<std::uint32_t, msg::AssetMeasurement> meas;
@@ -176,13 +176,16 @@ TEST(NodeFaultsTest, WindAndIrradianceDropsLowerAvailablePower) {
 std::map<std::uint32_t, std::vector<msg::MeterSample>> MeterSeries(const Scenario& sc, int ticks) {
   const OperatingPoint op = InitialOperatingPoint(sc);
   InProcessBus bus(MakeBusConfig(sc));
-  auto in = bus.CreateReader<msg::MeterSample>(kTopicMeterSample, "meter->hppc");
+  std::vector<std::shared_ptr<Reader<msg::MeterSample>>> ins;
+  for (std::uint32_t id : {kHppId, 1u, 2u, 3u}) ins.push_back(bus.CreateReader<msg::MeterSample>(MeterSampleTopic(id), "meter->hppc"));
   GridNode dut(sc, op, bus);
   std::map<std::uint32_t, std::vector<msg::MeterSample>> out;
   for (int k = 0; k < ticks; ++k) {
     const SimTime t = Ms(20 * k);
     dut.Tick(t);
-    for (const auto& s : in->Take(t + kDefaultBaseStep)) out[s.sample.id()].push_back(s.sample);
+    for (auto& in : ins) {
+      for (const auto& s : in->Take(t + kDefaultBaseStep)) out[s.sample.id()].push_back(s.sample);
+    }
   }
   return out;
 }
@@ -219,7 +222,7 @@ TEST(NodeFaultsTest, PlantToAssetOutageHoldsTheSetpointAndKeepsFcr) {
   // References raise the setpoint by 0.5 MW from 1 s and by 1 MW from 2.5 s; the link is out
   // for samples stamped in [2, 4): the asset holds +0.5 MW (and FCR) until the first sample after.
   AssetRig rig(Small({"events=[{at_s: 2, kind: link_outage, link: plant->asset, until_s: 4}]"}));
-  auto spy = rig.bus.CreateReader<msg::AssetReference>(kTopicAssetReference, "plant->asset");
+  auto spy = rig.bus.CreateReader<msg::AssetReference>(AssetReferenceTopic(3001), "plant->asset");
   const AssetOperatingPoint& a = rig.op.asset(3001);
   ASSERT_EQ(rig.sc.plant(PlantId::kEss).assets.controller.setpoint_timeout_s, 0.0);  // hold forever
   int delivered_in_window = 0, delivered_after = 0;
@@ -299,7 +302,7 @@ TEST(NodeFaultsTest, PlantHoldsTheLastHppcReferenceDuringAnOutage) {
   const Scenario sc = Small({"events=[{at_s: 1, kind: link_outage, link: hppc->plant, until_s: 3}]"});
   const OperatingPoint op = InitialOperatingPoint(sc);
   InProcessBus bus(MakeBusConfig(sc));
-  auto ref_out = bus.CreateWriter<msg::PlantReference>(kTopicPlantReference);
+  auto ref_out = bus.CreateWriter<msg::PlantReference>(PlantReferenceTopic(PlantId::kEss));
   auto diag_in = bus.CreateReader<msg::PlantDiagnostics>(kTopicPlantDiagnostics, "recorder");
   PlantNode dut(sc, op, PlantId::kEss, bus);
   const msg::PlantReference base = InitialPlantReference(sc, op, PlantId::kEss);

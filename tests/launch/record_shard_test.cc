@@ -1,0 +1,161 @@
+// Record shards (host/record_shard.h): what a node process writes is what the merged record
+// holds, a truncated last entry is reported and never read as data, and the in-process bus and
+// a shard give the same record.
+#include "host/record_shard.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <thread>
+#include <unistd.h>
+#include <string>
+#include <vector>
+
+#include "bus/bus.h"
+#include "bus/in_process_bus.h"
+#include "idl/hpp_msgs.h"
+#include "launch/recorder.h"
+
+namespace hpp {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Keeps what it is given, by type.
+struct Collect final : RecordSink {
+  std::vector<msg::AssetMeasurement> measurements;
+  std::vector<msg::GridFrequency> frequencies;
+  std::vector<std::int64_t> walls;
+  void Record(std::type_index type, const void* sample, std::int64_t wall_ns) override {
+    if (type == std::type_index(typeid(msg::AssetMeasurement))) {
+      measurements.push_back(*static_cast<const msg::AssetMeasurement*>(sample));
+    } else if (type == std::type_index(typeid(msg::GridFrequency))) {
+      frequencies.push_back(*static_cast<const msg::GridFrequency*>(sample));
+    }
+    walls.push_back(wall_ns);
+  }
+};
+
+std::string TempPath(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("hpp_shard_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return (dir / name).string();
+}
+
+msg::AssetMeasurement Measurement(std::uint32_t id, std::int64_t stamp, double p) {
+  msg::AssetMeasurement m;
+  m.id(id);
+  m.stamp_ns(stamp);
+  m.seq(static_cast<std::uint64_t>(stamp / 20'000'000));
+  m.p_mw(p);
+  m.p_available_mw(p + 0.25);
+  m.soc_pu(0.5);
+  m.status(msg::ASSET_STATUS_LIMITED);
+  m.f_hz(49.875);
+  return m;
+}
+
+TEST(RecordShard, RoundTripKeepsEveryFieldAndTheWallStamp) {
+  const std::string path = TempPath("round_trip.shard");
+  {
+    ShardWriter w(path);
+    for (int k = 0; k < 100; ++k) {
+      const msg::AssetMeasurement m = Measurement(3001, 20'000'000LL * k, 0.1 * k);
+      w.Record(std::type_index(typeid(msg::AssetMeasurement)), &m, 1'000 + k);
+    }
+    msg::Lifecycle ignored;  // not a recorded type
+    w.Record(std::type_index(typeid(msg::Lifecycle)), &ignored, 0);
+    EXPECT_EQ(w.samples(), 100u);
+  }
+  Collect c;
+  const ShardReadResult r = ReadShard(path, c);
+  EXPECT_TRUE(r.error.empty()) << r.error;
+  EXPECT_EQ(r.samples, 100u);
+  EXPECT_EQ(r.truncated_bytes, 0u);
+  ASSERT_EQ(c.measurements.size(), 100u);
+  for (int k = 0; k < 100; ++k) {
+    EXPECT_EQ(c.measurements[k], Measurement(3001, 20'000'000LL * k, 0.1 * k)) << k;
+    EXPECT_EQ(c.walls[k], 1'000 + k);
+  }
+}
+
+TEST(RecordShard, TruncatedLastEntryIsReportedNotRead) {
+  const std::string path = TempPath("truncated.shard");
+  {
+    ShardWriter w(path);
+    for (int k = 0; k < 3; ++k) {
+      const msg::AssetMeasurement m = Measurement(1001, 20'000'000LL * k, 1.0);
+      w.Record(std::type_index(typeid(msg::AssetMeasurement)), &m, 0);
+    }
+  }
+  const auto size = fs::file_size(path);
+  fs::resize_file(path, size - 5);  // a process killed in the middle of its last write
+  Collect c;
+  const ShardReadResult r = ReadShard(path, c);
+  EXPECT_TRUE(r.error.empty()) << r.error;
+  EXPECT_EQ(r.samples, 2u);
+  EXPECT_EQ(c.measurements.size(), 2u);
+  EXPECT_GT(r.truncated_bytes, 0u);
+}
+
+TEST(RecordShard, CorruptOrForeignFilesAreErrorsNamingTheFile) {
+  const std::string path = TempPath("foreign.shard");
+  std::ofstream(path) << "stamp_ns,t_s\n1,2\n";
+  Collect c;
+  const ShardReadResult r = ReadShard(path, c);
+  EXPECT_NE(r.error.find("foreign.shard"), std::string::npos) << r.error;
+  EXPECT_EQ(r.samples, 0u);
+  EXPECT_NE(ReadShard(TempPath("missing.shard"), c).error, "");
+}
+
+TEST(RecordShard, DataIsOnDiskWithinAFlushPeriodWhileTheWriterLives) {
+  const std::string path = TempPath("live.shard");
+  ShardWriter w(path);
+  const msg::GridFrequency f = [] {
+    msg::GridFrequency g;
+    g.id(0);
+    g.f_hz(49.9);
+    return g;
+  }();
+  w.Record(std::type_index(typeid(msg::GridFrequency)), &f, 5);
+  // The background flusher writes at least every 200 ms; wait up to 5 s for it (no fixed sleep).
+  Collect c;
+  for (int i = 0; i < 500 && c.frequencies.empty(); ++i) {
+    c = Collect{};
+    ReadShard(path, c);
+    if (c.frequencies.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_EQ(c.frequencies.size(), 1u) << "the sample reached the file while the process still runs";
+  EXPECT_DOUBLE_EQ(c.frequencies[0].f_hz(), 49.9);
+}
+
+// A writer on a bus records what it sends, stamped: the same through a shard as directly.
+TEST(RecordShard, WritersOfABusRecordWhatTheySend) {
+  InProcessBus bus(BusConfig{});
+  const std::string path = TempPath("bus.shard");
+  {
+    ShardWriter shard(path);
+    bus.SetRecordSink(&shard);
+    auto w = bus.CreateWriter<msg::GridFrequency>(kTopicGridFrequency);
+    for (int k = 0; k < 5; ++k) {
+      msg::GridFrequency g;
+      g.id(0);
+      g.f_hz(50.0 - 0.01 * k);
+      w.Write(g, SimTime::FromMilliseconds(20 * k));
+    }
+    bus.SetRecordSink(nullptr);
+  }
+  Collect c;
+  ReadShard(path, c);
+  ASSERT_EQ(c.frequencies.size(), 5u);
+  for (int k = 0; k < 5; ++k) {
+    EXPECT_EQ(c.frequencies[k].stamp_ns(), 20'000'000LL * k);
+    EXPECT_EQ(c.frequencies[k].seq(), static_cast<std::uint64_t>(k));
+    EXPECT_DOUBLE_EQ(c.frequencies[k].f_hz(), 50.0 - 0.01 * k);
+    EXPECT_EQ(c.walls[k], c.frequencies[k].wall_send_ns());
+  }
+}
+
+}  // namespace
+}  // namespace hpp
