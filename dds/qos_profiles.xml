@@ -8,23 +8,26 @@
        hpp_measurement  measurements in real-time mode: reliable, KEEP_LAST 8, deadline 0.5 s.
        hpp_sensor       sensor-style alternative: best effort, KEEP_LAST 1, deadline 0.5 s.
        hpp_lifecycle    READY/START/DONE: reliable + transient-local, KEEP_LAST 1 per key.
-     Writers send a heartbeat every 50 ms: the code disables heartbeat piggybacking (faster
+     Writers send a heartbeat every 250 ms: the code disables heartbeat piggybacking (faster
      lockstep), so acknowledgments (wait_for_acknowledgments at the end of a run) follow the
-     periodic heartbeat, whose default of 3 s would stall every shutdown.
+     periodic heartbeat, whose default of 3 s would stall every shutdown; every heartbeat is
+     answered by each matched reader, and at 50 ms these answers cost the 40-process reference
+     plant about a fifth of its CPU in real time (measured: 106 -> 84 CPU-s per 60 s).
      Resource limits are raised everywhere: the default of 10 instances per reader would drop
      assets silently. Fast DDS requires max_samples >= max_instances * max_samples_per_instance. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
-    <!-- Shared memory with room for bursts: with the default 0.5 MB segment and 512-message port
-         queue, a recorder fed by a dozen writers overflowed, lost samples had to wait for the
-         next heartbeat, and the reader's history (scanned on every take) grew behind the gap.
+    <!-- Shared memory: every participant maps a segment of this size for what it sends. No
+         process receives every topic any more (the record is written by the producers), so a
+         node has a few samples in flight per tick: 2 MB is ample, where the 16 MB of a former
+         recorder-fed layout cost every one of 40..126 processes page faults at start-up.
          UDP stays available for other hosts. -->
     <transport_descriptors>
       <transport_descriptor>
         <transport_id>hpp_shm</transport_id>
         <type>SHM</type>
-        <segment_size>16777216</segment_size>
-        <port_queue_capacity>8192</port_queue_capacity>
+        <segment_size>2097152</segment_size>
+        <port_queue_capacity>4096</port_queue_capacity>
       </transport_descriptor>
       <transport_descriptor>
         <transport_id>hpp_udp</transport_id>
@@ -110,7 +113,7 @@
         <deadline><period><sec>1</sec><nanosec>0</nanosec></period></deadline>
       </qos>
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><sec>0</sec><nanosec>250000000</nanosec></heartbeatPeriod>
       </times>
     </data_writer>
     <data_reader profile_name="hpp_setpoint">
@@ -144,7 +147,7 @@
         <deadline><period><sec>0</sec><nanosec>500000000</nanosec></period></deadline>
       </qos>
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><sec>0</sec><nanosec>250000000</nanosec></heartbeatPeriod>
       </times>
     </data_writer>
     <data_reader profile_name="hpp_measurement">
@@ -178,7 +181,7 @@
         <deadline><period><sec>0</sec><nanosec>500000000</nanosec></period></deadline>
       </qos>
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><sec>0</sec><nanosec>250000000</nanosec></heartbeatPeriod>
       </times>
     </data_writer>
     <data_reader profile_name="hpp_sensor">
@@ -242,7 +245,7 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><sec>0</sec><nanosec>250000000</nanosec></heartbeatPeriod>
       </times>
     </data_writer>
     <data_reader profile_name="hpp_lifecycle">

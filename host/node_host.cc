@@ -62,23 +62,27 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
   std::optional<LifecycleMaster> master;
   if (spec.lifecycle_master) master.emplace(bus, node.id());
 
+  // Start-up of N processes on a small machine takes about N x 0.5 CPU-s (participant creation
+  // and discovery, measured on 2 cores): the matching wait grows with the plant.
+  const milliseconds discovery_wait(std::max<std::int64_t>(60'000, 1'000 * static_cast<std::int64_t>(topo.node_ids.size())));
   if (rejoin && OthersDeadAt(topo, node.id(), rejoin->restart_at)) {
     // Peers dead right now never match: wait a bounded time for the rest; the rejoin
     // announcement below then proves the data path.
     if (!bus.WaitForMatched(milliseconds(10'000))) {
       spdlog::warn("{}: rejoining with the endpoints of dead peers unmatched (10 s)", node.name());
     }
-  } else if (!bus.WaitForMatched(milliseconds(60'000))) {
-    spdlog::error("{}: discovery incomplete after 60 s (some peer processes are missing)", node.name());
+  } else if (!bus.WaitForMatched(discovery_wait)) {
+    spdlog::error("{}: discovery incomplete after {} s (some peer processes are missing)", node.name(),
+                  discovery_wait.count() / 1000);
     return 3;
   }
   SimTime end = sc.timing.duration;
   if (master) {
-    if (!master->WaitForReady(topo.node_ids, milliseconds(120'000))) return 3;
+    if (!master->WaitForReady(topo.node_ids, 2 * discovery_wait)) return 3;
     master->Start(end);
   } else if (!rejoin) {
     member.AnnounceReady();
-    const auto run_end = member.WaitForStart(milliseconds(180'000));
+    const auto run_end = member.WaitForStart(3 * discovery_wait);
     if (!run_end) return 3;
     end = *run_end;
   } else {

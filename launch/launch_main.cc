@@ -151,9 +151,16 @@ struct MultiProcessOutcome {
 // (or after kLeaveWait at the latest). In real time the SIGKILL comes at once.
 constexpr auto kLeaveWait = std::chrono::seconds(60);
 
+// Above this many node processes, discovery goes through a Fast DDS discovery server
+// (--discovery-server auto): with simple discovery every participant talks to every other one.
+// Measured on 2 cores, 60 s of the 40-process reference plant: 40.6 CPU-s and 23.3 s wall with
+// simple discovery, 35.0 CPU-s and 20.5 s with the server; the 13-process small plant keeps
+// simple discovery (no extra process, no UDP port).
+constexpr std::size_t kDiscoveryServerAbove = 20;
+
 MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& scenario_file,
                                     const std::string& out_dir, const std::string& bin_dir, int domain,
-                                    hpp::ProgressBar& progress) {
+                                    const std::string& discovery_mode, hpp::ProgressBar& progress) {
   using namespace std::chrono_literals;
   MultiProcessOutcome outcome;
   const std::string partition = "hpp-run-" + std::to_string(::getpid());
@@ -179,6 +186,18 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
   for (hpp::PlantId p : topo.plants) specs.push_back(spec(hpp::PlantName(p), "plant_node", {"--plant", hpp::PlantName(p)}));
   for (const auto& a : sc.Assets()) {
     specs.push_back(spec(a.name, "asset_node", {"--id", std::to_string(a.id), "--kind", hpp::ToString(a.kind)}));
+  }
+  const bool use_server = discovery_mode == "on" || (discovery_mode == "auto" && specs.size() > kDiscoveryServerAbove);
+  if (use_server) {
+    // One server on loopback; every node becomes its client (Fast DDS reads ROS_DISCOVERY_SERVER).
+    const std::string address = "127.0.0.1:" + std::to_string(11811 + 10 * domain);
+    hpp::ProcessSpec ds;
+    ds.name = "discovery";
+    ds.argv = {"/usr/bin/fast-discovery-server", "-i", "0", "-l", "127.0.0.1", "-p", std::to_string(11811 + 10 * domain)};
+    ds.log_path = logs + "/discovery.log";
+    sup.Start(ds);
+    spdlog::info("discovery server at {} ({} node processes)", address, specs.size());
+    for (auto& s : specs) s.env.emplace_back("ROS_DISCOVERY_SERVER", address);
   }
   for (auto& s : specs) {
     // Every node host writes its run statistics (launch/node_stats.h) and its record shard.
@@ -275,6 +294,13 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
       break;
     }
     for (const auto& e : sup.Poll()) {
+      if (e.name == "discovery") {  // never ends by itself while the run goes
+        if (!e.requested) {
+          outcome.ok = false;
+          outcome.failure = "the discovery server ended with " + hpp::DescribeExit(e.exit_code, e.signal);
+        }
+        continue;
+      }
       ++finished;
       if (e.requested && e.signal == SIGKILL) {  // a scenario kill: expected, not a failure
         reaped_kill[e.name] = std::chrono::steady_clock::now();
@@ -304,6 +330,7 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
     progress.Update(sim_t, WallSeconds(t0));
     std::this_thread::sleep_for(100ms);
   }
+  if (use_server) sup.Stop("discovery", std::chrono::milliseconds(2000));
   if (!outcome.ok) {
     spdlog::error("{}", outcome.failure);
     // Every node flushes its shard on SIGTERM; the record is merged from what they wrote.
@@ -335,6 +362,11 @@ int main(int argc, char** argv) {
   app.add_option("--set", overrides, "override a scenario value, key.path=value (repeatable)");
   app.add_option("--domain", domain, "DDS domain id 0..232 (default: a fresh one from the process id)");
   app.add_flag("--no-plots", no_plots, "do not draw the PNG plots");
+  std::string discovery_mode = "auto";
+  app.add_option("--discovery-server", discovery_mode,
+                 "DDS discovery through a Fast DDS discovery server on loopback: on, off, or auto (on above 20 "
+                 "node processes)")
+      ->check(CLI::IsMember({"auto", "on", "off"}));
   std::vector<std::string> sweeps;
   int jobs = 1;
   bool resume = false;
@@ -427,7 +459,7 @@ int main(int argc, char** argv) {
     }
   } else {
     const int d = domain ? *domain : static_cast<int>(1 + ::getpid() % hpp::kMaxDomainId);
-    const auto outcome = RunMultiProcess(*sc, resolved, out_dir, BinDir(argv[0]), d, progress);
+    const auto outcome = RunMultiProcess(*sc, resolved, out_dir, BinDir(argv[0]), d, discovery_mode, progress);
     ok = outcome.ok;
     failure = outcome.failure;
     try {
