@@ -27,6 +27,7 @@ void BusStats::Merge(const BusStats& other) {
     mine.dropped += t.dropped;
     mine.deadline_missed += t.deadline_missed;
     mine.filtered_out += t.filtered_out;
+    mine.missed += t.missed;
   }
   for (const auto& [cls, l] : other.links) {
     LinkClassStats& mine = links[cls];
@@ -49,6 +50,7 @@ BusStats CollectBusStats(const std::vector<const ReaderBase*>& readers) {
     if (r->link_class() == "recorder") continue;
     TopicStats& t = s.topics[TopicKind(r->topic())];
     t.filtered_out += r->filtered_out_count();
+    t.missed += r->missed_count();
     t.arrived += r->arrived_count();
     t.rejected += r->rejected_count();
     t.dropped += r->dropped_count();
@@ -98,7 +100,7 @@ nlohmann::json ToJson(const BusStats& s) {
   nlohmann::json topics = nlohmann::json::object();
   for (const auto& [name, t] : s.topics) {
     topics[name] = {{"arrived", t.arrived}, {"rejected", t.rejected}, {"dropped", t.dropped},
-                    {"deadline_missed", t.deadline_missed}, {"filtered_out", t.filtered_out}};
+                    {"deadline_missed", t.deadline_missed}, {"filtered_out", t.filtered_out}, {"missed", t.missed}};
   }
   nlohmann::json links = nlohmann::json::object();
   for (const auto& [name, l] : s.links) {
@@ -117,7 +119,8 @@ BusStats BusStatsFromJson(const nlohmann::json& j) {
     s.topics[name] = {Get<std::uint64_t>(t, "arrived", what.c_str()), Get<std::uint64_t>(t, "rejected", what.c_str()),
                       Get<std::uint64_t>(t, "dropped", what.c_str()),
                       Get<std::uint64_t>(t, "deadline_missed", what.c_str()),
-                      Get<std::uint64_t>(t, "filtered_out", what.c_str())};
+                      Get<std::uint64_t>(t, "filtered_out", what.c_str()),
+                      Get<std::uint64_t>(t, "missed", what.c_str())};
   }
   const auto links = Get<nlohmann::json>(j, "links", "bus stats");
   for (const auto& [name, l] : links.items()) {

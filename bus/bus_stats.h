@@ -43,6 +43,8 @@ struct TopicStats {
   // Samples the transport handed to a reader that its key filter then dropped (SPEC R-S2: 0
   // when every process receives only what it uses). arrived + filtered_out = deliveries.
   std::uint64_t filtered_out = 0;
+  // Real time: samples the transport never delivered (sequence gaps, ReaderBase::missed_count).
+  std::uint64_t missed = 0;
   friend bool operator==(const TopicStats&, const TopicStats&) = default;
 };
 

@@ -71,6 +71,11 @@ std::optional<std::int64_t> ReaderBase::HighestStamp(std::uint32_t key) const {
   return it->second;
 }
 
+std::uint64_t ReaderBase::missed_count() const {
+  std::lock_guard lock(mutex_);
+  return missed_;
+}
+
 std::uint64_t ReaderBase::arrived_count() const {
   std::lock_guard lock(mutex_);
   return arrived_;
@@ -126,6 +131,15 @@ SampleCheck ReaderBase::AdmitLocked(std::uint32_t key, std::int64_t stamp_ns, st
       ++arrived_;  // arrived, but no progress of its producer
       NoteRejectedLocked(key, stamp_ns, seq, stamp);
       return stamp;
+    }
+  }
+  if (context_.mode == TimeMode::kRealTime) {
+    // Real time: a gap in a key's sequence numbers is a sample the transport never delivered
+    // (a KEEP_LAST history overwritten under load); counted, never waited for.
+    auto [it, first] = last_seq_.try_emplace(key, seq);
+    if (!first) {
+      if (seq > it->second + 1) missed_ += seq - it->second - 1;
+      if (seq > it->second) it->second = seq;
     }
   }
   NoteArrivalLocked(key, stamp_ns);  // progress even when the content is bad (see reader.h)

@@ -107,6 +107,9 @@ class ReaderBase {
   std::optional<std::int64_t> HighestStamp(std::uint32_t key) const;
 
   std::uint64_t arrived_count() const;
+  // Real time: samples never delivered, from gaps in each key's sequence numbers (0 in lockstep,
+  // where delivery is reliable and complete).
+  std::uint64_t missed_count() const;
   // Samples skipped by SkipLocked (stale after a restart, or from a dead producer).
   std::uint64_t skipped_count() const;
   std::uint64_t dropped_count() const { return dropped_; }
@@ -149,6 +152,8 @@ class ReaderBase {
   mutable std::mutex mutex_;  // guards the inbox of the derived class and highest_, arrived_
   std::unordered_map<std::uint32_t, std::int64_t> highest_;
   std::uint64_t arrived_ = 0;
+  std::uint64_t missed_ = 0;                               // guarded by mutex_
+  std::unordered_map<std::uint32_t, std::uint64_t> last_seq_;  // real time; guarded by mutex_
   std::uint64_t dropped_ = 0;
   std::atomic<std::uint64_t> deadline_missed_{0};
   std::atomic<std::uint64_t> filtered_out_{0};

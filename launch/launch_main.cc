@@ -508,5 +508,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "hpp_launch: the record is incomplete (see summary.json 'record')\n");
     return 4;
   }
+  const std::uint64_t missed = summary.contains("missed_in_transport") ? summary["missed_in_transport"].value("total", 0ull) : 0ull;
+  if (missed > 0) {
+    std::fprintf(stderr, "hpp_launch: %llu sample(s) never reached a consumer (real time; summary.json "
+                 "'missed_in_transport'); the record of what was sent is complete\n", static_cast<unsigned long long>(missed));
+    return 4;
+  }
   return 0;
 }

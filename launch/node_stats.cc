@@ -50,13 +50,17 @@ nlohmann::json SummarizeNodeStats(const std::vector<NodeRunStats>& nodes, const 
   nlohmann::json rejected = nlohmann::json::object();
   nlohmann::json dropped = nlohmann::json::object();
   nlohmann::json deadline = nlohmann::json::object();
-  std::uint64_t total_rejected = 0;
+  nlohmann::json missed = nlohmann::json::object();
+  std::uint64_t total_rejected = 0, total_missed = 0;
   for (const auto& [topic, t] : all.topics) {
     rejected[topic] = t.rejected;
     dropped[topic] = t.dropped;
     deadline[topic] = t.deadline_missed;
     total_rejected += t.rejected;
+    missed[topic] = t.missed;
+    total_missed += t.missed;
   }
+  missed["total"] = total_missed;
   rejected["total"] = total_rejected;
   // Deliveries: samples the transport handed to node readers (a sample read by k processes
   // counts k times), and those a key filter then threw away (SPEC R-S2).
@@ -79,6 +83,7 @@ nlohmann::json SummarizeNodeStats(const std::vector<NodeRunStats>& nodes, const 
           {"rejected_samples", rejected},
           {"dropped_samples", dropped},
           {"deadline_missed", deadline},
+          {"missed_in_transport", missed},
           {"overruns", overruns},
           {"worst_start_lateness_ms", lateness},
           {"lockstep_blocking_waits", waits},

@@ -14,6 +14,8 @@
 //   rejected_samples:  {<topic>: n, ..., "total": n}   input checks (bus/sample_validation.h)
 //   dropped_samples:   {<topic>: n}                    link model loss / outage
 //   deadline_missed:   {<topic>: n}                    DDS requested deadline (real time)
+//   missed_in_transport: {<topic>: n, "total": n}     real time: samples never delivered to a
+//                                                      consumer (gaps in its sequence numbers)
 //   overruns:          {<node>: n}                     real-time loop overruns
 //   worst_start_lateness_ms: {<node>: x}               real-time loop, worst tick start lateness
 //   lockstep_blocking_waits: {<node>: n}

@@ -141,8 +141,8 @@ TEST(BusStats, PerTopicCountsAndPerLinkClassHistogramsWithoutTheRecorder) {
   rm->Take(SimTime::FromWholeSeconds(1));
   const BusStats dut = bus.Stats();
   ASSERT_EQ(dut.topics.size(), 2u);
-  EXPECT_EQ(dut.topics.at(kTopicGridFrequency), (TopicStats{4, 1, 0, 0, 0})) << "the recorder reader is left out";
-  EXPECT_EQ(dut.topics.at(kTopicMeterSample), (TopicStats{1, 0, 1, 0, 0}));
+  EXPECT_EQ(dut.topics.at(kTopicGridFrequency), (TopicStats{4, 1, 0, 0, 0, 0})) << "the recorder reader is left out";
+  EXPECT_EQ(dut.topics.at(kTopicMeterSample), (TopicStats{1, 0, 1, 0, 0, 0}));
   ASSERT_EQ(dut.links.count("recorder"), 0u);
   EXPECT_EQ(dut.links.at("grid->asset").latency.count(), 3u);
   EXPECT_EQ(dut.links.at("grid->asset").injected_delay.max_ns(), 0);
@@ -151,13 +151,13 @@ TEST(BusStats, PerTopicCountsAndPerLinkClassHistogramsWithoutTheRecorder) {
 
 TEST(BusStats, JsonRoundTripAndMerge) {
   BusStats a;
-  a.topics["t"] = {5, 1, 2, 3, 0};
+  a.topics["t"] = {5, 1, 2, 3, 0, 0};
   a.links["grid->asset"].latency.Add(123'456);
   a.links["grid->asset"].injected_delay.Add(50'000'000);
   a.links["grid->asset"].transport.Add(80'000);
   BusStats b;
-  b.topics["t"] = {1, 1, 0, 0, 0};
-  b.topics["u"] = {2, 0, 0, 0, 0};
+  b.topics["t"] = {1, 1, 0, 0, 0, 0};
+  b.topics["u"] = {2, 0, 0, 0, 0, 0};
   b.links["grid->asset"].latency.Add(7'000'000);
   NodeRunStats node{"wt1", 3001, "realtime", 500, 4, 1'500'000, 0, a, "asset_node", 1.25, 18.5};
   const NodeRunStats back = NodeRunStatsFromJson(nlohmann::json::parse(ToJson(node).dump()));
@@ -168,8 +168,8 @@ TEST(BusStats, JsonRoundTripAndMerge) {
   EXPECT_EQ(back.bus, a);
   BusStats dut = a;
   dut.Merge(b);
-  EXPECT_EQ(dut.topics.at("t"), (TopicStats{6, 2, 2, 3, 0}));
-  EXPECT_EQ(dut.topics.at("u"), (TopicStats{2, 0, 0, 0, 0}));
+  EXPECT_EQ(dut.topics.at("t"), (TopicStats{6, 2, 2, 3, 0, 0}));
+  EXPECT_EQ(dut.topics.at("u"), (TopicStats{2, 0, 0, 0, 0, 0}));
   EXPECT_EQ(dut.links.at("grid->asset").latency.count(), 2u);
   EXPECT_EQ(dut.links.at("grid->asset").latency.max_ns(), 7'000'000);
   nlohmann::json bad = ToJson(a);
@@ -218,6 +218,35 @@ TEST(BusStats, RealTimeConstantDelayShowsInTheLatencyAndTheInjectedDelay) {
   const LinkClassStats& direct = s.links.at("asset->grid");
   EXPECT_EQ(direct.injected_delay.max_ns(), 0);
   EXPECT_LT(direct.latency.QuantileNs(0.5), 50e6) << "no hold on the other class";
+}
+
+}  // namespace
+}  // namespace hpp
+
+namespace hpp {
+namespace {
+
+// Real time: a gap in a key's sequence numbers is counted as samples the transport never
+// delivered; lockstep (reliable, complete delivery) never counts any.
+TEST(ReaderValidation, SequenceGapsCountAsMissedInRealTimeOnly) {
+  for (const TimeMode mode : {TimeMode::kRealTime, TimeMode::kLockstep}) {
+    BusConfig c = LockstepConfig();
+    c.mode = mode;
+    InProcessBus bus(c);
+    auto dut = bus.CreateReader<msg::GridFrequency>(kTopicGridFrequency, "grid->asset");
+    const std::uint64_t seqs[] = {0, 1, 4, 5, 9};  // 2 + 3 missing
+    for (int i = 0; i < 5; ++i) {
+      msg::GridFrequency m;
+      m.id(7);
+      m.f_hz(50.0);
+      m.stamp_ns(10'000'000LL * static_cast<std::int64_t>(seqs[i]));
+      m.seq(seqs[i]);
+      dut->PushRaw(&m, WallNowNs());
+    }
+    EXPECT_EQ(dut->missed_count(), mode == TimeMode::kRealTime ? 5u : 0u);
+    EXPECT_EQ(dut->arrived_count(), 5u);
+    EXPECT_EQ(bus.Stats().topics.at(kTopicGridFrequency).missed, mode == TimeMode::kRealTime ? 5u : 0u);
+  }
 }
 
 }  // namespace
