@@ -26,5 +26,5 @@ endif()
 hpp_add_gtest(run_summary_test SOURCES run_summary_test.cc LIBS hpp_record GTest::gmock)
 target_compile_definitions(run_summary_test PRIVATE HPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# Record shards written by node processes and merged by the launcher (issue #8).
+# Record shards written by node processes and merged by the launcher (issue #11).
 hpp_add_gtest(record_shard_test SOURCES record_shard_test.cc LIBS hpp_record GTest::gmock)
