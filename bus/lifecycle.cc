@@ -14,12 +14,21 @@ EndpointOptions LifecycleOptions(int min_matched) {
 
 }  // namespace
 
-LifecycleMember::LifecycleMember(Bus& bus, std::uint32_t node_id, std::string node_name)
+LifecycleMember::LifecycleMember(Bus& bus, std::uint32_t node_id, std::string node_name, bool hear_peers)
     : bus_(bus),
       id_(node_id),
       name_(std::move(node_name)),
-      writer_(bus.CreateWriter<msg::Lifecycle>(kTopicLifecycle, LifecycleOptions(1))),
-      reader_(bus.CreateReader<msg::Lifecycle>(kTopicLifecycle, "clock", LifecycleOptions(1))) {}
+      writer_(bus.CreateWriter<msg::Lifecycle>(kTopicLifecycleUp, LifecycleOptions(1))),
+      reader_(bus.CreateReader<msg::Lifecycle>(kTopicLifecycleDown, "clock", LifecycleOptions(1))) {
+  if (hear_peers) peers_ = bus.CreateReader<msg::Lifecycle>(kTopicLifecycleUp, "clock", LifecycleOptions(0));
+}
+
+void LifecycleMember::Drain() {
+  for (const auto& m : reader_->TakeArrivedRaw()) Sort(m);
+  if (peers_) {
+    for (const auto& m : peers_->TakeArrivedRaw()) Sort(m);
+  }
+}
 
 void LifecycleMember::Send(msg::LifecycleKind kind, const std::string& text, SimTime stamp) {
   msg::Lifecycle m;
@@ -40,8 +49,12 @@ void LifecycleMember::AnnounceRejoin(SimTime restart_at) { Send(msg::LIFECYCLE_R
 bool LifecycleMember::WaitForRejoin(std::uint32_t node_id, SimTime restart_at, std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   std::uint64_t seen = bus_.signal().count();
+  if (!peers_) {
+    spdlog::error("lifecycle: '{}' waits for a rejoin but was built without hear_peers", name_);
+    return false;
+  }
   while (true) {
-    for (const auto& m : reader_->TakeArrivedRaw()) Sort(m);
+    Drain();
     if (rejoins_.count({node_id, restart_at.ns()})) return true;
     if (std::chrono::steady_clock::now() >= deadline) {
       spdlog::error("lifecycle: node {} did not rejoin (restart at {}) within {} ms", node_id, restart_at.ToString(),
@@ -59,7 +72,7 @@ std::optional<SimTime> LifecycleMember::WaitForStart(std::chrono::milliseconds t
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   std::uint64_t seen = bus_.signal().count();
   while (true) {
-    for (const auto& m : reader_->TakeArrivedRaw()) Sort(m);
+    Drain();
     if (run_end_) return run_end_;
     if (std::chrono::steady_clock::now() >= deadline) {
       spdlog::error("lifecycle: node '{}' ({}) got no START within {} ms", name_, id_, timeout.count());
@@ -72,8 +85,8 @@ std::optional<SimTime> LifecycleMember::WaitForStart(std::chrono::milliseconds t
 LifecycleMaster::LifecycleMaster(Bus& bus, std::uint32_t master_id)
     : bus_(bus),
       id_(master_id),
-      writer_(bus.CreateWriter<msg::Lifecycle>(kTopicLifecycle, LifecycleOptions(0))),
-      reader_(bus.CreateReader<msg::Lifecycle>(kTopicLifecycle, "clock", LifecycleOptions(0))) {}
+      writer_(bus.CreateWriter<msg::Lifecycle>(kTopicLifecycleDown, LifecycleOptions(0))),
+      reader_(bus.CreateReader<msg::Lifecycle>(kTopicLifecycleUp, "clock", LifecycleOptions(0))) {}
 
 bool LifecycleMaster::WaitFor(const std::vector<std::uint32_t>& ids, bool done,
                               std::chrono::milliseconds timeout) {

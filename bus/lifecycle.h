@@ -8,10 +8,15 @@
 //   ... ticks t < run_end ...
 //   WaitForAcknowledgments, AnnounceDone() -> WaitForDone({ids})
 //
-// Topic kTopicLifecycle with QoS profile "hpp_lifecycle" (reliable, transient-local, KEEP_LAST 1
-// per key), so a late joiner still sees START and the master still sees READY. Key = node id; the
-// master uses its own id. DONE implies READY. A member's lifecycle endpoints ask for one match
-// (the master) in Bus::WaitForMatched.
+// Two topics with QoS profile "hpp_lifecycle" (reliable, transient-local, KEEP_LAST 1 per key), so
+// a late joiner still sees START and the master still sees READY: members write on
+// kTopicLifecycleUp, which the master reads, and read kTopicLifecycleDown, which the master
+// writes. A star, not a mesh: with one topic written and read by every node, N processes made
+// N^2 endpoint matches (15,600 for the 125 processes of the 120-asset plant) for two messages
+// each. Key = node id; the master uses its own id. DONE implies READY. A member's lifecycle
+// endpoints ask for one match (the master) in Bus::WaitForMatched.
+// Restarts (issue #7) need every node to see a restarted node's rejoin announcement: members
+// built with hear_peers also read kTopicLifecycleUp (only in scenarios with restarts).
 
 #include <chrono>
 #include <cstdint>
@@ -26,9 +31,13 @@
 
 namespace hpp {
 
+// The lifecycle's two topics (kind kTopicLifecycle).
+inline constexpr const char* kTopicLifecycleUp = "hpp/lifecycle/up";      // members -> master
+inline constexpr const char* kTopicLifecycleDown = "hpp/lifecycle/down";  // master -> members
+
 class LifecycleMember {
  public:
-  LifecycleMember(Bus& bus, std::uint32_t node_id, std::string node_name);
+  LifecycleMember(Bus& bus, std::uint32_t node_id, std::string node_name, bool hear_peers = false);
   void AnnounceReady();
   // The run end from START, or nullopt (logged) on timeout.
   std::optional<SimTime> WaitForStart(std::chrono::milliseconds timeout);
@@ -49,6 +58,8 @@ class LifecycleMember {
   std::string name_;
   Writer<msg::Lifecycle> writer_;
   std::shared_ptr<Reader<msg::Lifecycle>> reader_;
+  std::shared_ptr<Reader<msg::Lifecycle>> peers_;  // hear_peers only
+  void Drain();
 };
 
 class LifecycleMaster {

@@ -58,7 +58,8 @@ bool OthersDeadAt(const Topology& topo, std::uint32_t self, SimTime t) {
 int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNode& node,
               const std::string& stats_out, const Topology::Rejoin* rejoin) {
   const Topology topo(sc);
-  LifecycleMember member(bus, node.id(), node.name());
+  // Rejoin announcements travel member to member: only scenarios with restarts pay for it.
+  LifecycleMember member(bus, node.id(), node.name(), !topo.rejoins.empty());
   std::optional<LifecycleMaster> master;
   if (spec.lifecycle_master) master.emplace(bus, node.id());
 
