@@ -334,7 +334,8 @@ bool DdsBus::WaitForMatched(std::chrono::milliseconds timeout) {
       spdlog::error("dds: '{}' not matched after {} ms: {}", impl_->options.participant_name, timeout.count(), missing);
       return false;
     }
-    // 20 ms: dozens of processes polling every 2 ms slowed the discovery they were waiting for.
+    // 20 ms: with dozens of processes starting on 2 cores, a tighter poll only takes CPU from the
+    // discovery it waits for.
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
 }
