@@ -59,11 +59,6 @@ bool WithTag(ShardTag tag, F&& f) {
   return false;
 }
 
-template <class T>
-bool IsType(std::type_index type) {
-  return type == std::type_index(typeid(T));
-}
-
 void PutLe(std::string& out, std::uint64_t v, int bytes) {
   for (int i = 0; i < bytes; ++i) out.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
 }
@@ -111,21 +106,13 @@ ShardWriter::~ShardWriter() {
 }
 
 void ShardWriter::Record(std::type_index type, const void* sample, std::int64_t wall_ns) {
-  const auto keep = [&]<class T>() {
-    if (!IsType<T>(type)) return false;
+  VisitRecordedType(type, [&]<class T>() {
     std::lock_guard lock(mutex_);
     const T& m = *static_cast<const T*>(sample);
     Append(buffer_, m, wall_ns);
     highest_stamp_ns_ = std::max<std::int64_t>(highest_stamp_ns_, m.stamp_ns());
     ++samples_;
-    return true;
-  };
-  // The lifecycle (and any other type) is not recorded.
-  keep.operator()<msg::AssetMeasurement>() || keep.operator()<msg::AssetDiagnostics>() ||
-      keep.operator()<msg::GridFrequency>() || keep.operator()<msg::MeterSample>() ||
-      keep.operator()<msg::AssetReference>() || keep.operator()<msg::OperatorCommand>() ||
-      keep.operator()<msg::PlantMeasurement>() || keep.operator()<msg::PlantDiagnostics>() ||
-      keep.operator()<msg::PlantReference>();
+  });
 }
 
 void ShardWriter::Flush() {

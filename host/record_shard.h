@@ -21,6 +21,7 @@
 #include <typeindex>
 
 #include "bus/record_sink.h"
+#include "idl/hpp_msgs.h"
 
 namespace hpp {
 
@@ -35,6 +36,23 @@ enum class ShardTag : std::uint8_t {
   kPlantMeasurement,
   kPlantDiagnostics,
 };
+
+// Calls f.template operator()<T>() for the recorded message type T that `type` names and returns
+// true; false for any other type (the lifecycle is not recorded). Most frequent types first: it
+// runs for every sample a node sends.
+template <class F>
+bool VisitRecordedType(std::type_index type, F&& f) {
+  const auto is = [&]<class T>() {
+    if (type != std::type_index(typeid(T))) return false;
+    f.template operator()<T>();
+    return true;
+  };
+  return is.template operator()<msg::AssetMeasurement>() || is.template operator()<msg::AssetDiagnostics>() ||
+         is.template operator()<msg::GridFrequency>() || is.template operator()<msg::MeterSample>() ||
+         is.template operator()<msg::AssetReference>() || is.template operator()<msg::OperatorCommand>() ||
+         is.template operator()<msg::PlantMeasurement>() || is.template operator()<msg::PlantDiagnostics>() ||
+         is.template operator()<msg::PlantReference>();
+}
 
 class ShardWriter final : public RecordSink {
  public:

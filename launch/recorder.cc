@@ -206,16 +206,27 @@ Recorder::Recorder(const Scenario& sc) : scenario_(sc), topology_(sc) {
   }
 }
 
+template <>
+std::vector<Recorded<msg::GridFrequency>>& Recorder::Samples() { return grid_frequency_; }
+template <>
+std::vector<Recorded<msg::MeterSample>>& Recorder::Samples() { return meter_; }
+template <>
+std::vector<Recorded<msg::OperatorCommand>>& Recorder::Samples() { return operator_; }
+template <>
+std::vector<Recorded<msg::AssetMeasurement>>& Recorder::Samples() { return asset_measurement_; }
+template <>
+std::vector<Recorded<msg::AssetDiagnostics>>& Recorder::Samples() { return asset_diagnostics_; }
+template <>
+std::vector<Recorded<msg::AssetReference>>& Recorder::Samples() { return asset_reference_; }
+template <>
+std::vector<Recorded<msg::PlantReference>>& Recorder::Samples() { return plant_reference_; }
+template <>
+std::vector<Recorded<msg::PlantMeasurement>>& Recorder::Samples() { return plant_measurement_; }
+template <>
+std::vector<Recorded<msg::PlantDiagnostics>>& Recorder::Samples() { return plant_diagnostics_; }
+
 void Recorder::Record(std::type_index type, const void* sample, std::int64_t wall_ns) {
-  const auto keep = [&]<class T>(std::vector<Recorded<T>>& into) {
-    if (type != std::type_index(typeid(T))) return false;
-    into.push_back({*static_cast<const T*>(sample), wall_ns});
-    return true;
-  };
-  // Most frequent types first; the lifecycle (and any other type) is not recorded.
-  keep(asset_measurement_) || keep(asset_diagnostics_) || keep(grid_frequency_) || keep(meter_) ||
-      keep(asset_reference_) || keep(operator_) || keep(plant_measurement_) || keep(plant_diagnostics_) ||
-      keep(plant_reference_);
+  VisitRecordedType(type, [&]<class T>() { Samples<T>().push_back({*static_cast<const T*>(sample), wall_ns}); });
 }
 
 std::uint64_t Recorder::total_samples() const {

@@ -22,6 +22,7 @@
 
 #include "bus/bus.h"
 #include "core/scenario/scenario.h"
+#include "host/record_shard.h"
 #include "host/topology.h"
 #include "idl/hpp_msgs.h"
 
@@ -79,6 +80,10 @@ class Recorder final : public RecordSink {
   std::uint64_t total_samples() const;
 
  private:
+  // The kept samples of message type T.
+  template <class T>
+  std::vector<Recorded<T>>& Samples();
+
   struct Expectation {
     std::vector<std::uint32_t> keys;
     std::uint64_t per_key = 0;                         // producer ticks in [0, end)
