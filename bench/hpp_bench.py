@@ -267,7 +267,7 @@ def terminate(pid, done, grace_s=15.0):
 
 
 def run_once(hpp_launch, scenario, case, sets, out, log_prefix, timeout_s):
-    cmd = [hpp_launch, scenario, "--out", out, "--no-plots"]
+    cmd = [hpp_launch, scenario, "--out", out, "--no-plots", "--overwrite"]
     if case == "inprocess":
         cmd.append("--inprocess")
     elif case == "realtime":

@@ -15,4 +15,9 @@ add_library(hpp_bus STATIC
   reader.cc
   sample_validation.cc)
 target_include_directories(hpp_bus PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hpp_bus PUBLIC hpp_core hpp_msgs spdlog::spdlog nlohmann_json::nlohmann_json PRIVATE hpp_warnings)
+target_link_libraries(hpp_bus PUBLIC hpp_stop_signal hpp_core hpp_msgs spdlog::spdlog nlohmann_json::nlohmann_json PRIVATE hpp_warnings)
+
+# The stop-by-signal flag (bus/stop_signal.h): shared by the node hosts, the loops and the launcher.
+add_library(hpp_stop_signal STATIC stop_signal.cc)
+target_include_directories(hpp_stop_signal PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hpp_stop_signal PRIVATE hpp_warnings)

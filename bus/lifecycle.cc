@@ -1,9 +1,18 @@
 #include "bus/lifecycle.h"
 
+#include <algorithm>
+
 #include <spdlog/spdlog.h>
+
+#include "bus/stop_signal.h"
 
 namespace hpp {
 namespace {
+
+// Waits end at least once per wall second, so that a stop request (bus/stop_signal.h) is seen.
+std::chrono::steady_clock::time_point StopAwareDeadline(std::chrono::steady_clock::time_point deadline) {
+  return std::min(deadline, std::chrono::steady_clock::now() + std::chrono::seconds(1));
+}
 
 EndpointOptions LifecycleOptions(int min_matched) {
   EndpointOptions o;
@@ -56,12 +65,13 @@ bool LifecycleMember::WaitForRejoin(std::uint32_t node_id, SimTime restart_at, s
   while (true) {
     Drain();
     if (rejoins_.count({node_id, restart_at.ns()})) return true;
+    if (StopRequested()) return false;
     if (std::chrono::steady_clock::now() >= deadline) {
       spdlog::error("lifecycle: node {} did not rejoin (restart at {}) within {} ms", node_id, restart_at.ToString(),
                     timeout.count());
       return false;
     }
-    seen = bus_.signal().WaitChange(seen, deadline);
+    seen = bus_.signal().WaitChange(seen, StopAwareDeadline(deadline));
   }
 }
 
@@ -74,11 +84,12 @@ std::optional<SimTime> LifecycleMember::WaitForStart(std::chrono::milliseconds t
   while (true) {
     Drain();
     if (run_end_) return run_end_;
+    if (StopRequested()) return std::nullopt;
     if (std::chrono::steady_clock::now() >= deadline) {
       spdlog::error("lifecycle: node '{}' ({}) got no START within {} ms", name_, id_, timeout.count());
       return std::nullopt;
     }
-    seen = bus_.signal().WaitChange(seen, deadline);
+    seen = bus_.signal().WaitChange(seen, StopAwareDeadline(deadline));
   }
 }
 
@@ -107,6 +118,7 @@ bool LifecycleMaster::WaitFor(const std::vector<std::uint32_t>& ids, bool done,
       if (!have.count(id)) missing.push_back(id);
     }
     if (missing.empty()) return true;
+    if (StopRequested()) return false;
     if (std::chrono::steady_clock::now() >= deadline) {
       std::string list;
       for (auto id : missing) list += (list.empty() ? "" : ", ") + std::to_string(id);
@@ -114,7 +126,7 @@ bool LifecycleMaster::WaitFor(const std::vector<std::uint32_t>& ids, bool done,
                     timeout.count());
       return false;
     }
-    seen = bus_.signal().WaitChange(seen, deadline);
+    seen = bus_.signal().WaitChange(seen, StopAwareDeadline(deadline));
   }
 }
 

@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "bus/stop_signal.h"
+
 namespace hpp {
 
 LockstepGate::LockstepGate(InputSignal& signal, std::chrono::milliseconds grace)
@@ -29,6 +31,7 @@ std::optional<MissingInput> LockstepGate::WaitForInputs(SimTime t) {
   const auto start = std::chrono::steady_clock::now();
   bool reported = false;
   while (missing) {
+    if (StopRequested()) return missing;  // the caller sees the stop (RunLockstep)
     if (!reported && std::chrono::steady_clock::now() - start >= std::chrono::seconds(5)) {
       spdlog::warn("lockstep: at tick {} still waiting after 5 s for {}", t.ToString(), missing->ToString());
       reported = true;

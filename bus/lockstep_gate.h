@@ -24,7 +24,8 @@ class LockstepGate {
   std::optional<MissingInput> Check(SimTime t) const;
   std::size_t CountMissing(SimTime t) const;
   // Blocks until all inputs due at t have arrived (nullopt) or the grace ran out (the missing
-  // input, also logged as an error).
+  // input, also logged as an error). A stop request (bus/stop_signal.h) ends the wait within
+  // a wall second, returning the input still missing without an error.
   std::optional<MissingInput> WaitForInputs(SimTime t);
 
   std::uint64_t blocking_waits() const { return blocking_waits_; }

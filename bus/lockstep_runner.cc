@@ -3,13 +3,23 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "bus/stop_signal.h"
+
 namespace hpp {
 
 LockstepRunResult RunLockstep(LockstepNode& node, LockstepGate& gate, SimTime end, SimTime from) {
   LockstepRunResult result;
   const NodeSchedule schedule = node.schedule();
   for (SimTime t = schedule.NextTickAtOrAfter(from); t < end; t += schedule.period) {
+    if (StopRequested()) {
+      result.stopped = true;
+      return result;
+    }
     if (auto missing = gate.WaitForInputs(t)) {
+      if (StopRequested()) {
+        result.stopped = true;
+        return result;
+      }
       result.failure = std::move(missing);
       return result;
     }
@@ -36,7 +46,7 @@ std::int64_t InProcessScheduler::Run(SimTime end) {
   while (true) {
     SimTime t = end;
     for (const auto& e : entries_) t = std::min(t, e.next);
-    if (t >= end) break;
+    if (t >= end || StopRequested()) break;
     for (auto& e : entries_) {
       if (e.next != t) continue;
       if (e.gate != nullptr) {

@@ -31,9 +31,11 @@ class LockstepNode {
 struct LockstepRunResult {
   std::int64_t ticks = 0;
   std::optional<MissingInput> failure;  // set when an input did not arrive within the grace
+  bool stopped = false;                 // a stop was requested (bus/stop_signal.h) before a tick
 };
 
-// Ticks `node` at its scheduled ticks from <= t < end; stops at the first gate failure.
+// Ticks `node` at its scheduled ticks from <= t < end; stops at the first gate failure or when a
+// stop is requested (checked before every tick and while the gate waits).
 LockstepRunResult RunLockstep(LockstepNode& node, LockstepGate& gate, SimTime end, SimTime from = kZeroTime);
 
 class InProcessScheduler {
@@ -47,7 +49,8 @@ class InProcessScheduler {
   void Add(LockstepNode& node, LockstepGate* gate = nullptr, SimTime from = kZeroTime);
   // The node ticks no more (a killed node); a no-op for a node that was never added.
   void Remove(const LockstepNode& node);
-  // Runs all nodes for t < end; returns the number of node ticks.
+  // Runs all nodes for t < end, or until a stop is requested (bus/stop_signal.h: checked
+  // before each tick round); returns the number of node ticks.
   std::int64_t Run(SimTime end);
 
  private:

@@ -29,6 +29,7 @@
 #include <typeindex>
 #include <unordered_map>
 
+#include "bus/stop_signal.h"
 #include "dds/domain_id.h"
 #include "idl/hpp_msgsPubSubTypes.h"
 
@@ -330,6 +331,7 @@ bool DdsBus::WaitForMatched(std::chrono::milliseconds timeout) {
       }
     }
     if (missing.empty()) return true;
+    if (StopRequested()) return false;
     if (std::chrono::steady_clock::now() >= deadline) {
       spdlog::error("dds: '{}' not matched after {} ms: {}", impl_->options.participant_name, timeout.count(), missing);
       return false;

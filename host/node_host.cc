@@ -14,6 +14,7 @@
 #include "bus/lifecycle.h"
 #include "bus/lockstep_gate.h"
 #include "bus/periodic_loop.h"
+#include "bus/stop_signal.h"
 #include "dds/dds_bus.h"
 #include "dds/domain_id.h"
 #include "host/record_shard.h"
@@ -42,7 +43,8 @@ constexpr int kKilled = 100;
 int PlayDead(const std::string& name, const std::string& marker) {
   if (!marker.empty()) std::ofstream(marker) << "left DDS\n";
   spdlog::warn("{}: dead (scenario kill), left DDS: waiting for SIGKILL", name);
-  for (int i = 0; i < 3000; ++i) std::this_thread::sleep_for(milliseconds(100));
+  for (int i = 0; i < 3000 && !StopRequested(); ++i) std::this_thread::sleep_for(milliseconds(100));
+  if (StopRequested()) return 128 + StopSignal();
   spdlog::error("{}: no SIGKILL within 300 s of leaving", name);
   return 3;
 }
@@ -73,6 +75,7 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
       spdlog::warn("{}: rejoining with the endpoints of dead peers unmatched (10 s)", node.name());
     }
   } else if (!bus.WaitForMatched(discovery_wait)) {
+    if (StopRequested()) return 128 + StopSignal();
     spdlog::error("{}: discovery incomplete after {} s (some peer processes are missing)", node.name(),
                   discovery_wait.count() / 1000);
     return 3;
@@ -135,7 +138,8 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
       LockstepRunResult part = RunLockstep(node, gate, other.restart_at, at);
       result.ticks += part.ticks;
       result.failure = part.failure;
-      if (result.failure) break;
+      result.stopped = part.stopped;
+      if (result.failure || result.stopped) break;
       at = other.restart_at;
       if (!member.WaitForRejoin(other.node_id, other.restart_at, milliseconds(180'000))) {
         spdlog::error("{}: '{}' did not rejoin", node.name(), other.node_name);
@@ -150,12 +154,16 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
       }
       spdlog::info("{}: '{}' rejoined (restart at {})", node.name(), other.node_name, other.restart_at.ToString());
     }
-    if (!result.failure) {
+    if (!result.failure && !result.stopped) {
       LockstepRunResult part = RunLockstep(node, gate, stop, at);
       result.ticks += part.ticks;
       result.failure = part.failure;
+      result.stopped = part.stopped;
     }
-    if (!result.failure && stop < end) {
+    if (result.stopped) {
+      run_stats.stopped_by_signal = StopSignal();
+      spdlog::warn("{}: stopped by signal {} after {} ticks", node.name(), StopSignal(), result.ticks);
+    } else if (!result.failure && stop < end) {
       spdlog::warn("{}: dead from {} (scenario kill)", node.name(), stop.ToString());
       if (!bus.WaitForAcknowledgments(milliseconds(120'000))) {
         spdlog::warn("{}: not every sample was acknowledged before the kill", node.name());
@@ -168,7 +176,9 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
     run_stats.mode = "lockstep";
     run_stats.ticks = result.ticks;
     run_stats.blocking_waits = gate.blocking_waits();
-    if (result.failure) {
+    if (result.stopped) {
+      rc = 128 + StopSignal();
+    } else if (result.failure) {
       spdlog::error("{}: stopped at a missing input: {}", node.name(), result.failure->ToString());
       rc = 3;
     }
@@ -176,8 +186,13 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
     const PeriodicLoop loop({node.schedule().period, sc.timing.speed});
     const PeriodicLoopStats stats = loop.Run(end, [&](SimTime t) {
       node.Tick(t);
-      return true;
+      return !StopRequested();
     });
+    if (StopRequested()) {
+      run_stats.stopped_by_signal = StopSignal();
+      rc = 128 + StopSignal();
+      spdlog::warn("{}: stopped by signal {} after {} ticks", node.name(), StopSignal(), stats.ticks);
+    }
     spdlog::info("{}: real time: {} ticks, {} overruns, worst start lateness {:.3f} ms", node.name(),
                  stats.ticks, stats.overruns, static_cast<double>(stats.max_start_late_ns) * 1e-6);
     run_stats.mode = "realtime";
@@ -197,9 +212,14 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
     }
     WriteStatsFile(stats_out, run_stats);
   }
+  if (StopRequested()) {
+    // Stopped: nobody waits for this node's last samples or its DONE; leave at once, cleanly
+    // (the caller deletes the participant, which removes its shared-memory files).
+    return rc != 0 ? rc : 128 + StopSignal();
+  }
   const auto ack0 = std::chrono::steady_clock::now();
-  // The recorder may lag behind the nodes: give it time to acknowledge everything (KEEP_ALL
-  // writers keep unacknowledged samples only while this participant lives).
+  // Peers may lag behind: give them time to acknowledge everything (KEEP_ALL writers keep
+  // unacknowledged samples only while this participant lives).
   const bool acked = bus.WaitForAcknowledgments(milliseconds(120'000));
   spdlog::info("{}: acknowledgments {} after {:.3f} s", node.name(), acked ? "complete" : "incomplete",
                std::chrono::duration<double>(std::chrono::steady_clock::now() - ack0).count());
@@ -252,7 +272,14 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
   app.add_option("--stats-out", stats_out, "write the run statistics (ticks, overruns, bus counters, latencies) "
                                           "as JSON to this file at the end");
   if (spec.add_options) spec.add_options(app);
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  // SIGTERM (the launcher's stop, or the launcher's death via PR_SET_PDEATHSIG), SIGINT and
+  // SIGHUP end the run at the next tick with the shard flushed and the statistics written.
+  InstallStopSignalHandlers();
   // Logs go to files (hpp_launch redirects): line buffering keeps them live for `tail -f` and
   // complete when a node is killed.
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
@@ -303,7 +330,8 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
     std::fprintf(stderr, "%s: %s\n", spec.executable.c_str(), e.what());
     return 3;
   }
-  const int rc = RunHosted(*sc, spec, *bus, *node, stats_out, rejoin);
+  int rc = RunHosted(*sc, spec, *bus, *node, stats_out, rejoin);
+  if (StopRequested() && rc != kKilled) rc = 128 + StopSignal();
   const std::string name = node->name();
   node.reset();  // endpoints before the bus
   if (shard) shard->Flush();

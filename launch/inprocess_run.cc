@@ -8,6 +8,7 @@
 #include "asset_node/asset_node.h"
 #include "bus/in_process_bus.h"
 #include "bus/lockstep_gate.h"
+#include "bus/stop_signal.h"
 #include "grid_node/grid_node.h"
 #include "hppc_node/hppc_node.h"
 #include "host/topology.h"
@@ -62,6 +63,10 @@ InProcessRunResult RunInProcess(const Scenario& sc, const std::string& out_dir,
     SimTime next = std::min(t + chunk, sc.timing.duration);
     if (next_fault < sc.process_faults.size()) next = std::min(next, sc.process_faults[next_fault].at);
     result.node_ticks += scheduler.Run(next);
+    if (StopRequested()) {  // Ctrl-C or SIGTERM: keep the record up to here
+      result.stopped_by_signal = StopSignal();
+      break;
+    }
     while (next_fault < sc.process_faults.size() && sc.process_faults[next_fault].at <= next) {
       const ProcessFault& f = sc.process_faults[next_fault++];
       if (f.kind == ProcessFault::Kind::kKill) {
@@ -83,15 +88,16 @@ InProcessRunResult RunInProcess(const Scenario& sc, const std::string& out_dir,
   }
   for (auto& [id, n] : live) n->Finish();
   result.manifest = recorder.Write(out_dir);
-  result.summary = ComputeSummary(sc, recorder, result.manifest);
+  result.summary = SummarizeRecord(sc, recorder, result.manifest);
   // One process, one bus: its statistics stand for every node (no real-time loop, no waits).
   NodeRunStats stats;
   stats.node = "inprocess";
   stats.mode = "inprocess";
   stats.ticks = result.node_ticks;
   stats.bus = bus.Stats();
-  const std::int64_t grid_ticks =
-      (sc.timing.duration.ns() + topo.grid_schedule.period.ns() - 1) / topo.grid_schedule.period.ns();
+  stats.stopped_by_signal = result.stopped_by_signal;
+  const std::int64_t reached_ns = SimTime::FromSeconds(result.summary["sim_time_reached_s"].get<double>()).ns();
+  const std::int64_t grid_ticks = (reached_ns + topo.grid_schedule.period.ns() - 1) / topo.grid_schedule.period.ns();
   AddToSummary(result.summary, SummarizeNodeStats({stats}, {}, grid_ticks));
   return result;
 }

@@ -17,10 +17,12 @@ struct InProcessRunResult {
   RecordManifest manifest;
   nlohmann::json summary;
   std::int64_t node_ticks = 0;
+  int stopped_by_signal = 0;  // a stop request (bus/stop_signal.h) ended the run early
 };
 
 // Runs the scenario, writes DIR/record/*.csv and DIR/summary.json. `progress(sim_t_s)` is called
-// every 10 s of simulated time (may be empty).
+// every 10 s of simulated time (may be empty). A stop request ends the run before the next
+// tick round; the record then holds every tick run so far (and says it is incomplete).
 InProcessRunResult RunInProcess(const Scenario& scenario, const std::string& out_dir,
                                 const std::function<void(double)>& progress = {});
 

@@ -30,7 +30,9 @@
 #include "launch/node_stats.h"
 #include "launch/process_supervisor.h"
 #include "launch/progress.h"
+#include "launch/run_folder.h"
 #include "launch/run_summary.h"
+#include "launch/shm_cleanup.h"
 #include "launch/study_runner.h"
 
 namespace fs = std::filesystem;
@@ -109,20 +111,8 @@ nlohmann::json MergeRecord(const hpp::Scenario& sc, const std::string& out_dir) 
     shards.push_back(j);
   }
   const hpp::RecordManifest manifest = rec.Write(out_dir);
-  nlohmann::json summary;
-  try {
-    summary = hpp::ComputeSummary(sc, rec, manifest);
-  } catch (const std::exception& e) {
-    // An incomplete record may not hold what a metric needs: keep the manifest, say why.
-    summary = hpp::ComputeSummary(sc, rec, manifest, /*metrics=*/false);
-    summary["metrics_error"] = e.what();
-  }
+  nlohmann::json summary = hpp::SummarizeRecord(sc, rec, manifest);
   summary["record_shards"] = shards;
-  // Simulated time reached: the grid's last exchange in the record (the whole run if complete).
-  double reached = 0.0;
-  for (const auto& f : rec.grid_frequency()) reached = std::max(reached, static_cast<double>(f.sample.stamp_ns()) * 1e-9);
-  if (!rec.grid_frequency().empty()) reached += sc.timing.asset_period.seconds();
-  summary["sim_time_reached_s"] = std::min(reached, sc.timing.duration.seconds());
   if (!shard_trouble && manifest.complete) fs::remove_all(shard_dir, ec);  // the CSVs hold it all now
   spdlog::info("record: {} samples from {} shard(s), complete: {}, lost: {}", rec.total_samples(), files.size(),
                manifest.complete, manifest.lost_samples);
@@ -150,6 +140,10 @@ struct MultiProcessOutcome {
 // endpoints at once) and writes its --left-marker file; the launcher sends SIGKILL after that
 // (or after kLeaveWait at the latest). In real time the SIGKILL comes at once.
 constexpr auto kLeaveWait = std::chrono::seconds(60);
+
+// A stopped node notices the stop within a wall second (bus/stop_signal.h) and then leaves DDS;
+// after this grace the supervisor sends SIGKILL.
+constexpr auto kStopGrace = std::chrono::milliseconds(10'000);
 
 // Above this many node processes, discovery goes through a Fast DDS discovery server
 // (--discovery-server auto): with simple discovery every participant talks to every other one.
@@ -290,7 +284,7 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
     }
     if (hpp::StopRequested()) {
       outcome.ok = false;
-      outcome.failure = "stopped by signal " + std::to_string(hpp::StopSignal());
+      outcome.failure = "stopped by " + hpp::DescribeSignal(hpp::StopSignal()) + " at sim " + std::to_string(sim_t) + " s";
       break;
     }
     for (const auto& e : sup.Poll()) {
@@ -333,8 +327,9 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
   if (use_server) sup.Stop("discovery", std::chrono::milliseconds(2000));
   if (!outcome.ok) {
     spdlog::error("{}", outcome.failure);
-    // Every node flushes its shard on SIGTERM; the record is merged from what they wrote.
-    sup.StopAll(std::chrono::milliseconds(5000));
+    // Every node stops at its next tick on SIGTERM (bus/stop_signal.h), flushes its shard,
+    // writes its statistics and leaves DDS; the record is merged from what they wrote.
+    sup.StopAll(kStopGrace);
   }
   for (const auto& r : sup.History()) {
     outcome.processes.push_back({{"name", r.name}, {"pid", r.pid}, {"exit_code", r.exit_code}, {"signal", r.signal},
@@ -358,10 +353,22 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "run folder (default runs/<name>-<time>)");
   app.add_flag("--inprocess", inprocess, "run every node in this process over the in-process bus (R-P2)");
   app.add_flag("--realtime", realtime, "pace on the wall clock (time.mode=realtime)");
-  app.add_option("--speed", speed, "real-time speed factor (sim s per wall s)")->check(CLI::PositiveNumber);
+  app.add_option("--speed", speed, "real-time speed factor (sim s per wall s), > 0 and <= 1000")
+      ->check(CLI::Validator(
+          [](const std::string& v) {
+            double x = 0.0;
+            if (!CLI::detail::lexical_cast(v, x) || !(x > 0.0 && x <= 1000.0)) {
+              return "must be a number > 0 and <= 1000 (sim seconds per wall second), got '" + v + "'";
+            }
+            return std::string();
+          },
+          "SPEED"));
   app.add_option("--set", overrides, "override a scenario value, key.path=value (repeatable)");
   app.add_option("--domain", domain, "DDS domain id 0..232 (default: a fresh one from the process id)");
   app.add_flag("--no-plots", no_plots, "do not draw the PNG plots");
+  bool overwrite = false;
+  app.add_flag("--overwrite", overwrite,
+               "replace the earlier run or study in --out (without it such a folder is refused)");
   std::string discovery_mode = "auto";
   app.add_option("--discovery-server", discovery_mode,
                  "DDS discovery through a Fast DDS discovery server on loopback: on, off, or auto (on above 20 "
@@ -380,7 +387,13 @@ int main(int argc, char** argv) {
   std::string study_base;
   app.add_option("--base", study_base, "studies: run on this scenario instead of the study's own (e.g. the small plant)")
       ->check(CLI::ExistingFile);
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version end with 0; every bad command line with 2 (README), whatever CLI11's
+    // own code for the kind of error.
+    return app.exit(e) == 0 ? 0 : 2;
+  }
   spdlog::set_pattern("[%H:%M:%S.%e] [hpp_launch] [%l] %v");
 
   // Studies and sweeps: every case is a child hpp_launch with the remaining options.
@@ -400,6 +413,9 @@ int main(int argc, char** argv) {
       o.jobs = jobs;
       o.resume = resume;
       o.no_plots = no_plots;
+      const hpp::RunFolder folder(o.out_dir, resume      ? hpp::RunFolder::Earlier::kKeep
+                                             : overwrite ? hpp::RunFolder::Earlier::kRemove
+                                                         : hpp::RunFolder::Earlier::kRefuse);
       hpp::InstallStopSignalHandlers();
       return hpp::RunStudy(study, o);
     }
@@ -428,13 +444,13 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (out_dir.empty()) out_dir = DefaultOutDir(sc->name);
-  {
-    std::error_code ec;
-    fs::create_directories(out_dir + "/logs", ec);
-    if (ec) {
-      std::fprintf(stderr, "hpp_launch: --out %s: cannot create the run folder: %s\n", out_dir.c_str(), ec.message().c_str());
-      return 2;
-    }
+  std::optional<hpp::RunFolder> folder;  // locked for the whole run
+  try {
+    folder.emplace(out_dir, overwrite ? hpp::RunFolder::Earlier::kRemove : hpp::RunFolder::Earlier::kRefuse);
+    fs::create_directories(out_dir + "/logs");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hpp_launch: %s\n", e.what());
+    return 2;
   }
   const std::string resolved = out_dir + "/scenario.resolved.yaml";
   {
@@ -453,6 +469,11 @@ int main(int argc, char** argv) {
       const auto r = hpp::RunInProcess(*sc, out_dir, [&](double t) { progress.Update(t, WallSeconds(t0)); });
       summary = r.summary;
       summary["processes"] = nlohmann::json::array({{{"name", "hpp_launch --inprocess"}, {"pid", ::getpid()}}});
+      if (r.stopped_by_signal != 0) {
+        ok = false;
+        failure = "stopped by " + hpp::DescribeSignal(r.stopped_by_signal) + " at sim " +
+                  std::to_string(summary["sim_time_reached_s"].get<double>()) + " s";
+      }
     } catch (const std::exception& e) {
       ok = false;
       failure = e.what();
@@ -474,6 +495,13 @@ int main(int argc, char** argv) {
     summary["shutdown_aborts"] = outcome.shutdown_aborts;
     summary["domain_id"] = d;
     hpp::AddToSummary(summary, hpp::MergeNodeStatsFiles(outcome.stats_files));
+    // Killed processes leave their shared-memory files behind: remove every zombie now.
+    const hpp::ShmCleanupResult shm = hpp::RemoveZombieShmFiles();
+    summary["shm_zombies_removed"] = {{"segments", shm.segments}, {"ports", shm.ports}};
+    if (shm.segments + shm.ports > 0) {
+      spdlog::info("removed {} zombie shared-memory segment(s) and {} port(s) of killed processes", shm.segments,
+                   shm.ports);
+    }
   }
   progress.Finish();
   const double wall_s = WallSeconds(t0);
@@ -501,8 +529,9 @@ int main(int argc, char** argv) {
                 reached_s / wall_s);
   }
   if (!ok) {
-    std::fprintf(stderr, "hpp_launch: run failed: %s (record marked incomplete)\n", failure.c_str());
-    return 3;
+    std::fprintf(stderr, "hpp_launch: run %s: %s (record marked incomplete)\n",
+                 hpp::StopRequested() ? "stopped" : "failed", failure.c_str());
+    return hpp::StopRequested() ? 128 + hpp::StopSignal() : 3;
   }
   if (!complete) {
     std::fprintf(stderr, "hpp_launch: the record is incomplete (see summary.json 'record')\n");

@@ -22,7 +22,9 @@ nlohmann::json SummarizeNodeStats(const std::vector<NodeRunStats>& nodes, const 
   nlohmann::json overruns = nlohmann::json::object();
   nlohmann::json lateness = nlohmann::json::object();
   nlohmann::json waits = nlohmann::json::object();
+  nlohmann::json stopped = nlohmann::json::object();
   for (const NodeRunStats& n : nodes) {
+    if (n.stopped_by_signal != 0) stopped[n.node] = n.stopped_by_signal;
     all.Merge(n.bus);
     overruns[n.node] = n.overruns;
     lateness[n.node] = Ms(static_cast<double>(n.max_start_late_ns));
@@ -87,6 +89,7 @@ nlohmann::json SummarizeNodeStats(const std::vector<NodeRunStats>& nodes, const 
           {"overruns", overruns},
           {"worst_start_lateness_ms", lateness},
           {"lockstep_blocking_waits", waits},
+          {"nodes_stopped_by_signal", stopped},
           {"stats_missing", missing}};
 }
 

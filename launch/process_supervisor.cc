@@ -129,10 +129,6 @@ void MoveFd(int fd, int target) {
   ::_exit(127);
 }
 
-std::atomic<int> g_stop_signal{0};
-
-extern "C" void OnStopSignal(int sig) { g_stop_signal.store(sig, std::memory_order_relaxed); }
-
 }  // namespace
 
 void ProcessSpec::Validate() const {
@@ -149,6 +145,11 @@ void ProcessSpec::Validate() const {
                                   key + "'");
     }
   }
+}
+
+std::string DescribeSignal(int signal) {
+  const char* abbrev = ::sigabbrev_np(signal);
+  return abbrev != nullptr ? "SIG" + std::string(abbrev) : "signal " + std::to_string(signal);
 }
 
 std::string DescribeExit(int exit_code, int signal) {
@@ -383,20 +384,5 @@ pid_t ProcessSupervisor::Pid(const std::string& name) const {
   if (c == nullptr) throw std::invalid_argument("ProcessSupervisor: no process named '" + name + "'");
   return c->pid;
 }
-
-void InstallStopSignalHandlers() {
-  struct sigaction sa {};
-  sa.sa_handler = OnStopSignal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = 0;  // no SA_RESTART: a blocking wait in the launcher returns early with EINTR
-  ::sigaction(SIGINT, &sa, nullptr);
-  ::sigaction(SIGTERM, &sa, nullptr);
-}
-
-bool StopRequested() { return g_stop_signal.load(std::memory_order_relaxed) != 0; }
-
-int StopSignal() { return g_stop_signal.load(std::memory_order_relaxed); }
-
-void ResetStopRequest() { g_stop_signal.store(0, std::memory_order_relaxed); }
 
 }  // namespace hpp

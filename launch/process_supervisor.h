@@ -36,6 +36,8 @@
 #include <utility>
 #include <vector>
 
+#include "bus/stop_signal.h"  // the launcher's stop flag (InstallStopSignalHandlers, StopRequested)
+
 namespace hpp {
 
 // What to run. argv[0] is the executable: a path (containing '/'), or a bare name that is
@@ -78,6 +80,8 @@ struct ProcessRecord {
 
 // "exit code 3", "killed by signal 9 (SIGKILL)".
 std::string DescribeExit(int exit_code, int signal);
+// "SIGINT" for 2, "signal 64" for a number without a name.
+std::string DescribeSignal(int signal);
 
 class ProcessSupervisor {
  public:
@@ -141,14 +145,5 @@ class ProcessSupervisor {
   std::vector<ProcessRecord> history_;
   std::vector<ExitEvent> pending_;
 };
-
-// Launcher signal handling. Installs SIGINT and SIGTERM handlers that only set an atomic
-// flag (and remember the signal number); the launcher's loop polls StopRequested().
-void InstallStopSignalHandlers();
-bool StopRequested();
-// Signal that requested the stop (SIGINT / SIGTERM), 0 if none.
-int StopSignal();
-// Clears the flag (tests, or a launcher that runs several scenarios).
-void ResetStopRequest();
 
 }  // namespace hpp

@@ -413,4 +413,20 @@ void WriteJson(const std::string& path, const nlohmann::json& j) {
   if (!out.flush()) throw std::runtime_error("write failed for " + path);
 }
 
+nlohmann::json SummarizeRecord(const Scenario& sc, const Recorder& rec, const RecordManifest& manifest) {
+  nlohmann::json summary;
+  try {
+    summary = ComputeSummary(sc, rec, manifest);
+  } catch (const std::exception& e) {
+    // An incomplete record may not hold what a metric needs: keep the manifest, say why.
+    summary = ComputeSummary(sc, rec, manifest, /*metrics=*/false);
+    summary["metrics_error"] = e.what();
+  }
+  double reached = 0.0;
+  for (const auto& f : rec.grid_frequency()) reached = std::max(reached, static_cast<double>(f.sample.stamp_ns()) * 1e-9);
+  if (!rec.grid_frequency().empty()) reached += sc.timing.asset_period.seconds();
+  summary["sim_time_reached_s"] = std::min(reached, sc.timing.duration.seconds());
+  return summary;
+}
+
 }  // namespace hpp

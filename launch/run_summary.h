@@ -38,6 +38,10 @@ namespace hpp {
 // With metrics = false only the record's completeness is summarised.
 nlohmann::json ComputeSummary(const Scenario& scenario, const Recorder& recorder, const RecordManifest& manifest,
                               bool metrics = true);
+// ComputeSummary for a record that may end early (a failed or stopped run): the metrics a short
+// record cannot give are replaced by "metrics_error"; adds "sim_time_reached_s", the grid's last
+// exchange in the record plus one grid period (the duration for a whole run).
+nlohmann::json SummarizeRecord(const Scenario& scenario, const Recorder& recorder, const RecordManifest& manifest);
 
 // The signals of the "nordic" block, extracted from the record by ComputeSummary.
 struct NordicInputs {

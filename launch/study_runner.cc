@@ -86,7 +86,9 @@ int RunStudy(const StudySpec& spec, const StudyRunOptions& options) {
       fs::create_directories(dir);
       ProcessSpec p;
       p.name = "case" + std::to_string(c.index);
-      p.argv = {options.launch_exe, spec.scenario_path, "--out", dir, "--no-plots"};
+      // The study's folder was checked (and locked) by the parent: a case folder rerun here
+      // (a new study, or an incomplete case under --resume) replaces what it held.
+      p.argv = {options.launch_exe, spec.scenario_path, "--out", dir, "--no-plots", "--overwrite"};
       for (const auto& o : c.overrides) {
         p.argv.push_back("--set");
         p.argv.push_back(o);

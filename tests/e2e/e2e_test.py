@@ -21,7 +21,7 @@ EVENT_ONLY = "events=[{at_s: 150, kind: load_step, pu: 0.05}]"
 
 def launch(args, out, extra=(), check=True, timeout=900):
     cmd = [os.path.join(args.bin, "hpp_launch"), os.path.join(args.launch, "benchmark_wpp_ess_small.yaml"),
-           "--out", out, "--no-plots"] + list(extra)
+           "--out", out, "--no-plots", "--overwrite"] + list(extra)
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
     if check and proc.returncode != 0:
         raise AssertionError(f"{' '.join(cmd)} failed with {proc.returncode}:\n{proc.stdout}\n{proc.stderr}")
@@ -106,24 +106,24 @@ def case_bad_input(args):
     with open(bad, "w") as f:
         f.write(text.replace("p_ref_mw: 16.8", "p_ref_mv: 16.8").replace("seed: 1", "seed: 1\nsede: 2"))
     exe = os.path.join(args.bin, "hpp_launch")
-    p = subprocess.run([exe, bad, "--inprocess", "--no-plots", "--out", os.path.join(args.work, "b1")], capture_output=True, text=True)
+    p = subprocess.run([exe, bad, "--inprocess", "--no-plots", "--overwrite", "--out", os.path.join(args.work, "b1")], capture_output=True, text=True)
     expect(p.returncode == 2 and "bad.yaml:" in p.stderr and "hpp.p_ref_mw" in p.stderr and "'p_ref_mv' at line" in p.stderr,
            f"typo'd key refused with file:line and field: {p.stderr.strip()}")
     with open(bad, "w") as f:
         f.write(text.replace("seed: 1", "seed: 1\nsede: 2"))
-    p = subprocess.run([exe, bad, "--inprocess", "--no-plots", "--out", os.path.join(args.work, "b3")], capture_output=True, text=True)
+    p = subprocess.run([exe, bad, "--inprocess", "--no-plots", "--overwrite", "--out", os.path.join(args.work, "b3")], capture_output=True, text=True)
     expect(p.returncode == 2 and "bad.yaml:" in p.stderr and "sede: unknown key (did you mean 'seed'?)" in p.stderr,
            f"unknown key refused with file:line and a hint: {p.stderr.strip()}")
     p = subprocess.run([exe, os.path.join(args.work, "missing.yaml")], capture_output=True, text=True)
     expect(p.returncode != 0 and "missing.yaml" in p.stderr, f"missing file refused: {p.stderr.strip()}")
     p = subprocess.run([exe, os.path.join(args.launch, "benchmark_wpp_ess_small.yaml"), "--inprocess", "--no-plots",
-                        "--set", "grid.inertia_h_s=-4", "--out", os.path.join(args.work, "b2")], capture_output=True, text=True)
+                        "--set", "grid.inertia_h_s=-4", "--overwrite", "--out", os.path.join(args.work, "b2")], capture_output=True, text=True)
     expect(p.returncode == 2 and "grid.inertia_h_s" in p.stderr and "> 0" in p.stderr, f"out-of-range refused: {p.stderr.strip()}")
 
 
 def case_node_killed(args):
     out = os.path.join(args.work, "killed")
-    cmd = [os.path.join(args.bin, "hpp_launch"), os.path.join(args.launch, "benchmark_wpp_ess_small.yaml"), "--out", out, "--no-plots"]
+    cmd = [os.path.join(args.bin, "hpp_launch"), os.path.join(args.launch, "benchmark_wpp_ess_small.yaml"), "--out", out, "--no-plots", "--overwrite"]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     victim = None
     deadline = time.time() + 60

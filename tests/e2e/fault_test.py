@@ -30,7 +30,7 @@ def run(args, name, events=(), extra=(), inprocess=True):
     out = os.path.join(args.work, name)
     ev = "events=[" + ", ".join((STEP,) + tuple(events)) + "]"
     cmd = [os.path.join(args.bin, "hpp_launch"), os.path.join(args.launch, "benchmark_wpp_ess_small.yaml"),
-           "--out", out, "--no-plots", "--set", "duration_s=60", "--set", ev] + list(extra)
+           "--out", out, "--no-plots", "--overwrite", "--set", "duration_s=60", "--set", ev] + list(extra)
     if inprocess:
         cmd.append("--inprocess")
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=900)

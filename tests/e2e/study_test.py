@@ -27,7 +27,7 @@ SMALL = "benchmark_wpp_ess_small.yaml"
 
 def run_study(args, study, out, extra=(), check=True):
     cmd = [os.path.join(args.bin, "hpp_launch"), os.path.join(args.launch, "studies", study + ".yaml"),
-           "--base", os.path.join(args.launch, SMALL), "--inprocess", "--jobs", "2", "--out", out] + list(extra)
+           "--base", os.path.join(args.launch, SMALL), "--inprocess", "--jobs", "2", "--out", out, "--overwrite"] + list(extra)
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=1200)
     if check and proc.returncode != 0:
         raise AssertionError(f"{' '.join(cmd)} failed with {proc.returncode}:\n{proc.stdout}\n{proc.stderr}")
@@ -116,7 +116,7 @@ def case_robust_malfunction(args):
 def case_sweep_cli(args):
     out = os.path.join(args.work, "sweep")
     cmd = [os.path.join(args.bin, "hpp_launch"), os.path.join(args.launch, SMALL), "--inprocess", "--no-plots",
-           "--out", out, "--set", "duration_s=40", "--set", "events=[{at_s: 10, kind: load_step, pu: 0.05}]",
+           "--out", out, "--overwrite", "--set", "duration_s=40", "--set", "events=[{at_s: 10, kind: load_step, pu: 0.05}]",
            "--sweep", "hpp.strategy=frob,none", "--sweep", "seed=1,2"]
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     expect(proc.returncode == 0, f"sweep ran: {proc.stdout[-300:]} {proc.stderr[-300:]}")

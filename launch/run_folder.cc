@@ -1,0 +1,70 @@
+#include "launch/run_folder.h"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <array>
+#include <filesystem>
+#include <fstream>
+#include <string_view>
+
+#include "core/config/config_node.h"
+
+namespace hpp {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kLockName = ".hpp_launch.lock";
+
+// What hpp_launch writes into a run folder (a run) or a study folder (a study, a sweep).
+constexpr std::array<std::string_view, 10> kOwnEntries = {
+    "summary.json", "scenario.resolved.yaml", "record", "logs", "plots",
+    "cases", "table.csv", "table.md", "report.md", "study.json"};
+
+}  // namespace
+
+RunFolder::RunFolder(std::string dir, Earlier earlier) : dir_(std::move(dir)) {
+  std::error_code ec;
+  fs::create_directories(dir_, ec);
+  if (ec) throw ConfigError("--out " + dir_ + ": cannot create the run folder: " + ec.message());
+  const std::string lock_path = dir_ + "/" + kLockName;
+  lock_fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock_fd_ < 0) throw ConfigError("--out " + dir_ + ": cannot open " + lock_path);
+  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+    std::string owner;
+    std::getline(std::ifstream(lock_path), owner);
+    ::close(lock_fd_);
+    lock_fd_ = -1;
+    throw ConfigError("--out " + dir_ + ": the folder is in use by another hpp_launch (" +
+                      (owner.empty() ? std::string("pid unknown") : owner) + "); choose another --out");
+  }
+  const std::string me = "pid " + std::to_string(::getpid()) + "\n";
+  if (::ftruncate(lock_fd_, 0) != 0 || ::write(lock_fd_, me.data(), me.size()) < 0) {
+    // The pid is only a courtesy for the message above; the lock itself is what counts.
+  }
+  std::string found;
+  for (const auto& name : kOwnEntries) {
+    if (earlier == Earlier::kKeep) break;
+    if (!fs::exists(fs::path(dir_) / name, ec)) continue;
+    if (earlier == Earlier::kRemove) {
+      fs::remove_all(fs::path(dir_) / name, ec);
+      if (ec) throw ConfigError("--out " + dir_ + ": --overwrite cannot remove " + std::string(name) + ": " + ec.message());
+    } else {
+      found += (found.empty() ? "" : ", ") + std::string(name);
+    }
+  }
+  if (!found.empty()) {
+    ::close(lock_fd_);
+    lock_fd_ = -1;
+    throw ConfigError("--out " + dir_ + ": the folder holds an earlier run (" + found +
+                      "); choose a new --out, or pass --overwrite to replace that run");
+  }
+}
+
+RunFolder::~RunFolder() {
+  if (lock_fd_ >= 0) ::close(lock_fd_);
+}
+
+}  // namespace hpp
