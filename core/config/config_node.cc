@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <filesystem>
 #include <sstream>
+#include <unordered_map>
 #include <utility>
 
 namespace hpp {
@@ -64,13 +66,19 @@ ConfigNode::ConfigNode(YAML::Node node, std::string path, std::shared_ptr<Shared
 
 namespace {
 // Every map key must be a plain scalar ("? [a]\n: 1" is valid YAML but no setting name).
+// A key given twice in one map is an error too: YAML forbids it, and yaml-cpp would silently
+// keep the first value (`duration_s: 40` then `duration_s: 600` ran 40 s).
 void CheckKeys(const YAML::Node& n, const std::string& source) {
   if (n.IsMap()) {
+    std::unordered_map<std::string, int> seen;  // key -> line (1-based) of its first occurrence
     for (const auto& kv : n) {
-      if (!kv.first.IsScalar()) {
-        const YAML::Mark m = kv.first.Mark();
-        throw ConfigError(source + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1) +
-                          ": a key must be a plain name, not a list or map");
+      const YAML::Mark m = kv.first.Mark();
+      const std::string where = source + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+      if (!kv.first.IsScalar()) throw ConfigError(where + ": a key must be a plain name, not a list or map");
+      const auto [it, fresh] = seen.emplace(kv.first.Scalar(), m.line + 1);
+      if (!fresh) {
+        throw ConfigError(where + ": " + kv.first.Scalar() + ": key given twice in one map (first at line " +
+                          std::to_string(it->second) + ")");
       }
       CheckKeys(kv.second, source);
     }
@@ -99,6 +107,14 @@ ConfigNode ConfigNode::LoadString(const std::string& text, const std::string& so
 }
 
 ConfigNode ConfigNode::LoadFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ConfigError(path + ": is a directory, expected a YAML file");
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxFileBytes) {
+    throw ConfigError(path + ": the file has " + std::to_string(size / 1024) + " KiB; a scenario may have at most " +
+                      std::to_string(kMaxFileBytes / 1024) +
+                      " KiB (every node process parses it; yaml-cpp needs about 70 times its size in memory)");
+  }
   std::ifstream in(path);
   if (!in) throw ConfigError(path + ": cannot open file");
   std::stringstream buf;

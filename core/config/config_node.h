@@ -54,7 +54,11 @@ class ConfigNode {
   ConfigNode& operator=(ConfigNode&& other);
   ~ConfigNode() = default;
 
-  // Parses a file; syntax errors become ConfigError with file:line:col.
+  // Largest file LoadFile reads: every node process parses the scenario, and yaml-cpp took
+  // 200 MB and 1.9 s for a 3 MB series here; 1 MiB holds about 80,000 [t, value] pairs.
+  static constexpr std::uintmax_t kMaxFileBytes = 1u << 20;
+  // Parses a file; syntax errors become ConfigError with file:line:col; a directory, a missing
+  // file or one above kMaxFileBytes too (checked before reading).
   static ConfigNode LoadFile(const std::string& path);
   static ConfigNode LoadString(const std::string& text, const std::string& source_name);
 

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -48,6 +50,28 @@ TEST(ConfigNodeTest, ReadsTypedValuesAndNestedSections) {
   EXPECT_DOUBLE_EQ(events[0].Number("at_s"), 150.0);
   EXPECT_DOUBLE_EQ(events[0].Number("load_step_pu"), 0.05);
   EXPECT_NO_THROW(dut.Finish());
+}
+
+TEST(ConfigNodeTest, ADuplicateKeyIsLocatedAtItsSecondOccurrence) {
+  const std::string err = ErrorOf([] { ConfigNode::LoadString("name: d\nduration_s: 40\nduration_s: 600\n", "s.yaml"); });
+  EXPECT_THAT(err, HasSubstr("s.yaml:3:1: duration_s: key given twice in one map (first at line 2)"));
+  // Nested maps and maps inside lists are checked too; equal keys in different maps are fine.
+  EXPECT_THAT(ErrorOf([] { ConfigNode::LoadString("a:\n  x: 1\n  x: 2\n", "n.yaml"); }), HasSubstr("n.yaml:3:3: x: key given twice"));
+  EXPECT_THAT(ErrorOf([] { ConfigNode::LoadString("l:\n  - {k: 1, k: 2}\n", "l.yaml"); }), HasSubstr("l.yaml:2:12: k: key given twice"));
+  EXPECT_EQ(ErrorOf([] { ConfigNode::LoadString("a: {x: 1}\nb: {x: 2}\n", "ok.yaml"); }), "");
+}
+
+TEST(ConfigNodeTest, AFileAboveTheSizeCapIsRefusedBeforeParsing) {
+  const std::string path = ::testing::TempDir() + "/hpp_big_scenario.yaml";
+  {
+    std::ofstream f(path);
+    f << "name: big\nseries: [";
+    for (std::uintmax_t n = 0; n < ConfigNode::kMaxFileBytes / 8 + 1; ++n) f << "1.0, 2.0, ";
+    f << "0]\n";
+  }
+  EXPECT_THAT(ErrorOf([&] { ConfigNode::LoadFile(path); }), HasSubstr("a scenario may have at most 1024 KiB"));
+  EXPECT_THAT(ErrorOf([] { ConfigNode::LoadFile(::testing::TempDir()); }), HasSubstr("is a directory, expected a YAML file"));
+  std::remove(path.c_str());
 }
 
 TEST(ConfigNodeTest, OutOfRangeNamesFileLineFieldAndValue) {
