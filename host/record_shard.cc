@@ -112,6 +112,7 @@ void ShardWriter::Record(std::type_index type, const void* sample, std::int64_t 
     Append(buffer_, m, wall_ns);
     highest_stamp_ns_ = std::max<std::int64_t>(highest_stamp_ns_, m.stamp_ns());
     ++samples_;
+    WriteBufferLocked();  // in the kernel's hands now: a SIGKILL cannot lose it any more
   });
 }
 
@@ -121,6 +122,11 @@ void ShardWriter::Flush() {
 }
 
 void ShardWriter::FlushLocked() {
+  WriteBufferLocked();
+  WriteProgressLocked();
+}
+
+void ShardWriter::WriteProgressLocked() {
   if (!progress_path_.empty() && highest_stamp_ns_ != progress_written_ns_) {
     const std::string tmp = progress_path_ + ".tmp";
     if (std::FILE* f = std::fopen(tmp.c_str(), "w")) {
@@ -130,6 +136,9 @@ void ShardWriter::FlushLocked() {
       progress_written_ns_ = highest_stamp_ns_;
     }
   }
+}
+
+void ShardWriter::WriteBufferLocked() {
   if (buffer_.empty()) return;
   if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size() || std::fflush(file_) != 0) {
     if (!write_failed_) spdlog::error("record shard: write to {} failed: {}", path_, std::strerror(errno));
@@ -142,7 +151,7 @@ void ShardWriter::FlusherLoop() {
   std::unique_lock lock(mutex_);
   while (!stop_) {
     cv_.wait_for(lock, std::chrono::milliseconds(200), [this] { return stop_; });
-    FlushLocked();
+    WriteProgressLocked();
   }
 }
 
@@ -198,6 +207,25 @@ ShardReadResult ReadShard(const std::string& path, RecordSink& sink) {
     pos += kEntryHead + len;
   }
   return r;
+}
+
+namespace {
+// Keeps the highest stamp of the samples it is given.
+class HighestStamp final : public RecordSink {
+ public:
+  void Record(std::type_index type, const void* sample, std::int64_t) override {
+    VisitRecordedType(type, [&]<class T>() {
+      highest = std::max<std::int64_t>(highest.value_or(INT64_MIN), static_cast<const T*>(sample)->stamp_ns());
+    });
+  }
+  std::optional<std::int64_t> highest;
+};
+}  // namespace
+
+std::optional<std::int64_t> ShardHighestStamp(const std::string& path) {
+  HighestStamp sink;
+  ReadShard(path, sink);
+  return sink.highest;
 }
 
 }  // namespace hpp

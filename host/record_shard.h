@@ -7,15 +7,18 @@
 // File layout: the line "HPPSHARD 1\n", then one entry per sample:
 //   u8 type tag (ShardTag), u32 payload length, i64 wall_ns, payload (the message in CDR,
 //   little endian, as fastcdr writes it for the generated type).
-// All integers little endian. A background thread flushes at least every 200 ms of wall time,
-// so a killed process loses at most the samples of its last 200 ms; a truncated last entry
-// (killed mid-write) is detected and reported by the reader, never read as data.
+// All integers little endian. Every sample is handed to the kernel (write) as it is recorded,
+// so a process that dies, even by SIGKILL, loses none it has sent (one small write per sample:
+// about 75 per 20 ms tick for the 40-process plant, against hundreds of DDS wake-ups); a
+// truncated last entry (killed mid-write) is detected and reported by the reader, never read
+// as data. The progress file is rewritten at most every 200 ms by a background thread.
 
 #include <condition_variable>
 #include <cstdint>
 #include <cstdio>
 #include <functional>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <typeindex>
@@ -71,6 +74,8 @@ class ShardWriter final : public RecordSink {
 
  private:
   void FlushLocked();
+  void WriteBufferLocked();
+  void WriteProgressLocked();
   void FlusherLoop();
 
   std::string path_;
@@ -96,5 +101,9 @@ struct ShardReadResult {
 
 // Calls `sink.Record(type, sample, wall_ns)` for every complete entry of the shard at `path`.
 ShardReadResult ReadShard(const std::string& path, RecordSink& sink);
+
+// Highest sample stamp [ns] in the shard at `path`; nullopt if it holds no sample (or cannot be
+// read). The launcher finds from it where a node that died had got to.
+std::optional<std::int64_t> ShardHighestStamp(const std::string& path);
 
 }  // namespace hpp

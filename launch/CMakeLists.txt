@@ -10,7 +10,7 @@ add_library(hpp_inprocess STATIC inprocess_run.cc)
 target_link_libraries(hpp_inprocess PUBLIC hpp_record hpp_asset_node hpp_plant_node hpp_hppc_node hpp_grid_node
                       PRIVATE hpp_warnings)
 
-add_library(hpp_study STATIC run_folder.cc study.cc study_runner.cc)
+add_library(hpp_study STATIC run_folder.cc study.cc study_runner.cc unplanned_faults.cc)
 target_link_libraries(hpp_study PUBLIC hpp_record hpp_supervisor PRIVATE hpp_warnings)
 target_compile_definitions(hpp_study PRIVATE HPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -11,6 +11,7 @@
 #include <iostream>
 #include <map>
 #include <optional>
+#include <set>
 #include <thread>
 #include <string>
 #include <vector>
@@ -34,6 +35,7 @@
 #include "launch/run_summary.h"
 #include "launch/shm_cleanup.h"
 #include "launch/study_runner.h"
+#include "launch/unplanned_faults.h"
 
 namespace fs = std::filesystem;
 
@@ -134,7 +136,28 @@ struct MultiProcessOutcome {
   std::vector<std::pair<std::string, std::string>> stats_files;  // (node, --stats-out path)
   nlohmann::json process_faults = nlohmann::json::array();       // what the launcher did
   std::vector<std::string> shutdown_aborts;                      // nodes that aborted after their run
+  std::vector<hpp::UnplannedFault> unplanned;                    // launch/unplanned_faults.h
+  bool replay = false;            // lockstep: run again with unplanned.back() as a scenario kill
+  std::vector<std::string> stopped_after_end;  // finished their ticks but did not exit in time
 };
+
+// The oldest record shard among `names` (by last write): in a stalled lockstep run the node that
+// stopped sending first, i.e. the one every other waits for. Empty if none is readable.
+std::string FirstToStopSending(const std::vector<std::string>& names, const std::map<std::string, std::string>& shard_of) {
+  std::string first;
+  fs::file_time_type oldest = fs::file_time_type::max();
+  for (const auto& n : names) {
+    std::error_code ec;
+    const auto it = shard_of.find(n);
+    if (it == shard_of.end()) continue;
+    const auto t = fs::last_write_time(it->second, ec);
+    if (!ec && t < oldest) {
+      oldest = t;
+      first = n;
+    }
+  }
+  return first;
+}
 
 // A scenario kill in lockstep: the node stops at its kill time, leaves DDS (so its peers drop its
 // endpoints at once) and writes its --left-marker file; the launcher sends SIGKILL after that
@@ -144,6 +167,18 @@ constexpr auto kLeaveWait = std::chrono::seconds(60);
 // A stopped node notices the stop within a wall second (bus/stop_signal.h) and then leaves DDS;
 // after this grace the supervisor sends SIGKILL.
 constexpr auto kStopGrace = std::chrono::milliseconds(10'000);
+
+// After the grid has finished its ticks, every node gets this long to end by itself; the ones
+// still there (typically waiting for acknowledgments from a peer that died) are stopped with
+// SIGTERM and listed, so that a run always ends in bounded time.
+constexpr auto kEndGrace = std::chrono::seconds(15);
+
+// Lockstep: a node stopped (SIGSTOP) longer than this is treated as dead (SIGKILL, then as a
+// crash). Half the input grace, so that the launcher acts before its peers give up waiting.
+double FreezeGraceS(const hpp::Scenario& sc) { return std::min(10.0, 0.5 * sc.timing.grace_s); }
+
+// Unplanned faults turned into lockstep replays, at most this many per run.
+constexpr int kMaxReplays = 4;
 
 // Above this many node processes, discovery goes through a Fast DDS discovery server
 // (--discovery-server auto): with simple discovery every participant talks to every other one.
@@ -230,6 +265,15 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
   }
   std::map<std::string, hpp::ProcessSpec> sup_specs;
   for (const auto& s : specs) sup_specs[s.name] = s;
+  std::map<std::string, std::uint32_t> node_id_of;  // killable nodes (not the grid)
+  for (const auto& [id, name] : process_name) node_id_of[name] = id;
+  std::map<std::string, std::string> shard_of;      // the shard of each node's current life
+  for (const auto& s : specs) shard_of[s.name] = shard_dir + "/" + s.name + ".shard";
+  std::map<std::string, std::chrono::steady_clock::time_point> frozen_since;
+  std::map<std::string, double> freeze_killed;      // name -> seconds it was stopped before our SIGKILL
+  std::set<std::string> dead_unplanned;             // real time: died, the run goes on
+  std::optional<std::chrono::steady_clock::time_point> grid_done;  // the grid wrote its statistics
+  std::set<std::string> ended_after_end;            // SIGTERMed by the end watchdog
   for (const auto& s : specs) sup.Start(s);
   std::size_t finished = 0;
   double sim_t = 0.0;
@@ -238,6 +282,10 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
     for (auto& pf : faults) {
       if (pf.done) continue;
       const std::string& name = process_name.at(pf.fault.node_id);
+      if (dead_unplanned.count(name)) {  // real time: died before its scripted fault came
+        pf.done = true;
+        continue;
+      }
       if (pf.fault.kind == hpp::ProcessFault::Kind::kKill) {
         if (sim_t + 1e-9 < pf.fault.at.seconds()) break;  // in time order: later faults wait too
         if (lockstep) {
@@ -274,6 +322,7 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
       again.argv.insert(again.argv.end(), {"--rejoin-at", std::to_string(pf.fault.at.seconds()), "--first-seq",
                                            std::to_string(first_seq), "--participant-id",
                                            std::to_string(participant_id)});
+      shard_of[name] = again.argv[std::find(again.argv.begin(), again.argv.end(), "--record-shard") - again.argv.begin() + 1];
       const pid_t pid = sup.Start(again);
       spdlog::warn("scenario restart: '{}' (pid {}) restarts at {:.3f} s, rejoins at {:.3f} s", name, pid,
                    pf.fault.at.seconds(), r->join_at.seconds());
@@ -296,8 +345,44 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
         continue;
       }
       ++finished;
-      if (e.requested && e.signal == SIGKILL) {  // a scenario kill: expected, not a failure
+      const auto frozen = freeze_killed.find(e.name);
+      if (e.requested && e.signal == SIGKILL && frozen == freeze_killed.end()) {  // a scenario kill
         reaped_kill[e.name] = std::chrono::steady_clock::now();
+        continue;
+      }
+      const bool has_stats = fs::exists(logs + "/" + e.name + ".stats.json");
+      if (e.requested && ended_after_end.count(e.name) && has_stats) continue;  // listed in stopped_after_end
+      if (node_id_of.count(e.name) && e.signal != 0 && (frozen != freeze_killed.end() || !e.requested) &&
+          !(e.signal == SIGABRT && has_stats)) {
+        // Died of a signal nobody scripted (or frozen past the grace and killed by us).
+        hpp::UnplannedFault f;
+        f.node = e.name;
+        f.pid = e.pid;
+        f.detected_wall_s = WallSeconds(t0);
+        f.sim_at_detection_s = sim_t;
+        if (frozen != freeze_killed.end()) {
+          f.kind = "freeze";
+          f.frozen_for_s = frozen->second;
+          f.how = "stopped (SIGSTOP) for " + std::to_string(frozen->second) + " s, then killed by the launcher";
+        } else {
+          f.kind = "crash";
+          f.how = hpp::DescribeExit(e.exit_code, e.signal);
+        }
+        const std::uint32_t id = node_id_of.at(e.name);
+        f.died_at = hpp::DeathStamp(topo.ScheduleOf(id), hpp::ShardHighestStamp(shard_of.at(e.name)), hpp::kZeroTime);
+        if (*f.died_at >= sc.timing.duration) {
+          f.effect = "none: the node had sent everything of its run";
+        } else if (lockstep) {
+          f.effect = "lockstep: every peer waits at " + f.died_at->ToString() + "; the run starts again with a kill of '" +
+                     e.name + "' at that time (scenario.resolved.yaml)";
+          outcome.replay = true;
+        } else {
+          f.effect = "real time: the run goes on without it from " + f.died_at->ToString();
+          dead_unplanned.insert(e.name);
+        }
+        spdlog::warn("unplanned fault: '{}' (pid {}) {} at sim {:.3f} s; {}", f.node, f.pid, f.how, sim_t, f.effect);
+        outcome.unplanned.push_back(f);
+        if (outcome.replay) break;
         continue;
       }
       // Fast DDS 2.9 sometimes aborts in participant deletion at the very end
@@ -317,16 +402,69 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
         outcome.failure = "node '" + e.name + "' (pid " + std::to_string(e.pid) + ") ended with " +
                           hpp::DescribeExit(e.exit_code, e.signal) + (why.empty() ? "" : ": " + why) + "; see " +
                           logs + "/" + e.name + ".log";
+        if (e.exit_code == 3) {  // gave up waiting: name the node the run waited for
+          std::vector<std::string> others;
+          for (const auto& n : sup.Running()) {
+            if (n != "discovery") others.push_back(n);
+          }
+          others.push_back(e.name);
+          const std::string first = FirstToStopSending(others, shard_of);
+          if (!first.empty() && first != e.name) {
+            outcome.failure += "; the first node to stop sending was '" + first + "'";
+          }
+        }
       }
     }
-    if (!outcome.ok) break;
+    if (!outcome.ok || outcome.replay) break;
+    // Freeze watchdog: a node stopped by SIGSTOP (or a debugger) is a fault too.
+    for (const auto& name : sup.Running()) {
+      if (name == "discovery") continue;
+      const char state = hpp::ProcessState(sup.Pid(name));
+      const bool stopped = state == 'T' || state == 't';
+      const auto since = frozen_since.find(name);
+      if (stopped && since == frozen_since.end()) {
+        frozen_since[name] = std::chrono::steady_clock::now();
+        spdlog::warn("'{}' (pid {}) is stopped (state {}) at sim {:.3f} s", name, sup.Pid(name), state, sim_t);
+      } else if (stopped && lockstep && node_id_of.count(name) && !freeze_killed.count(name) &&
+                 WallSeconds(since->second) > FreezeGraceS(sc)) {
+        freeze_killed[name] = WallSeconds(since->second);
+        spdlog::warn("'{}' stopped for {:.1f} s (freeze grace {:.1f} s): killed, handled as a crash", name,
+                     WallSeconds(since->second), FreezeGraceS(sc));
+        sup.Kill(name, SIGKILL);
+      } else if (!stopped && since != frozen_since.end()) {
+        hpp::UnplannedFault f;
+        f.node = name;
+        f.kind = "freeze";
+        f.pid = sup.Pid(name);
+        f.frozen_for_s = WallSeconds(since->second);
+        f.how = "stopped (SIGSTOP) for " + std::to_string(f.frozen_for_s) + " s, then resumed";
+        f.detected_wall_s = std::chrono::duration<double>(since->second - t0).count();
+        f.sim_at_detection_s = sim_t;
+        f.effect = lockstep ? "none on the record: lockstep waited for it"
+                            : "real time: its ticks during the freeze ran late, at once after it (see overruns)";
+        spdlog::warn("unplanned fault: '{}' {}; {}", name, f.how, f.effect);
+        outcome.unplanned.push_back(f);
+        frozen_since.erase(since);
+      }
+    }
+    // End watchdog: nobody may keep the run from ending (kEndGrace).
+    if (!grid_done && fs::exists(logs + "/grid.stats.json")) grid_done = std::chrono::steady_clock::now();
+    if (grid_done && std::chrono::steady_clock::now() - *grid_done > kEndGrace) {
+      for (const auto& name : sup.Running()) {
+        if (name == "discovery" || ended_after_end.count(name)) continue;
+        spdlog::warn("'{}' still running {} s after the grid finished: stopped", name, kEndGrace.count());
+        ended_after_end.insert(name);
+        outcome.stopped_after_end.push_back(name);
+        sup.Kill(name, SIGTERM);
+      }
+    }
     sim_t = ReadProgress(progress_file, sim_t);
     progress.Update(sim_t, WallSeconds(t0));
     std::this_thread::sleep_for(100ms);
   }
   if (use_server) sup.Stop("discovery", std::chrono::milliseconds(2000));
-  if (!outcome.ok) {
-    spdlog::error("{}", outcome.failure);
+  if (!outcome.ok || outcome.replay) {
+    if (!outcome.ok) spdlog::error("{}", outcome.failure);
     // Every node stops at its next tick on SIGTERM (bus/stop_signal.h), flushes its shard,
     // writes its statistics and leaves DDS; the record is merged from what they wrote.
     sup.StopAll(kStopGrace);
@@ -480,7 +618,62 @@ int main(int argc, char** argv) {
     }
   } else {
     const int d = domain ? *domain : static_cast<int>(1 + ::getpid() % hpp::kMaxDomainId);
-    const auto outcome = RunMultiProcess(*sc, resolved, out_dir, BinDir(argv[0]), d, discovery_mode, progress);
+    MultiProcessOutcome outcome = RunMultiProcess(*sc, resolved, out_dir, BinDir(argv[0]), d, discovery_mode, progress);
+    std::vector<hpp::UnplannedFault> unplanned = outcome.unplanned;
+    // Lockstep: an unplanned death becomes a scenario kill and the run starts again
+    // (launch/unplanned_faults.h); the attempts' logs are kept under attempts/<n>/.
+    int replays = 0;
+    while (outcome.replay && replays < kMaxReplays && !hpp::StopRequested()) {
+      ++replays;
+      const hpp::UnplannedFault& f = outcome.unplanned.back();
+      const std::string keep = out_dir + "/attempts/" + std::to_string(replays);
+      std::error_code ec;
+      fs::create_directories(keep, ec);
+      fs::rename(out_dir + "/logs", keep + "/logs", ec);
+      fs::remove_all(out_dir + "/record", ec);
+      try {
+        const std::string amended = hpp::AddKillEvent(sc->resolved_yaml, f.node, *f.died_at);
+        {
+          std::ofstream file(resolved);
+          file << "# Resolved from " << scenario_path << " with " << overrides.size() << " override(s)\n"
+               << "# The last kill event of '" << f.node << "' is an unplanned fault of the run (" << f.how
+               << "), replayed; see summary.json unplanned_faults\n"
+               << amended << "\n";
+        }
+        sc.emplace(hpp::LoadScenario(resolved, {}));
+      } catch (const std::exception& e) {
+        outcome.ok = false;
+        outcome.failure = "unplanned fault of '" + f.node + "' (" + f.how + ") at " + f.died_at->ToString() +
+                          " cannot be replayed as a scenario kill: " + e.what();
+        break;
+      }
+      spdlog::warn("replay {}: running again with a kill of '{}' at {}", replays, f.node, f.died_at->ToString());
+      outcome = RunMultiProcess(*sc, resolved, out_dir, BinDir(argv[0]), d, discovery_mode, progress);
+      unplanned.insert(unplanned.end(), outcome.unplanned.begin(), outcome.unplanned.end());
+    }
+    if (outcome.replay && outcome.ok) {
+      outcome.ok = false;
+      outcome.failure = "more than " + std::to_string(kMaxReplays) + " unplanned faults: not replayed again";
+    }
+    if (sc->timing.mode == hpp::TimeModeSpec::kRealTime) {
+      // Real time: the nodes that died stay dead; the record is checked against the scenario
+      // with their kills (so their missing samples after the death are no loss of the record).
+      std::string yaml = sc->resolved_yaml, notes;
+      for (const auto& f : unplanned) {
+        if (!f.died_at || *f.died_at >= sc->timing.duration || f.effect.rfind("real time: the run goes on", 0) != 0) continue;
+        yaml = hpp::AddKillEvent(yaml, f.node, *f.died_at);
+        notes += "# A kill event of '" + f.node + "' is an unplanned fault of the run (" + f.how + ")\n";
+      }
+      if (!notes.empty()) {
+        try {
+          std::ofstream(resolved) << "# Resolved from " << scenario_path << " with " << overrides.size()
+                                  << " override(s)\n" << notes << yaml << "\n";
+          sc.emplace(hpp::LoadScenario(resolved, {}));
+        } catch (const std::exception& e) {
+          spdlog::error("record: cannot add the unplanned faults to the scenario: {}", e.what());
+        }
+      }
+    }
     ok = outcome.ok;
     failure = outcome.failure;
     try {
@@ -493,10 +686,15 @@ int main(int argc, char** argv) {
     summary["processes"] = outcome.processes;
     summary["process_faults_executed"] = outcome.process_faults;
     summary["shutdown_aborts"] = outcome.shutdown_aborts;
+    summary["unplanned_faults"] = nlohmann::json::array();
+    for (const auto& f : unplanned) summary["unplanned_faults"].push_back(hpp::ToJson(f));
+    summary["lockstep_replays"] = replays;
+    summary["stopped_after_end"] = outcome.stopped_after_end;
     summary["domain_id"] = d;
     hpp::AddToSummary(summary, hpp::MergeNodeStatsFiles(outcome.stats_files));
     // Killed processes leave their shared-memory files behind: remove every zombie now.
-    const hpp::ShmCleanupResult shm = hpp::RemoveZombieShmFiles();
+    const hpp::ShmCleanupResult shm =
+        hpp::RemoveZombieShmFiles("/dev/shm", std::chrono::seconds(10), hpp::DomainPortRange(d));
     summary["shm_zombies_removed"] = {{"segments", shm.segments}, {"ports", shm.ports}};
     if (shm.segments + shm.ports > 0) {
       spdlog::info("removed {} zombie shared-memory segment(s) and {} port(s) of killed processes", shm.segments,
@@ -536,6 +734,11 @@ int main(int argc, char** argv) {
   if (!complete) {
     std::fprintf(stderr, "hpp_launch: the record is incomplete (see summary.json 'record')\n");
     return 4;
+  }
+  if (summary.contains("unplanned_faults") && !summary["unplanned_faults"].empty()) {
+    std::fprintf(stderr, "hpp_launch: the run completed with %zu unplanned fault(s) (summary.json 'unplanned_faults')\n",
+                 summary["unplanned_faults"].size());
+    return 5;
   }
   const std::uint64_t missed = summary.contains("missed_in_transport") ? summary["missed_in_transport"].value("total", 0ull) : 0ull;
   if (missed > 0) {

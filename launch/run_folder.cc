@@ -19,8 +19,8 @@ namespace fs = std::filesystem;
 constexpr const char* kLockName = ".hpp_launch.lock";
 
 // What hpp_launch writes into a run folder (a run) or a study folder (a study, a sweep).
-constexpr std::array<std::string_view, 10> kOwnEntries = {
-    "summary.json", "scenario.resolved.yaml", "record", "logs", "plots",
+constexpr std::array<std::string_view, 11> kOwnEntries = {
+    "summary.json", "scenario.resolved.yaml", "record", "logs", "plots", "attempts",
     "cases", "table.csv", "table.md", "report.md", "study.json"};
 
 }  // namespace

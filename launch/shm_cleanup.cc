@@ -22,7 +22,7 @@ bool Locked(const std::string& path) {
 
 }  // namespace
 
-ShmCleanupResult RemoveZombieShmFiles(const std::string& dir, std::chrono::seconds min_age) {
+ShmCleanupResult RemoveZombieShmFiles(const std::string& dir, std::chrono::seconds min_age, std::pair<int, int> own_ports) {
   namespace fs = std::filesystem;
   static const std::regex segment_lock("fastrtps_[0-9a-f]{16}_el");
   static const std::regex port_lock("fastrtps_port[0-9]{1,5}_el");
@@ -48,7 +48,20 @@ ShmCleanupResult RemoveZombieShmFiles(const std::string& dir, std::chrono::secon
     if (port) fs::remove(dir + "/sem." + base + "_mutex", ec);
     ++(segment ? r.segments : r.ports);
   }
+  // Ports of the run's own domain left without a lock file.
+  static const std::regex port_file("fastrtps_port([0-9]{1,5})");
+  for (const auto& name : locks) {
+    std::smatch m;
+    if (!std::regex_match(name, m, port_file)) continue;
+    const int number = std::stoi(m[1].str());
+    if (number < own_ports.first || number > own_ports.second || fs::exists(dir + "/" + name + "_el", ec)) continue;
+    fs::remove(dir + "/" + name, ec);
+    fs::remove(dir + "/sem." + name + "_mutex", ec);
+    ++r.ports;
+  }
   return r;
 }
+
+std::pair<int, int> DomainPortRange(int domain) { return {7400 + 250 * domain, 7400 + 250 * (domain + 1) - 1}; }
 
 }  // namespace hpp

@@ -11,6 +11,7 @@
 // after a run comes from processes that were killed.
 #include <chrono>
 #include <string>
+#include <utility>
 
 namespace hpp {
 
@@ -23,7 +24,16 @@ struct ShmCleanupResult {
 // Scans `dir` (default /dev/shm) and removes every zombie segment and port with its lock and
 // semaphore files, if its lock file is older than `min_age` (a process of another run may be
 // creating one right now). Never throws; files that vanish meanwhile are ignored.
+//
+// `own_ports` [first, last]: the port numbers of the run that just ended (Fast DDS numbers the
+// shared-memory ports of domain d like its UDP ports, 7400 + 250 d + ...). A port of that range
+// whose lock file is gone is removed too: participants that leave while a killed peer still
+// maps their port leave the port file and its semaphore behind without a lock file.
 ShmCleanupResult RemoveZombieShmFiles(const std::string& dir = "/dev/shm",
-                                      std::chrono::seconds min_age = std::chrono::seconds(10));
+                                      std::chrono::seconds min_age = std::chrono::seconds(10),
+                                      std::pair<int, int> own_ports = {-1, -2});
+
+// Ports of DDS domain `domain` (Fast DDS: 7400 + 250 domain up to the next domain's).
+std::pair<int, int> DomainPortRange(int domain);
 
 }  // namespace hpp

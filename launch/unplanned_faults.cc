@@ -1,0 +1,61 @@
+#include "launch/unplanned_faults.h"
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+namespace hpp {
+
+nlohmann::json ToJson(const UnplannedFault& f) {
+  nlohmann::json j = {{"node", f.node},
+                      {"kind", f.kind},
+                      {"how", f.how},
+                      {"pid", f.pid},
+                      {"detected_wall_s", f.detected_wall_s},
+                      {"sim_at_detection_s", f.sim_at_detection_s},
+                      {"effect", f.effect}};
+  j["died_at_s"] = f.died_at ? nlohmann::json(f.died_at->seconds()) : nlohmann::json(nullptr);
+  if (f.kind == "freeze") j["frozen_for_s"] = f.frozen_for_s;
+  return j;
+}
+
+SimTime DeathStamp(const NodeSchedule& schedule, std::optional<std::int64_t> highest_stamp_ns, SimTime from) {
+  if (!highest_stamp_ns) return schedule.NextTickAtOrAfter(from);
+  return schedule.NextTickAtOrAfter(SimTime::FromNanoseconds(*highest_stamp_ns + 1));
+}
+
+std::string AddKillEvent(const std::string& yaml, const std::string& node, SimTime at) {
+  YAML::Node root = YAML::Load(yaml);
+  YAML::Node event(YAML::NodeType::Map);
+  char at_text[40];
+  // Whole nanoseconds, as SimTime holds them (FromSeconds rounds to the nearest ns).
+  std::snprintf(at_text, sizeof at_text, "%lld.%09lld", static_cast<long long>(at.ns() / 1'000'000'000),
+                static_cast<long long>(at.ns() % 1'000'000'000));
+  event["at_s"] = YAML::Load(at_text);
+  event["kind"] = "kill";
+  event["node"] = node;
+  event.SetStyle(YAML::EmitterStyle::Flow);
+  YAML::Node events = root["events"];
+  if (!events || events.IsNull()) {
+    root["events"] = YAML::Node(YAML::NodeType::Sequence);
+    events = root["events"];
+  }
+  events.push_back(event);
+  YAML::Emitter out;
+  out << root;
+  return out.c_str();
+}
+
+char ProcessState(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string text;
+  if (!std::getline(in, text)) return 0;
+  // "pid (comm) S ...": comm may hold spaces and parentheses, the state follows the last ')'.
+  const auto close = text.rfind(')');
+  if (close == std::string::npos || close + 2 >= text.size()) return 0;
+  return text[close + 2];
+}
+
+}  // namespace hpp
