@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/physics/random.h"
+#include "host/fc_messages.h"
 
 namespace hpp {
 namespace {
@@ -71,9 +72,9 @@ std::vector<const ReaderBase*> AssetNode::gated_inputs() const {
 
 AssetFcSettings AssetNode::SettingsFrom(const msg::AssetReference& ref) const {
   AssetFcSettings s = controller_.fc().settings();
-  s.reserve_up = {ref.reserve_up().ffr_mw(), ref.reserve_up().fcr_mw(), ref.reserve_up().frr_mw()};
-  s.reserve_down = {ref.reserve_down().ffr_mw(), ref.reserve_down().fcr_mw(), ref.reserve_down().frr_mw()};
-  s.t_ffr = {ref.t_ffr().rise_s(), ref.t_ffr().duration_s(), ref.t_ffr().fall_s()};
+  s.reserve_up = FromMsg(ref.reserve_up());
+  s.reserve_down = FromMsg(ref.reserve_down());
+  s.t_ffr = FromMsg(ref.t_ffr());
   s.ffr_deadband_hz = ref.db_ffr_hz();
   s.fcr_deadband_hz = ref.db_fcr_hz();
   if (ref.r_fcr_pu() > 0.0) {
@@ -88,16 +89,7 @@ void AssetNode::ApplyReference(const msg::AssetReference& ref) {
   setpoint_mw_ = ref.p_ref_mw();
   new_setpoint_ = true;
   const AssetFcSettings next = SettingsFrom(ref);
-  const AssetFcSettings& now = controller_.fc().settings();
-  const bool changed = next.reserve_up.ffr_mw != now.reserve_up.ffr_mw ||
-                       next.reserve_up.fcr_mw != now.reserve_up.fcr_mw ||
-                       next.reserve_up.frr_mw != now.reserve_up.frr_mw ||
-                       next.reserve_down.ffr_mw != now.reserve_down.ffr_mw ||
-                       next.reserve_down.fcr_mw != now.reserve_down.fcr_mw ||
-                       next.t_ffr.rise_s != now.t_ffr.rise_s || next.t_ffr.duration_s != now.t_ffr.duration_s ||
-                       next.t_ffr.fall_s != now.t_ffr.fall_s || next.ffr_deadband_hz != now.ffr_deadband_hz ||
-                       next.fcr_deadband_hz != now.fcr_deadband_hz || next.fcr_droop_pu != now.fcr_droop_pu;
-  if (changed) controller_.ReplaceFcSettings(next);
+  if (next != controller_.fc().settings()) controller_.ReplaceFcSettings(next);
 }
 
 void AssetNode::ApplyFaults(SimTime t) {

@@ -2,19 +2,9 @@
 
 #include "core/control/fcr_droop.h"
 #include "host/controller_config.h"
+#include "host/fc_messages.h"
 
 namespace hpp {
-namespace {
-
-msg::ReserveVector ToMsg(const Reserve& r) {
-  msg::ReserveVector m;
-  m.ffr_mw(r.ffr_mw);
-  m.fcr_mw(r.fcr_mw);
-  m.frr_mw(r.frr_mw);
-  return m;
-}
-
-}  // namespace
 
 HppcNode::HppcNode(const Scenario& sc, const OperatingPoint& start, Bus& bus)
     : scenario_(sc),
@@ -61,10 +51,7 @@ void HppcNode::Tick(SimTime t) {
   const auto& reports = plants_in_->Take(t);
   for (PlantId p : topology_.plants) {
     if (const auto* r = LatestOf(reports, PlantEntityId(p))) {
-      auto& c = capability_[static_cast<std::size_t>(p)];
-      c.present = true;
-      c.p_available_mw = r->p_available_mw();
-      c.p_charge_max_mw = std::max(0.0, -r->p_min_mw());
+      capability_[static_cast<std::size_t>(p)] = PowerCapability{r->p_available_mw(), std::max(0.0, -r->p_min_mw())};
       held_ref_mw_[static_cast<std::size_t>(p)] = r->p_ref_mw();
     }
   }

@@ -43,7 +43,7 @@ class HppcNode final : public EmulatorNode {
   Topology topology_;
   HppController controller_;
   HppControllerState state_;
-  std::array<PlantCapability, kPlantCount> capability_{};
+  PlantCapabilities capability_{};
   std::array<double, kPlantCount> held_ref_mw_{};  // per plant, as its measurement reports
   bool rejoin_pending_ = false;
   double y_m_mw_ = 0.0;

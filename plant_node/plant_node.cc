@@ -2,19 +2,31 @@
 
 #include "core/control/fcr_droop.h"
 #include "host/controller_config.h"
+#include "host/fc_messages.h"
 
 namespace hpp {
 namespace {
 
-msg::ReserveVector ToMsg(const Reserve& r) {
-  msg::ReserveVector m;
-  m.ffr_mw(r.ffr_mw);
-  m.fcr_mw(r.fcr_mw);
-  m.frr_mw(r.frr_mw);
-  return m;
-}
+// The FC settings of a plant reference that reach the assets' frequency controllers, and so
+// the model-based estimator's copies of them. FRR is left out on purpose: no asset FC acts on
+// it, and the HPPC lowers the FRR reserve continuously while FRR is activated, which must not
+// restart the estimator. Defaulted equality: every other field counts.
+struct ReferenceFcSettings {
+  Reserve up;
+  Reserve down;
+  FfrTiming t_ffr;
+  double db_ffr_hz = 0.0;
+  double db_fcr_hz = 0.0;
+  friend bool operator==(const ReferenceFcSettings&, const ReferenceFcSettings&) = default;
+};
 
-Reserve FromMsg(const msg::ReserveVector& m) { return {m.ffr_mw(), m.fcr_mw(), m.frr_mw()}; }
+ReferenceFcSettings FcSettingsOf(const msg::PlantReference& r) {
+  ReferenceFcSettings s{FromMsg(r.reserve_up()), FromMsg(r.reserve_down()), FromMsg(r.t_ffr()), r.db_ffr_hz(),
+                        r.db_fcr_hz()};
+  s.up.frr_mw = 0.0;
+  s.down.frr_mw = 0.0;
+  return s;
+}
 
 }  // namespace
 
@@ -25,11 +37,7 @@ msg::PlantReference InitialPlantReference(const Scenario& sc, const OperatingPoi
   r.p_ref_mw(d.p_ref_mw);
   r.reserve_up(ToMsg(d.up));
   r.reserve_down(ToMsg(d.down));
-  msg::FfrTiming t;
-  t.rise_s(sc.fc.ffr_rise_s);
-  t.duration_s(sc.fc.ffr_duration_s);
-  t.fall_s(sc.fc.ffr_fall_s);
-  r.t_ffr(t);
+  r.t_ffr(ToMsg(FfrTiming{sc.fc.ffr_rise_s, sc.fc.ffr_duration_s, sc.fc.ffr_fall_s}));
   r.db_ffr_hz(sc.fc.ffr_deadband_hz);
   r.db_fcr_hz(sc.fc.fcr_deadband_hz);
   const double rating = sc.PlantRatingMw(plant);
@@ -101,7 +109,7 @@ AssetFcSettings PlantNode::SettingsForAsset(std::size_t i) const {
   s.fcr_full_activation_hz = scenario_.fc.fcr_full_activation_hz;
   s.reserve_up = dispatch_[i].reserve_up;
   s.reserve_down = dispatch_[i].reserve_down;
-  s.t_ffr = {reference_.t_ffr().rise_s(), reference_.t_ffr().duration_s(), reference_.t_ffr().fall_s()};
+  s.t_ffr = FromMsg(reference_.t_ffr());
   s.ffr_deadband_hz = reference_.db_ffr_hz();
   s.fcr_deadband_hz = reference_.db_fcr_hz();
   if (scenario_.hpp.architecture == Architecture::kCentralized) {
@@ -135,11 +143,7 @@ void PlantNode::Tick(SimTime t) {
   }
   bool settings_changed = false;
   if (const auto* r = LatestOf(reference_in_->Take(t), id())) {
-    settings_changed = r->reserve_up().ffr_mw() != reference_.reserve_up().ffr_mw() ||
-                       r->reserve_up().fcr_mw() != reference_.reserve_up().fcr_mw() ||
-                       r->reserve_down().ffr_mw() != reference_.reserve_down().ffr_mw() ||
-                       r->reserve_down().fcr_mw() != reference_.reserve_down().fcr_mw() ||
-                       r->db_ffr_hz() != reference_.db_ffr_hz() || r->db_fcr_hz() != reference_.db_fcr_hz();
+    settings_changed = FcSettingsOf(*r) != FcSettingsOf(reference_);
     reference_ = *r;
   }
 
@@ -176,9 +180,8 @@ void PlantNode::Tick(SimTime t) {
     r.id(assets_[i].id);
     r.p_ref_mw(d.p_setpoint_mw);
     const bool central = scenario_.hpp.architecture == Architecture::kCentralized;
-    r.reserve_up(central ? msg::ReserveVector{} : ToMsg({d.reserve_up.ffr_mw, d.reserve_up.fcr_mw, d.reserve_up.frr_mw}));
-    r.reserve_down(central ? msg::ReserveVector{}
-                           : ToMsg({d.reserve_down.ffr_mw, d.reserve_down.fcr_mw, d.reserve_down.frr_mw}));
+    r.reserve_up(ToMsg(central ? Reserve{} : d.reserve_up));
+    r.reserve_down(ToMsg(central ? Reserve{} : d.reserve_down));
     r.t_ffr(reference_.t_ffr());
     r.db_ffr_hz(reference_.db_ffr_hz());
     r.db_fcr_hz(reference_.db_fcr_hz());

@@ -60,7 +60,7 @@ class PlantNode final : public EmulatorNode {
   msg::PlantReference reference_;                 // latest from the HPPC
   double y_m_mw_ = 0.0;
   double f_poc_hz_ = 50.0;
-  std::vector<AssetCapability> capability_;
+  std::vector<PowerCapability> capability_;
   std::vector<double> held_setpoint_mw_;  // per asset, as its measurement reports
   bool rejoin_pending_ = false;
   std::vector<AssetDispatch> dispatch_;

@@ -11,7 +11,7 @@ namespace {
 
 constexpr const char* kBlock = "AssetFc";
 
-void CheckReserve(const char* name, const ReserveVectorMw& r) {
+void CheckReserve(const char* name, const Reserve& r) {
   const std::string base(name);
   for (const auto& [field, value] :
        {std::pair{".ffr_mw", r.ffr_mw}, std::pair{".fcr_mw", r.fcr_mw},

@@ -29,21 +29,16 @@
 
 #include "core/control/fcr_droop.h"
 #include "core/control/ffr_trapezoid.h"
+#include "core/control/reserve.h"
 
 namespace hpp {
-
-// One reserve vector of eqs. (4)–(6), MW, all ≥ 0.
-struct ReserveVectorMw {
-  double ffr_mw = 0.0;
-  double fcr_mw = 0.0;
-  double frr_mw = 0.0;
-};
 
 // T_FFR of eqs. (4)–(6), seconds, all ≥ 0.
 struct FfrTiming {
   double rise_s = 1.0;
   double duration_s = 5.0;
   double fall_s = 5.0;
+  friend bool operator==(const FfrTiming&, const FfrTiming&) = default;
 };
 
 struct AssetFcSettings {
@@ -53,8 +48,8 @@ struct AssetFcSettings {
   double ffr_rearm_s = 900.0;   // FFR re-arm time from activation (Nordic 15 min)
   double fcr_full_activation_hz = 49.5;  // used only when fcr_droop_pu is unset
   // Settings of eqs. (4)–(6).
-  ReserveVectorMw reserve_up;    // P+_i
-  ReserveVectorMw reserve_down;  // P−_i
+  Reserve reserve_up;    // P+_i (reserve.h; all ≥ 0)
+  Reserve reserve_down;  // P−_i
   FfrTiming t_ffr;               // T_FFR
   double ffr_deadband_hz = 0.3;  // DB_FFR
   double fcr_deadband_hz = 0.1;  // DB_FCR
@@ -62,6 +57,8 @@ struct AssetFcSettings {
   bool malfunction = false;      // true: P_d = 0 (unknown FC malfunction)
   // Throws std::invalid_argument naming the bad parameter and its value.
   void Validate() const;
+  // Member-wise: a new field takes part in every "settings changed" check without more code.
+  friend bool operator==(const AssetFcSettings&, const AssetFcSettings&) = default;
 };
 
 struct AssetFcState {

@@ -141,9 +141,9 @@ HppControllerOutput HppController::Step(HppControllerState& state, const HppCont
     // Physical range of the plants, then what the dispatcher can actually place.
     double hi = 0.0, lo = 0.0;
     for (std::size_t i = 0; i < kPlantCount; ++i) {
-      if (!in.capability[i].present) continue;
-      hi += in.capability[i].p_available_mw;
-      if (i == kEss) lo -= in.capability[i].p_charge_max_mw;
+      if (!in.capability[i]) continue;
+      hi += in.capability[i]->p_available_mw;
+      if (i == kEss) lo -= in.capability[i]->p_charge_max_mw;
     }
     lo = std::min(lo, hi);
     const double u_try = std::clamp(pi_.params().kp * out.error_mw + state.pi.integral, lo, hi);

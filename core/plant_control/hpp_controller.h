@@ -101,7 +101,7 @@ struct HppControllerInput {
   bool agc_active = false;      // FRR follows P_FRR_set only while set; else ramps to 0
   double y_m_mw = 0.0;          // HPP PoC meter
   double f_hz = 50.0;           // HPP PoC frequency (centralized mode)
-  std::array<PlantCapability, kPlantCount> capability{};
+  PlantCapabilities capability{};  // nullopt: plant not in the scenario
   double y_d_model_mw = 0.0;    // kModelBased: sum of the plants' model-based estimates
 };
 

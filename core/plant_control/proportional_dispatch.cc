@@ -10,13 +10,13 @@ namespace {
 
 double Clean(double v) { return std::isfinite(v) && v > 0.0 ? v : 0.0; }
 
-double UpWeight(const AssetCapability& a) { return Clean(a.p_available_mw); }
-double ChargeWeight(const AssetCapability& a) { return Clean(a.p_charge_max_mw); }
-double DownWeight(const AssetCapability& a) { return UpWeight(a) + ChargeWeight(a); }
+double UpWeight(const PowerCapability& a) { return Clean(a.p_available_mw); }
+double ChargeWeight(const PowerCapability& a) { return Clean(a.p_charge_max_mw); }
+double DownWeight(const PowerCapability& a) { return UpWeight(a) + ChargeWeight(a); }
 
 // Splits `total` with the weights weight(assets[i]) and writes each share through `put`.
 template <typename WeightFn, typename PutFn>
-void Split(double total, std::span<const AssetCapability> assets, WeightFn weight, PutFn put) {
+void Split(double total, std::span<const PowerCapability> assets, WeightFn weight, PutFn put) {
   const std::size_t n = assets.size();
   double sum_w = 0.0;
   std::size_t last = n;  // last asset with a nonzero weight
@@ -50,7 +50,7 @@ void CheckFinite(double v, const char* name) {
 }  // namespace
 
 void DispatchProportional(double u_mw, const Reserve& reserve_up, const Reserve& reserve_down,
-                          std::span<const AssetCapability> assets, std::span<AssetDispatch> out) {
+                          std::span<const PowerCapability> assets, std::span<AssetDispatch> out) {
   if (out.size() != assets.size()) {
     throw std::invalid_argument("DispatchProportional: out.size() must equal assets.size(), got " +
                                 std::to_string(out.size()) + " and " + std::to_string(assets.size()));

@@ -25,20 +25,15 @@
 
 namespace hpp {
 
-struct AssetCapability {
-  double p_available_mw = 0.0;   // upward: what the asset can deliver now
-  double p_charge_max_mw = 0.0;  // ESS: charging capability (≥ 0); renewables 0
-};
-
 struct AssetDispatch {
   double p_setpoint_mw = 0.0;  // P*_i
-  ReserveVectorMw reserve_up;  // P+_i
-  ReserveVectorMw reserve_down;  // P−_i
+  Reserve reserve_up;    // P+_i
+  Reserve reserve_down;  // P−_i
 };
 
 // Writes out[i] for every asset; throws std::invalid_argument if out.size() != assets.size()
 // or if u_mw or a reserve is not finite.
 void DispatchProportional(double u_mw, const Reserve& reserve_up, const Reserve& reserve_down,
-                          std::span<const AssetCapability> assets, std::span<AssetDispatch> out);
+                          std::span<const PowerCapability> assets, std::span<AssetDispatch> out);
 
 }  // namespace hpp

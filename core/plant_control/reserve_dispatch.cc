@@ -34,17 +34,6 @@ const char* PlantName(PlantId id) {
   return "?";
 }
 
-double& Reserve::operator[](Product p) {
-  switch (p) {
-    case Product::kFfr: return ffr_mw;
-    case Product::kFcr: return fcr_mw;
-    case Product::kFrr: return frr_mw;
-  }
-  throw std::out_of_range("Reserve: bad product");
-}
-
-double Reserve::operator[](Product p) const { return const_cast<Reserve&>(*this)[p]; }
-
 void ReserveDispatchParams::Validate() const {
   for (const auto* lists : {&up_priority, &down_priority}) {
     for (std::size_t p = 0; p < kProductCount; ++p) {
@@ -74,14 +63,19 @@ ReserveDispatcher::ReserveDispatcher(const ReserveDispatchParams& params) : para
 
 HppDispatch ReserveDispatcher::Dispatch(double p_hpp_ref_mw, const Reserve& request_up,
                                         const Reserve& request_down,
-                                        const std::array<PlantCapability, kPlantCount>& cap,
+                                        const PlantCapabilities& capability,
                                         double frr_activated_mw) const {
   if (!std::isfinite(p_hpp_ref_mw) || !std::isfinite(frr_activated_mw)) {
     throw std::invalid_argument("ReserveDispatcher: p_hpp_ref_mw and frr_activated_mw must be finite");
   }
   RequireNonNegative(request_up, "request_up");
   RequireNonNegative(request_down, "request_down");
+  // An absent plant takes part with zero capability and is skipped by every rule.
+  std::array<bool, kPlantCount> present{};
+  std::array<PowerCapability, kPlantCount> cap{};
   for (std::size_t i = 0; i < kPlantCount; ++i) {
+    present[i] = capability[i].has_value();
+    cap[i] = capability[i].value_or(PowerCapability{});
     if (!(cap[i].p_available_mw >= 0.0) || !(cap[i].p_charge_max_mw >= 0.0)) {
       throw std::invalid_argument(std::string("ReserveDispatcher: capability of ") +
                                   PlantName(static_cast<PlantId>(i)) +
@@ -90,7 +84,8 @@ HppDispatch ReserveDispatcher::Dispatch(double p_hpp_ref_mw, const Reserve& requ
                                   std::to_string(cap[i].p_charge_max_mw));
     }
   }
-  const PlantCapability& ess = cap[Index(PlantId::kEss)];
+  const PowerCapability& ess = cap[Index(PlantId::kEss)];
+  const bool ess_present = present[Index(PlantId::kEss)];
 
   HppDispatch out;
   double ess_ref = 0.0;  // estimate of the ESS setpoint, refined below
@@ -102,7 +97,7 @@ HppDispatch ReserveDispatcher::Dispatch(double p_hpp_ref_mw, const Reserve& requ
       double remaining = request_up[static_cast<Product>(p)];
       for (const auto& e : params_.up_priority[p]) {
         const std::size_t i = Index(e.plant);
-        if (!cap[i].present || remaining <= 0.0) continue;
+        if (!present[i] || remaining <= 0.0) continue;
         const double headroom =
             IsRenewable(e.plant) ? cap[i].p_available_mw - used_up[i]
                                  : ess.p_available_mw - std::max(0.0, ess_ref) - used_up[i];
@@ -117,7 +112,7 @@ HppDispatch ReserveDispatcher::Dispatch(double p_hpp_ref_mw, const Reserve& requ
     double renewables_mw = 0.0;
     for (PlantId id : {PlantId::kWpp, PlantId::kSpp}) {
       auto& d = out[id];
-      d.p_ref_mw = cap[Index(id)].present ? cap[Index(id)].p_available_mw - d.up.total_mw() : 0.0;
+      d.p_ref_mw = present[Index(id)] ? cap[Index(id)].p_available_mw - d.up.total_mw() : 0.0;
       renewables_mw += d.p_ref_mw;
     }
     // Activated FRR: renewables holding FRR raise their setpoint by their share.
@@ -136,7 +131,7 @@ HppDispatch ReserveDispatcher::Dispatch(double p_hpp_ref_mw, const Reserve& requ
     }
     // The ESS balances the rest within its limits (keeping its own reserves).
     double ess_target = p_hpp_ref_mw - renewables_mw;
-    if (!ess.present) ess_target = 0.0;
+    if (!ess_present) ess_target = 0.0;
     const double ess_hi = std::max(0.0, ess.p_available_mw - out[PlantId::kEss].up.total_mw());
     // (Downward reserve is placed after the setpoints, within the headroom they leave.)
     const double new_ess_ref = std::clamp(ess_target, -ess.p_charge_max_mw, ess_hi);
@@ -144,7 +139,7 @@ HppDispatch ReserveDispatcher::Dispatch(double p_hpp_ref_mw, const Reserve& requ
     ess_ref = new_ess_ref;
     if (!converged) continue;
 
-    out[PlantId::kEss].p_ref_mw = ess.present ? ess_ref : 0.0;
+    out[PlantId::kEss].p_ref_mw = ess_present ? ess_ref : 0.0;
     double total = renewables_mw + out[PlantId::kEss].p_ref_mw;
     // Too much renewable power: curtail the renewables further, in proportion.
     if (total > p_hpp_ref_mw + 1e-9 && renewables_mw > 0.0) {
@@ -163,7 +158,7 @@ HppDispatch ReserveDispatcher::Dispatch(double p_hpp_ref_mw, const Reserve& requ
       double remaining = request_down[static_cast<Product>(p)];
       for (const auto& e : params_.down_priority[p]) {
         const std::size_t i = Index(e.plant);
-        if (!cap[i].present || remaining <= 0.0) continue;
+        if (!present[i] || remaining <= 0.0) continue;
         const double floor_mw = IsRenewable(e.plant) ? 0.0 : -ess.p_charge_max_mw;
         const double headroom = out.plant[i].p_ref_mw - floor_mw - used_down[i];
         const double give = std::clamp(std::min(remaining, e.cap_mw), 0.0, std::max(0.0, headroom));

@@ -27,8 +27,11 @@
 #include <array>
 #include <cstddef>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "core/control/reserve.h"
 
 namespace hpp {
 
@@ -36,24 +39,13 @@ enum class PlantId : std::size_t { kWpp = 0, kSpp = 1, kEss = 2 };
 inline constexpr std::size_t kPlantCount = 3;
 const char* PlantName(PlantId id);  // "WPP", "SPP", "ESS"
 
-enum class Product : std::size_t { kFfr = 0, kFcr = 1, kFrr = 2 };
-inline constexpr std::size_t kProductCount = 3;
-
-// Reserve per product in MW (the paper's P*+ / P*- vectors).
-struct Reserve {
-  double ffr_mw = 0.0;
-  double fcr_mw = 0.0;
-  double frr_mw = 0.0;
-  double& operator[](Product p);
-  double operator[](Product p) const;
-  double total_mw() const { return ffr_mw + fcr_mw + frr_mw; }
-};
-
-struct PlantCapability {
-  bool present = false;
-  double p_available_mw = 0.0;   // renewables: what the weather allows; ESS: its discharge limit
+// What a plant (or one asset) can do now, MW. A plant that is not in the scenario has no
+// capability at all (std::nullopt where the dispatcher takes one per plant).
+struct PowerCapability {
+  double p_available_mw = 0.0;   // upward: renewables what the weather allows; ESS its discharge limit
   double p_charge_max_mw = 0.0;  // ESS only: charging limit (>= 0); renewables 0
 };
+using PlantCapabilities = std::array<std::optional<PowerCapability>, kPlantCount>;
 
 struct PriorityEntry {
   PlantId plant = PlantId::kEss;
@@ -91,7 +83,7 @@ class ReserveDispatcher {
   explicit ReserveDispatcher(const ReserveDispatchParams& params);
   // All inputs in MW; throws std::invalid_argument for negative or non-finite requests.
   HppDispatch Dispatch(double p_hpp_ref_mw, const Reserve& request_up, const Reserve& request_down,
-                       const std::array<PlantCapability, kPlantCount>& capability,
+                       const PlantCapabilities& capability,
                        double frr_activated_mw) const;
   const ReserveDispatchParams& params() const { return params_; }
 

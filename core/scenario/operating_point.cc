@@ -59,12 +59,12 @@ OperatingPoint InitialOperatingPoint(const Scenario& sc) {
     op.assets.push_back(a);
   }
   // Plant capabilities and the HPPC dispatch.
-  std::array<PlantCapability, kPlantCount> cap{};
+  PlantCapabilities cap{};
   for (const auto& a : op.assets) {
     auto& c = cap[static_cast<std::size_t>(a.info.plant)];
-    c.present = true;
-    c.p_available_mw += a.p_available_mw;
-    c.p_charge_max_mw += -a.p_min_mw;
+    if (!c) c.emplace();
+    c->p_available_mw += a.p_available_mw;
+    c->p_charge_max_mw += -a.p_min_mw;
   }
   const ReserveDispatcher dispatcher(sc.hpp.dispatch);
   op.hpp = dispatcher.Dispatch(sc.hpp.p_ref_mw, sc.hpp.reserve_up, sc.hpp.reserve_down, cap, 0.0);

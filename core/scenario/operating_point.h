@@ -24,7 +24,7 @@ struct AssetOperatingPoint {
 };
 
 struct PlantOperatingPoint {
-  PlantCapability capability;
+  std::optional<PowerCapability> capability;  // nullopt: no assets in the scenario
   PlantDispatch dispatch;        // P* and reserves from the HPPC
 };
 

@@ -21,11 +21,11 @@ constexpr std::size_t kE = static_cast<std::size_t>(PlantId::kEss);
 // First-order "plants" (closed loops of the plant controllers), time constants in s.
 constexpr std::array<double, kPlantCount> kTau = {1.0, 0.8, 0.5};
 
-std::array<PlantCapability, kPlantCount> Capability() {
-  std::array<PlantCapability, kPlantCount> c{};
-  c[kW] = {true, 20.0, 0.0};
-  c[kS] = {true, 10.0, 0.0};
-  c[kE] = {true, 10.0, 10.0};
+PlantCapabilities Capability() {
+  PlantCapabilities c{};
+  c[kW] = PowerCapability{20.0, 0.0};
+  c[kS] = PowerCapability{10.0, 0.0};
+  c[kE] = PowerCapability{10.0, 10.0};
   return c;
 }
 

@@ -20,7 +20,7 @@ double SumSetpoints(const std::vector<AssetDispatch>& d) {
 }
 
 TEST(ProportionalDispatchTest, ConservesEveryTotal) {
-  const std::vector<AssetCapability> assets = {{1.3, 0.0}, {2.9, 0.0}, {0.7, 0.0}, {3.1, 0.0}};
+  const std::vector<PowerCapability> assets = {{1.3, 0.0}, {2.9, 0.0}, {0.7, 0.0}, {3.1, 0.0}};
   std::vector<AssetDispatch> out(assets.size());
   Reserve up{0.31, 0.77, 1.13};
   Reserve down{0.21, 0.5, 0.9};
@@ -44,7 +44,7 @@ TEST(ProportionalDispatchTest, ConservesEveryTotal) {
 }
 
 TEST(ProportionalDispatchTest, SplitsInProportionToAvailablePower) {
-  const std::vector<AssetCapability> assets = {{1.0, 0.0}, {3.0, 0.0}, {4.0, 0.0}};
+  const std::vector<PowerCapability> assets = {{1.0, 0.0}, {3.0, 0.0}, {4.0, 0.0}};
   std::vector<AssetDispatch> out(3);
   DispatchProportional(4.0, Reserve{0.8, 1.6, 0.0}, Reserve{}, assets, out);
   EXPECT_NEAR(out[0].p_setpoint_mw, 0.5, 1e-15);
@@ -56,7 +56,7 @@ TEST(ProportionalDispatchTest, SplitsInProportionToAvailablePower) {
 }
 
 TEST(ProportionalDispatchTest, ZeroAvailabilitySplitsEquallyWithoutDividingByZero) {
-  const std::vector<AssetCapability> assets = {{0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}};
+  const std::vector<PowerCapability> assets = {{0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}};
   std::vector<AssetDispatch> out(4);
   DispatchProportional(2.0, Reserve{0.4, 0.0, 0.0}, Reserve{}, assets, out);
   for (const auto& a : out) {
@@ -65,7 +65,7 @@ TEST(ProportionalDispatchTest, ZeroAvailabilitySplitsEquallyWithoutDividingByZer
     EXPECT_NEAR(a.reserve_up.ffr_mw, 0.1, 1e-15);
   }
   // One asset with zero availability among others gets nothing.
-  const std::vector<AssetCapability> mixed = {{0.0, 0.0}, {2.0, 0.0}, {-1.0, 0.0}};
+  const std::vector<PowerCapability> mixed = {{0.0, 0.0}, {2.0, 0.0}, {-1.0, 0.0}};
   std::vector<AssetDispatch> out2(3);
   DispatchProportional(1.0, Reserve{}, Reserve{}, mixed, out2);
   EXPECT_EQ(out2[0].p_setpoint_mw, 0.0);
@@ -75,7 +75,7 @@ TEST(ProportionalDispatchTest, ZeroAvailabilitySplitsEquallyWithoutDividingByZer
 
 TEST(ProportionalDispatchTest, EssChargingSplitsByChargeCapability) {
   // Discharge limits equal, charge limits 1 : 3 (e.g. one unit near its SOC maximum).
-  const std::vector<AssetCapability> assets = {{2.0, 1.0}, {2.0, 3.0}};
+  const std::vector<PowerCapability> assets = {{2.0, 1.0}, {2.0, 3.0}};
   std::vector<AssetDispatch> out(2);
   DispatchProportional(-2.0, Reserve{}, Reserve{0.0, 1.2, 0.0}, assets, out);
   EXPECT_NEAR(out[0].p_setpoint_mw, -0.5, 1e-15);
@@ -90,7 +90,7 @@ TEST(ProportionalDispatchTest, EssChargingSplitsByChargeCapability) {
 }
 
 TEST(ProportionalDispatchTest, RejectsMismatchedSizesAndNonFiniteInputs) {
-  const std::vector<AssetCapability> assets = {{1.0, 0.0}, {1.0, 0.0}};
+  const std::vector<PowerCapability> assets = {{1.0, 0.0}, {1.0, 0.0}};
   std::vector<AssetDispatch> out(1);
   EXPECT_THAT([&] { DispatchProportional(1.0, Reserve{}, Reserve{}, assets, out); },
               ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("out.size()")));
@@ -98,7 +98,7 @@ TEST(ProportionalDispatchTest, RejectsMismatchedSizesAndNonFiniteInputs) {
   EXPECT_THAT([&] { DispatchProportional(NAN, Reserve{}, Reserve{}, assets, out2); },
               ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("u_mw")));
   // No assets: nothing to write, no throw.
-  DispatchProportional(1.0, Reserve{}, Reserve{}, std::span<const AssetCapability>(),
+  DispatchProportional(1.0, Reserve{}, Reserve{}, std::span<const PowerCapability>(),
                        std::span<AssetDispatch>());
 }
 

@@ -12,9 +12,8 @@ namespace {
 using ::testing::HasSubstr;
 
 // The paper's benchmark 2 layout: WPP 60 MW available, SPP 24 MW, ESS +-20 MW.
-std::array<PlantCapability, kPlantCount> Benchmark2Capability() {
-  return {PlantCapability{true, 60.0, 0.0}, PlantCapability{true, 24.0, 0.0},
-          PlantCapability{true, 20.0, 20.0}};
+PlantCapabilities Benchmark2Capability() {
+  return {PowerCapability{60.0, 0.0}, PowerCapability{24.0, 0.0}, PowerCapability{20.0, 20.0}};
 }
 
 ReserveDispatchParams EssFfrFcrWppFcrFrr() {
@@ -115,7 +114,7 @@ TEST(ReserveDispatchTest, ActivatedFrrMovesFromReserveToSetpoint) {
 TEST(ReserveDispatchTest, MissingPlantGetsNothing) {
   const ReserveDispatcher dut(ReserveDispatchParams{});
   auto cap = Benchmark2Capability();
-  cap[static_cast<std::size_t>(PlantId::kSpp)].present = false;
+  cap[static_cast<std::size_t>(PlantId::kSpp)].reset();
   const HppDispatch d = dut.Dispatch(70.0, {2, 2, 2}, {}, cap, 0.0);
   EXPECT_DOUBLE_EQ(d[PlantId::kSpp].p_ref_mw, 0.0);
   EXPECT_DOUBLE_EQ(d[PlantId::kSpp].up.total_mw(), 0.0);
