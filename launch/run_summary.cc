@@ -223,7 +223,7 @@ nlohmann::json ComputeSummary(const Scenario& sc, const Recorder& rec, const Rec
   if (!metrics) return j;
 
   // Frequency and HPP power series.
-  Series f, p_hpp, r_hpp;
+  Series f, p_hpp, r_hpp;  // r_hpp: the HPPC reference (plant diagnostics id 0)
   for (const auto& r : rec.grid_frequency()) {
     f.t_s.push_back(T(r.sample.stamp_ns()));
     f.v.push_back(r.sample.f_hz());
@@ -278,24 +278,20 @@ nlohmann::json ComputeSummary(const Scenario& sc, const Recorder& rec, const Rec
       j["p_hpp_pre_event_mw"] = pre;
     }
   }
-  // HPPC reference vs PoC before the event.
-  {
+  // HPPC reference vs PoC over the 60 s before the event (the event's own sample excluded).
+  if (t_event >= 0.0) {
     std::map<std::int64_t, double> r_at;
     for (const auto& r : rec.plant_diagnostics()) {
       if (r.sample.id() == kHppId) r_at[r.sample.stamp_ns()] = r.sample.p_ref_mw();
     }
-    double sum = 0.0;
-    int n = 0;
-    for (const auto& m : rec.meter()) {
-      if (m.sample.id() != kHppId) continue;
-      const double t = T(m.sample.stamp_ns());
-      if (t_event < 0.0 || t < t_event - 60.0 || t >= t_event) continue;
-      const auto it = r_at.find(m.sample.stamp_ns());
-      if (it == r_at.end()) continue;
-      sum += (m.sample.p_mw() - it->second) * (m.sample.p_mw() - it->second);
-      ++n;
+    for (const auto& [ns, p_ref] : r_at) {
+      r_hpp.t_s.push_back(T(ns));
+      r_hpp.v.push_back(p_ref);
     }
-    if (n > 0) j["tracking_rms_mw"] = std::sqrt(sum / n);
+    const auto [p, r] = OnCommonTimes(p_hpp, r_hpp);
+    const double t_from = t_event - 60.0, t_to = std::nextafter(t_event, t_from);
+    const bool any = std::any_of(p.t_s.begin(), p.t_s.end(), [&](double t) { return t >= t_from && t <= t_to; });
+    if (any) j["tracking_rms_mw"] = Rmse(p, r, t_from, t_to);
   }
 
   // FROB RMSE and counteraction per controller.

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "core/config/config_node.h"
@@ -211,7 +212,7 @@ std::vector<StudyCase> ExpandStudy(const StudySpec& spec) {
   }
 }
 
-std::vector<std::pair<double, double>> ReadMeterSeries(const std::string& run_dir, unsigned meter_id) {
+Series ReadMeterSeries(const std::string& run_dir, unsigned meter_id) {
   const std::string path = run_dir + "/record/meter_sample.csv";
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read " + path);
@@ -228,7 +229,7 @@ std::vector<std::pair<double, double>> ReadMeterSeries(const std::string& run_di
     return static_cast<std::size_t>(it - header.begin());
   };
   const std::size_t c_t = col("t_s"), c_id = col("id"), c_p = col("p_mw");
-  std::vector<std::pair<double, double>> out;
+  std::vector<std::pair<double, double>> samples;
   std::vector<std::string> cells;
   int line_no = 1;
   while (std::getline(in, line)) {
@@ -241,9 +242,14 @@ std::vector<std::pair<double, double>> ReadMeterSeries(const std::string& run_di
                                " cells, got " + std::to_string(cells.size()));
     }
     if (std::stoul(cells[c_id]) != meter_id) continue;
-    out.emplace_back(std::stod(cells[c_t]), std::stod(cells[c_p]));
+    samples.emplace_back(std::stod(cells[c_t]), std::stod(cells[c_p]));
   }
-  std::sort(out.begin(), out.end());
+  std::sort(samples.begin(), samples.end());
+  Series out;
+  for (const auto& [t, p] : samples) {
+    out.t_s.push_back(t);
+    out.v.push_back(p);
+  }
   return out;
 }
 
@@ -325,22 +331,12 @@ nlohmann::json CaseRow(const StudySpec& spec, const StudyCase& c, const std::str
     const std::string ref_dir = study_dir + "/" + cases.at(static_cast<std::size_t>(*c.reference_index)).folder;
     try {
       const unsigned id = MeterId(spec.deviation_meter);
-      const auto a = ReadMeterSeries(dir, id), b = ReadMeterSeries(ref_dir, id);
+      const auto [a, b] = OnCommonTimes(ReadMeterSeries(dir, id), ReadMeterSeries(ref_dir, id));
       const double t_from = summary.value("event_t_s", 0.0);
-      double sum = 0.0, worst = 0.0;
-      std::size_t n = 0, j = 0;
-      for (const auto& [t, p] : a) {
-        while (j < b.size() && b[j].first < t - 1e-9) ++j;
-        if (j >= b.size()) break;
-        if (std::abs(b[j].first - t) > 1e-9 || t < t_from) continue;
-        const double d = p - b[j].second;
-        sum += d * d;
-        worst = std::max(worst, std::abs(d));
-        ++n;
-      }
-      if (n > 0) {
-        row["deviation_rms_mw"] = std::sqrt(sum / static_cast<double>(n));
-        row["deviation_max_mw"] = worst;
+      constexpr double kEnd = std::numeric_limits<double>::infinity();
+      if (!a.t_s.empty() && a.t_s.back() >= t_from) {  // else no shared sample after the event
+        row["deviation_rms_mw"] = Rmse(a, b, t_from, kEnd);
+        row["deviation_max_mw"] = MaxAbsDifference(a, b, t_from, kEnd);
       }
     } catch (const std::exception& e) {
       row["deviation_error"] = e.what();

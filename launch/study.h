@@ -41,6 +41,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/metrics/event_metrics.h"
+
 namespace hpp {
 
 struct StudyVariable {
@@ -100,7 +102,8 @@ nlohmann::json CaseRow(const StudySpec& spec, const StudyCase& c, const std::str
 void WriteStudyTable(const StudySpec& spec, const std::vector<StudyCase>& cases,
                      const std::vector<nlohmann::json>& rows, const std::string& study_dir);
 
-// P(t) of one meter from a run folder's record/meter_sample.csv: (t_s, p_mw) sorted by time.
-std::vector<std::pair<double, double>> ReadMeterSeries(const std::string& run_dir, unsigned meter_id);
+// P(t) of one meter from a run folder's record/meter_sample.csv, sorted by time (a separate
+// process wrote it, so the record is only on disk here). Throws std::runtime_error.
+Series ReadMeterSeries(const std::string& run_dir, unsigned meter_id);
 
 }  // namespace hpp

@@ -159,20 +159,55 @@ double CounteractionEnergyMwh(const Series& correction_mw, const Series& p_d_mw)
   return mws / 3600.0;
 }
 
-double Rmse(const Series& a, const Series& b, double t_from_s, double t_to_s) {
-  a.Validate("Rmse a");
-  b.Validate("Rmse b");
-  RequireSameGrid(a, b, "Rmse");
-  double sum = 0.0;
+namespace {
+
+// Calls f(a_i - b_i) for every sample in [t_from_s, t_to_s]; returns how many there were.
+template <typename F>
+int ForEachDifference(const Series& a, const Series& b, double t_from_s, double t_to_s, const char* what, F f) {
+  const std::string name(what);
+  a.Validate((name + " a").c_str());
+  b.Validate((name + " b").c_str());
+  RequireSameGrid(a, b, what);
   int n = 0;
   for (std::size_t i = 0; i < a.size(); ++i) {
     if (a.t_s[i] < t_from_s || a.t_s[i] > t_to_s) continue;
-    const double d = a.v[i] - b.v[i];
-    sum += d * d;
+    f(a.v[i] - b.v[i]);
     ++n;
   }
-  if (n == 0) throw std::invalid_argument("Rmse: no sample in the window");
+  if (n == 0) throw std::invalid_argument(name + ": no sample in the window");
+  return n;
+}
+
+}  // namespace
+
+double Rmse(const Series& a, const Series& b, double t_from_s, double t_to_s) {
+  double sum = 0.0;
+  const int n = ForEachDifference(a, b, t_from_s, t_to_s, "Rmse", [&](double d) { sum += d * d; });
   return std::sqrt(sum / n);
+}
+
+double MaxAbsDifference(const Series& a, const Series& b, double t_from_s, double t_to_s) {
+  double worst = 0.0;
+  ForEachDifference(a, b, t_from_s, t_to_s, "MaxAbsDifference",
+                    [&](double d) { worst = std::max(worst, std::abs(d)); });
+  return worst;
+}
+
+std::pair<Series, Series> OnCommonTimes(const Series& a, const Series& b, double tol_s) {
+  a.Validate("OnCommonTimes a");
+  b.Validate("OnCommonTimes b");
+  std::pair<Series, Series> out;
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    while (j < b.size() && b.t_s[j] < a.t_s[i] - tol_s) ++j;
+    if (j >= b.size()) break;
+    if (std::abs(b.t_s[j] - a.t_s[i]) > tol_s) continue;
+    out.first.t_s.push_back(a.t_s[i]);
+    out.first.v.push_back(a.v[i]);
+    out.second.t_s.push_back(a.t_s[i]);
+    out.second.v.push_back(b.v[j]);
+  }
+  return out;
 }
 
 }  // namespace hpp

@@ -19,10 +19,12 @@
 // - counteraction energy: a correction c(t) (change of a controller's command from its value
 //   at the event) opposes the asset FC command P_d(t) where their signs differ; the energy is
 //   the integral of max(0, -c(t) * sign(P_d(t))) over time, in MWh for MW inputs.
-// - RMSE between two series on common sample times (estimate vs ground truth).
+// - RMSE and largest absolute difference between two series on common sample times (estimate vs
+//   ground truth, one run vs a reference run); OnCommonTimes brings two records onto one grid.
 
 #include <optional>
 #include <span>
+#include <utility>
 #include <vector>
 
 namespace hpp {
@@ -74,5 +76,12 @@ double CounteractionEnergyMwh(const Series& correction_mw, const Series& p_d_mw)
 // Root-mean-square difference over the samples with t in [t_from_s, t_to_s]; the two series
 // must share sample times.
 double Rmse(const Series& a, const Series& b, double t_from_s, double t_to_s);
+
+// Largest |a - b| over the same samples as Rmse (same window, same grid, same errors).
+double MaxAbsDifference(const Series& a, const Series& b, double t_from_s, double t_to_s);
+
+// The samples of a and b at the times both hold (|t_a - t_b| <= tol_s; a's time is kept), as two
+// series on one grid, ready for Rmse. Both inputs must be valid series.
+std::pair<Series, Series> OnCommonTimes(const Series& a, const Series& b, double tol_s = 1e-9);
 
 }  // namespace hpp

@@ -85,6 +85,43 @@ TEST(EventMetricsTest, RmseOfConstantOffset) {
   EXPECT_NEAR(Rmse(a, b, 0, 10), 0.5, 1e-12);
 }
 
+TEST(EventMetricsTest, RmseAndMaxOfAnAlternatingErrorInAWindow) {
+  // Error +0.2 / -0.2 on alternate samples, then 3.0 after t = 5: inside [0, 4.95] the RMSE and the
+  // largest difference are both exactly 0.2; over the whole run the largest is 3.0.
+  Series a, b;
+  for (int k = 0; k <= 100; ++k) {
+    a.t_s.push_back(0.1 * k);
+    b.t_s.push_back(0.1 * k);
+    a.v.push_back(1.0);
+    b.v.push_back(k > 50 ? -2.0 : (k % 2 ? 1.2 : 0.8));
+  }
+  EXPECT_NEAR(Rmse(a, b, 0.0, 4.95), 0.2, 1e-12);
+  EXPECT_NEAR(MaxAbsDifference(a, b, 0.0, 4.95), 0.2, 1e-12);
+  EXPECT_NEAR(MaxAbsDifference(a, b, 0.0, 10.0), 3.0, 1e-12);
+  EXPECT_THROW(MaxAbsDifference(a, b, 20.0, 30.0), std::invalid_argument);
+}
+
+TEST(EventMetricsTest, OnCommonTimesKeepsOnlyTheSharedSamples) {
+  // a every 0.1 s on [0, 1], b every 0.25 s on [0.5, 2] (times off by 1e-12, within the
+  // tolerance): the shared times are 0.5 and 1.0 only.
+  const auto a = Sample(0, 1, 0.1, [](double t) { return t; });
+  Series b;
+  for (double t : {0.5, 0.75, 1.0, 1.25, 2.0}) {
+    b.t_s.push_back(t + 1e-12);
+    b.v.push_back(10.0 * t);
+  }
+  const auto [ca, cb] = OnCommonTimes(a, b);
+  ASSERT_EQ(ca.size(), 2u);
+  ASSERT_EQ(cb.size(), 2u);
+  EXPECT_EQ(ca.t_s, cb.t_s);
+  EXPECT_NEAR(ca.t_s[0], 0.5, 1e-9);
+  EXPECT_NEAR(ca.t_s[1], 1.0, 1e-9);
+  EXPECT_NEAR(cb.v[0], 5.0, 1e-12);
+  EXPECT_NEAR(cb.v[1], 10.0, 1e-12);
+  // |0.5 - 5| and |1 - 10|: RMSE sqrt((4.5² + 9²) / 2).
+  EXPECT_NEAR(Rmse(ca, cb, 0, 2), std::sqrt((4.5 * 4.5 + 81.0) / 2.0), 1e-9);
+}
+
 TEST(EventMetricsTest, MalformedSeriesAreRefused) {
   Series bad{{0, 1, 2}, {1, 2}};
   EXPECT_THROW(Minimum(bad, 0, 2), std::invalid_argument);
