@@ -115,8 +115,6 @@ std::vector<Complex> RelativeError(const std::vector<Complex>& gk, const std::ve
   return m;
 }
 
-double Db(double mag) { return std::max(20.0 * std::log10(mag), -400.0); }
-
 std::string Fmt(double v, int prec = 4) {
   std::ostringstream os;
   os.precision(prec);

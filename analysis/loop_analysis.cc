@@ -14,11 +14,11 @@
 
 namespace hpp {
 
+double Db(double magnitude) { return std::max(20.0 * std::log10(magnitude), kDbFloor); }
+
 namespace {
 
 using Complex = std::complex<double>;
-
-double Db(double magnitude) { return 20.0 * std::log10(magnitude); }
 
 std::string Num(double v) {
   std::ostringstream os;

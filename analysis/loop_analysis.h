@@ -65,6 +65,11 @@
 
 namespace hpp {
 
+// Magnitude in decibels, 20·log10(magnitude), floored at kDbFloor so that a zero magnitude gives
+// a finite number in tables and JSON (+∞ stays +∞).
+inline constexpr double kDbFloor = -400.0;
+double Db(double magnitude);
+
 struct PlantLoop {
   TransferFunction g = TransferFunction::Gain(1.0);     // G  (the plant used for eqs. 10-12, 20)
   TransferFunction g_n = TransferFunction::Gain(1.0);   // G_n (FROB nominal model)

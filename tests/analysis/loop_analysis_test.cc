@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -323,6 +324,15 @@ TEST(WtDeltaSets, CornersExcludeUnstableDcLoops) {
   } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), HasSubstr("levels"));
   }
+}
+
+TEST(LoopAnalysis, DbIsTwentyLog10WithAFiniteFloor) {
+  EXPECT_NEAR(Db(10.0), 20.0, 1e-12);
+  EXPECT_NEAR(Db(0.1), -20.0, 1e-12);
+  EXPECT_NEAR(Db(std::sqrt(2.0)), 10.0 * std::log10(2.0), 1e-12);
+  EXPECT_EQ(Db(0.0), kDbFloor);     // log10(0) = -inf, floored
+  EXPECT_EQ(Db(1e-30), kDbFloor);   // -600 dB, floored
+  EXPECT_EQ(Db(std::numeric_limits<double>::infinity()), std::numeric_limits<double>::infinity());
 }
 
 }  // namespace
