@@ -26,17 +26,6 @@ AssetDevice::AssetDevice(AssetKind kind, const AssetGroupSpec& spec) : device_([
       return Es{Battery(spec.es), {}};
     }()) {}
 
-double AssetDevice::AvailableAt(double t_s) const {
-  return std::visit(Overloaded{
-                        [&](const Wt& d) { return d.model.AvailablePowerMw(d.wind.At(t_s)); },
-                        [&](const Pv& d) {
-                          return d.model.StaticAvailablePowerMw(d.irradiance.At(t_s), d.ambient_c);
-                        },
-                        [&](const Es& d) { return d.model.DischargeLimitMw(d.state.soc); },
-                    },
-                    device_);
-}
-
 void AssetDevice::Initialise(double p_setpoint_mw) {
   std::visit(Overloaded{
                  [&](Wt& d) {

@@ -36,8 +36,6 @@ class AssetDevice {
   // environment series).
   AssetDeviceOutput Step(double p_order_mw, double t_s, double dt_s);
   const AssetDeviceOutput& output() const { return out_; }
-  // Available power at time t_s from the environment alone (no state), for planning.
-  double AvailableAt(double t_s) const;
 
  private:
   struct Wt {

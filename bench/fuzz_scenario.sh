@@ -9,8 +9,7 @@
 # dictionary of the keys found in them, runs, and prints executions, coverage and the result.
 # The corpus in build-fuzz/fuzz/corpus grows from run to run; crashing inputs land in
 # build-fuzz/fuzz/artifacts/. Exit status: 0 no bug found, 1 a bug was found, 2 setup failed.
-# Known, not yet fixed loader defects are tolerated (tests/fuzz/known_loader_issues.h); run with
-# HPP_LOADER_STRICT=1 to stop on them too.
+# Every outcome other than a parse or a located hpp::ConfigError is a bug; none is tolerated.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
@@ -66,9 +65,7 @@ last=$(grep -E '^#[0-9]+' "$log" | tail -1)
 cov=$(grep -oE 'cov: [0-9]+' <<<"$last" | grep -oE '[0-9]+' || true)
 ft=$(grep -oE 'ft: [0-9]+' <<<"$last" | grep -oE '[0-9]+' || true)
 corp=$(grep -oE 'corp: [0-9]+/[0-9]+[a-zA-Z]*' <<<"$last" | cut -d' ' -f2 || true)
-known=$(grep -E 'tolerated known loader issues' "$log" | tail -1 | sed 's/.*issues: //' || true)
 echo "fuzz_scenario: time ${seconds} s, executions ${execs:-?} (${rate:-?}/s), coverage ${cov:-?} edges, ${ft:-?} features, corpus ${corp:-?}"
-[[ -n $known ]] && echo "fuzz_scenario: known loader issues hit (tolerated): $known"
 if [[ $rc -eq 0 ]]; then
   echo "fuzz_scenario: result: no crash, hang, leak, sanitizer report or unexpected exception"
   exit 0

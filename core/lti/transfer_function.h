@@ -46,7 +46,6 @@ class TransferFunction {
   const Polynomial& num() const { return num_; }
   const Polynomial& den() const { return den_; }
   int order() const { return den_.degree(); }
-  bool IsStrictlyProper() const { return num_.degree() < den_.degree(); }
 
   std::complex<double> Eval(std::complex<double> s) const { return num_.Eval(s) / den_.Eval(s); }
   // G(jω).

@@ -5,8 +5,7 @@
 // Everything else is a bug and aborts so that libFuzzer saves the input: any other exception
 // type, a ConfigError without file and line, and of course crashes, hangs, leaks and sanitizer
 // reports (the build uses -fsanitize=fuzzer,address,undefined; see bench/fuzz_scenario.sh).
-// The known, not yet fixed loader defects of known_loader_issues.h are tolerated (counted at
-// exit) unless HPP_LOADER_STRICT=1.
+// Nothing is tolerated: a loader defect found here is fixed, not listed.
 
 #include <cstddef>
 #include <cstdint>
@@ -18,7 +17,6 @@
 
 #include "core/config/config_node.h"
 #include "core/scenario/scenario.h"
-#include "tests/fuzz/known_loader_issues.h"
 
 namespace {
 
@@ -32,21 +30,7 @@ bool NamesFileAndLine(const std::string& what) {
   return false;
 }
 
-unsigned long g_known[2] = {0, 0};  // known issues 1 and 3 (not a ConfigError), 2 (no line)
-
-void PrintKnown() {
-  if (g_known[0] + g_known[1] > 0) {
-    std::fprintf(stderr, "scenario_fuzzer: tolerated known loader issues: not a ConfigError %lu, no line %lu\n",
-                 g_known[0], g_known[1]);
-  }
-}
-
 }  // namespace
-
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  std::atexit(PrintKnown);
-  return 0;
-}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
@@ -58,18 +42,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const hpp::ConfigError& e) {
     const std::string what = e.what();
     if (!NamesFileAndLine(what)) {
-      if (hpp::fuzz::IsKnownLoaderIssue(what, true, "fuzz.yaml")) {
-        ++g_known[1];
-      } else {
-        std::fprintf(stderr, "BUG: ConfigError without fuzz.yaml:<line>: %s\n", what.c_str());
-        std::abort();
-      }
+      std::fprintf(stderr, "BUG: ConfigError without fuzz.yaml:<line>: %s\n", what.c_str());
+      std::abort();
     }
   } catch (const std::exception& e) {
-    if (hpp::fuzz::IsKnownLoaderIssue(e.what(), false, "fuzz.yaml")) {
-      ++g_known[0];
-      return 0;
-    }
     std::fprintf(stderr, "BUG: unexpected exception %s: %s\n", typeid(e).name(), e.what());
     std::abort();
   } catch (...) {

@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <cctype>
 #include <exception>
 #include <filesystem>
@@ -18,7 +17,6 @@
 
 #include "core/config/config_node.h"
 #include "core/scenario/scenario.h"
-#include "tests/fuzz/known_loader_issues.h"
 
 namespace hpp {
 namespace {
@@ -71,8 +69,6 @@ bool NamesFileAndLine(const std::string& what) {
   return false;
 }
 
-int g_known_issues = 0;  // mutants that hit a known loader defect (known_loader_issues.h)
-
 // Parses one mutant; returns an empty string when the outcome is acceptable, else a description.
 std::string Outcome(const std::string& text) {
   try {
@@ -80,17 +76,11 @@ std::string Outcome(const std::string& text) {
     return "";
   } catch (const ConfigError& e) {
     if (NamesFileAndLine(e.what())) return "";
-    if (fuzz::IsKnownLoaderIssue(e.what(), true, "fuzz.yaml")) {
-      ++g_known_issues;
-      return "";
-    }
     return std::string("ConfigError without fuzz.yaml:<line>: ") + e.what();
   } catch (const std::exception& e) {
-    if (fuzz::IsKnownLoaderIssue(e.what(), false, "fuzz.yaml")) {
-      ++g_known_issues;
-      return "";
-    }
     return std::string("unexpected ") + typeid(e).name() + ": " + e.what();
+  } catch (...) {
+    return "unexpected non-std exception";
   }
 }
 
@@ -108,10 +98,6 @@ int Check(const std::function<void(const std::string&, const std::function<void(
       }
     });
     EXPECT_EQ(failures, 0) << seed.name;
-  }
-  if (g_known_issues > 0) {
-    std::printf("note: %d mutants hit known loader defects (tests/fuzz/known_loader_issues.h)\n", g_known_issues);
-    g_known_issues = 0;
   }
   return count;
 }
@@ -234,7 +220,7 @@ TEST(ScenarioMutationTest, WrongTypes) {
   EXPECT_GT(n, 500);
 }
 
-// Complex (non-scalar) keys at several levels, found by the fuzzer (known issue 3 at the top).
+// Complex (non-scalar) keys at several levels, found by the fuzzer (defect 3 of KnownLoaderDefectsAreFixed).
 TEST(ScenarioMutationTest, NonScalarKeys) {
   const int n = Check([](const std::string& text, const auto& emit) {
     const auto lines = Lines(text);
@@ -259,18 +245,32 @@ TEST(ScenarioMutationTest, CheckerRejectsWrongExceptionsAndUnlocatedMessages) {
   EXPECT_EQ(Outcome("name: [unclosed"), "");  // syntax error, located
 }
 
-// Minimal reproducers of the known loader defects (known_loader_issues.h). Disabled until the
-// loader is fixed; run with --gtest_also_run_disabled_tests to see them fail.
+// Minimal reproducers of the three loader defects the mutations found (all fixed, issue #7). Each
+// must be rejected with a located ConfigError that names its own cause; the base document is
+// valid on its own, so a rejection can only come from the defect's input.
 TEST(ScenarioMutationTest, KnownLoaderDefectsAreFixed) {
-  const std::string base = "name: x\nplants:\n  ess: {count: 1}\n";
-  for (const std::string& text : {base + "duration_s: 1e308\n", std::string("# only a comment\n"), std::string(),
-                                  std::string("? [a]\n: 1\n"), base + "? {b: 1}\n: 2\n"}) {
+  const std::string base = "name: x\nhpp: {p_ref_mw: 1}\nplants:\n  ess: {count: 1}\n";
+  ASSERT_NO_THROW((void)ParseScenario(base, "fuzz.yaml"));
+  struct Case {
+    std::string text;
+    std::string expected;  // in the message
+  };
+  const std::vector<Case> cases = {
+      {base + "duration_s: 1e308\n", "fuzz.yaml:5:13: duration_s"},       // (1) too large for SimTime
+      {"# only a comment\n", "fuzz.yaml:1"},                               // (2) empty document
+      {"", "fuzz.yaml:1"},                                                 // (2)
+      {"? [a]\n: 1\n", "a key must be a plain name"},                      // (3) non-scalar key
+      {base + "? {b: 1}\n: 2\n", "a key must be a plain name"},            // (3) beside valid settings
+  };
+  for (const Case& c : cases) {
     try {
-      (void)ParseScenario(text, "fuzz.yaml");
+      (void)ParseScenario(c.text, "fuzz.yaml");
+      ADD_FAILURE() << "parsed, but must be rejected:\n" << c.text;
     } catch (const ConfigError& e) {
       EXPECT_TRUE(NamesFileAndLine(e.what())) << e.what();
+      EXPECT_THAT(e.what(), ::testing::HasSubstr(c.expected)) << c.text;
     } catch (const std::exception& e) {
-      ADD_FAILURE() << "not a ConfigError: " << e.what() << "\n" << text;
+      ADD_FAILURE() << "not a ConfigError: " << e.what() << "\n" << c.text;
     }
   }
 }
