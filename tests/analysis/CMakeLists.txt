@@ -1,12 +1,14 @@
 hpp_add_gtest(analysis_test SOURCES loop_analysis_test.cc LIBS hpp_analysis GTest::gmock)
 
-# hpp_analyze end to end: the reference scenario runs (no plots), bad input exits 2 with a message
-# naming the problem.
+# hpp_analyze end to end: the reference scenario runs (no plots) with exit status 0, writes its
+# files and reaches the expected verdicts (check_reference_run.py); bad input exits 2 with a
+# message naming the problem.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(_scenario ${PROJECT_SOURCE_DIR}/launch/benchmark_wpp_ess.yaml)
 add_test(NAME hpp_analyze.runs_reference_scenario
-         COMMAND hpp_analyze ${_scenario} --no-plots --out ${CMAKE_CURRENT_BINARY_DIR}/hpp_analyze_out)
-set_tests_properties(hpp_analyze.runs_reference_scenario PROPERTIES LABELS unit
-                     PASS_REGULAR_EXPRESSION "Algorithm 1.*choice n = ")
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_reference_run.py $<TARGET_FILE:hpp_analyze>
+                 ${_scenario} ${CMAKE_CURRENT_BINARY_DIR}/hpp_analyze_out)
+set_tests_properties(hpp_analyze.runs_reference_scenario PROPERTIES LABELS unit)
 set(_expect_error sh ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.sh)
 add_test(NAME hpp_analyze.bad_plant COMMAND ${_expect_error} "--plant: xyz not in" $<TARGET_FILE:hpp_analyze> ${_scenario} --plant xyz)
 add_test(NAME hpp_analyze.bad_delay COMMAND ${_expect_error} "--delay needs T1,T2" $<TARGET_FILE:hpp_analyze> ${_scenario} --no-plots
