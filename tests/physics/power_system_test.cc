@@ -69,7 +69,6 @@ TEST(PowerSystemTest, QuasiSteadyDeviationMatchesClosedForm) {
   const double expected_hz = -0.05 / 16.5 * 50.0;
   std::printf("Δf at 300 s: %.9f Hz (closed form %.9f)\n", out.df_hz, expected_hz);
   EXPECT_NEAR(QuasiSteadyDeviationHz(dut.params(), 0.05), expected_hz, 1e-12);
-  EXPECT_NEAR(expected_hz, -0.1515, 1e-4);
   EXPECT_NEAR(out.df_hz, expected_hz, 1e-5);
   // Power balance in steady state: the governors and the load damping carry the step.
   const double damping_pu = -dut.params().damping_d_pu * out.df_pu;

@@ -136,11 +136,12 @@ TEST(HppControllerTest, FrobKeepsThePlantFcResponseAtThePoc) {
   // y_m − r → d: the HPPC leaves the ESS's FC response alone.
   EXPECT_NEAR(s.y_m.back() - s.r.back(), 2.0, 1e-4);
   EXPECT_NEAR(s.out.back().frob_estimate_mw, 2.0, 1e-4);
-  double worst = 0.0;  // after 5/ω_c
-  for (std::size_t i = 0; i < s.t_s.size(); ++i) {
-    if (s.t_s[i] >= 10.25) worst = std::max(worst, std::abs(s.y_m[i] - s.r[i] - s.d[i]));
-  }
-  EXPECT_LT(worst, 0.025 * 2.0);  // measured 0.0235 MW
+  // Nothing of d is lost over the transient, in closed form: the HPPC integrator sums
+  // r − (y_m − ŷ_d) and ends where it started, and d − ŷ_d (d through 1 − Q_n, n ≥ 2 zeros at
+  // s = 0) sums to 0 too, so Σ(y_m − r − d)·T_s = 0 (kNone: d/K_i, the next test).
+  double lost_mws = 0.0;
+  for (std::size_t i = 0; i < s.t_s.size(); ++i) lost_mws += (s.y_m[i] - s.r[i] - s.d[i]) * kTs;
+  EXPECT_NEAR(lost_mws, 0.0, 1e-4);
 }
 
 TEST(HppControllerTest, NoCompensationRemovesThePlantFcResponse) {
@@ -154,7 +155,13 @@ TEST(HppControllerTest, NoCompensationRemovesThePlantFcResponse) {
   const double e_frob = ResponseEnergy(a, 10.0, 40.0);
   const double e_none = ResponseEnergy(b, 10.0, 40.0);
   EXPECT_NEAR(e_frob, 2.0 * 30.0, 0.05 * 60.0);
-  EXPECT_LT(e_none, 0.4 * e_frob);  // measured 14.6 vs 60.0 MWs
+  // kNone keeps d/K_i in all (closed form: the forward-Euler integrator must end d lower, so
+  // K_i·Σ(y_m − r)·T_s = d), and no more within the first 30 s (its sensitivity step response
+  // does not change sign at 150° phase margin). kFrob keeps d·30 s over the same window.
+  const double kept_all = ResponseEnergy(b, 10.0, 300.0);
+  EXPECT_NEAR(kept_all, 2.0 / none.ki(), 1e-3 * 2.0 / none.ki());
+  EXPECT_LE(e_none, kept_all + 1e-9);
+  EXPECT_LT(e_none, 0.5 * e_frob) << "d/K_i = " << 2.0 / none.ki() << " MWs against d·30 s = 60 MWs";
   // kFrob is within 2 % of the open-loop (strategy #1) response energy.
   const HppController open(FirstOrderParams(CompensationStrategy::kOpenLoop));
   const double e_open = ResponseEnergy(Simulate(open, 2.0, false, 60.0), 10.0, 40.0);

@@ -81,10 +81,17 @@ TEST(PlantControllerTest, StrategyNamesRoundTrip) {
 
 TEST(PlantControllerTest, FrobKeepsTheFcResponse) {
   const PlantController dut(FirstOrderParams(CompensationStrategy::kFrob));
-  const SimResult s = SimulateFirstOrder(dut, 2.0, 5.0, 5.0, 0.0);
-  // After ~5/ω_c = 0.25 s the PoC output carries d: y_m − r stays near d = 2 MW.
-  const double dev = MaxDeviationFromRPlusD(s, 10.0 + 5.0 / 20.0);
-  EXPECT_LT(dev, 0.04 * 2.0);  // measured 0.062 MW
+  const SimResult s = SimulateFirstOrder(dut, 2.0, 5.0, 5.0, 0.0, 60.0);
+  // What the PoC loses of d over the whole transient is zero, in closed form: the integrator
+  // sums r − (y_m − ŷ_d) and ends where it started (u → r), so Σ(y_m − r − ŷ_d)·T_s = 0; and
+  // d − ŷ_d is d through 1 − Q_n = f_n sⁿ/B_n(s/ω_c), whose n ≥ 2 zeros at s = 0 make its step
+  // response sum to 0 as well. Hence Σ(y_m − r − d)·T_s = 0. Without FROB it is −d/K_i
+  // (NoCompensationCounteractsTheFcResponse).
+  double lost_mws = 0.0;
+  for (std::size_t i = 0; i < s.t_s.size(); ++i) lost_mws += (s.y_m[i] - s.r[i] - s.d[i]) * kTs;
+  EXPECT_NEAR(lost_mws, 0.0, 1e-6);
+  // The deviation is a transient of the filter: gone (below 1e-3 of d) well before the end.
+  EXPECT_LT(MaxDeviationFromRPlusD(s, 30.0), 2e-3);
   // Exact steady state: ŷ_d → d, y_m − r → d.
   EXPECT_NEAR(s.y_d_hat.back(), 2.0, 1e-6);
   EXPECT_NEAR(s.y_m.back() - s.r.back(), 2.0, 1e-6);
@@ -100,6 +107,11 @@ TEST(PlantControllerTest, NoCompensationCounteractsTheFcResponse) {
   // Already 20 s after the step more than 95 % of d is gone.
   EXPECT_LT(std::abs(s.y_m[300] - s.r[300]), 0.05 * 2.0);
   EXPECT_EQ(s.y_d_hat.back(), 0.0);
+  // What the PoC kept of d, in closed form: the forward-Euler integrator I += K_i·(r − y_m)·T_s
+  // ends d lower (u: 5 → 3 MW, the proportional part back at 0), so Σ(y_m − r)·T_s = d/K_i.
+  double kept_mws = 0.0;
+  for (std::size_t i = 0; i < s.t_s.size(); ++i) kept_mws += (s.y_m[i] - s.r[i]) * kTs;
+  EXPECT_NEAR(kept_mws, 2.0 / dut.ki(), 1e-3);
 }
 
 TEST(PlantControllerTest, OpenLoopDeviationEqualsTheFcResponseExactly) {
