@@ -24,3 +24,8 @@ foreach(case kill_ess kill_hppc outage loss determinism)
   set_tests_properties(e2e.fault_${case} PROPERTIES LABELS e2e TIMEOUT 900)
 endforeach()
 set_tests_properties(e2e.fault_kill_ess e2e.fault_kill_hppc e2e.fault_determinism PROPERTIES RUN_SERIAL TRUE)
+# Long runs, left out of the default `ctest -LE long` (scripts/run_tests.sh; --all runs them):
+# fault determinism and the HPPC kill (~25-45 s each, serial) and three paper studies. The default
+# keeps multiprocess_identical, stress, node_killed and fault_kill_ess/outage/loss.
+set_tests_properties(e2e.fault_determinism e2e.fault_kill_hppc e2e.study_delay_comparison e2e.study_robust_delay
+                     e2e.study_robust_malfunction PROPERTIES LABELS "e2e;long")
