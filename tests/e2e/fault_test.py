@@ -115,7 +115,20 @@ def case_outage(args):
     check_fc_like(out, clean, lambda i: True, "plant->asset outage 25..35 s: assets")
     a, b = hpp_power(out), hpp_power(clean)
     during, after = rms_diff(a, b, 25, 35), rms_diff(a, b, 50, 60)
-    print(f"HPP power vs fault-free: rms {during:.4f} MW during, {after:.4f} MW in 50..60 s")
+    # Bound during the outage, from the fault-free run: the two runs are identical up to 25 s and
+    # the assets' FC is the same (checked above), so the PoC difference is the difference of the
+    # setpoints (held at the last one delivered before 25 s against the ones the fault-free plants
+    # send) passed through the asset and meter dynamics. Those are lags with DC gain 1 and no
+    # overshoot (impulse response >= 0 of area 1), and by Young's inequality such a filter does
+    # not raise the RMS of a signal that starts at 0: rms(PoC difference) <= rms(setpoint change).
+    sent = sums(clean, "asset_reference", "p_ref_mw", lambda i: True)
+    held = sent[max(t for t in sent if t < 25 * S)]
+    change = [(v - held) ** 2 for t, v in sent.items() if 25 * S <= t < 35 * S]
+    bound = (sum(change) / len(change)) ** 0.5
+    print(f"HPP power vs fault-free: rms {during:.4f} MW during (bound {bound:.4f}), {after:.4f} MW in 50..60 s")
+    expect(during <= bound, f"during the outage: rms difference {during:.4f} MW <= {bound:.4f} MW, the rms of the "
+                            "fault-free setpoint change the assets missed")
+    expect(during > 10 * after, f"the outage shows while it lasts ({during:.4f} MW) and is gone after ({after:.4f} MW)")
     expect(after < 0.05, f"tracking recovers after the outage: rms difference {after:.4f} MW < 0.05 MW in 50..60 s")
 
 
