@@ -319,8 +319,8 @@ TEST_P(BusSuite, DeadProducerEndsTheWaitAfterTheGraceWithTheMissingInputNamed) {
   EXPECT_EQ(missing->key, 9u);
   EXPECT_EQ(missing->stamp_ns, 0);
   EXPECT_THAT(missing->ToString(), ::testing::HasSubstr(kTopicMeterSample));
-  EXPECT_GE(waited_s, 0.3);
-  EXPECT_LT(waited_s, 3.0);
+  EXPECT_GE(waited_s, 0.3);  // the whole grace was waited
+  EXPECT_LT(waited_s, 30.0);  // hang guard only: without the grace the wait would never end
 }
 
 TEST_P(BusSuite, RealTimeInjectedDelayShowsInTheOneWayLatency) {

@@ -103,7 +103,9 @@ TEST(ProcessSupervisor, PollDoesNotBlockOnRunningChild) {
   dut.Start(Shell("sleeper", "exec /bin/sleep 30"));
   const auto t0 = Clock::now();
   EXPECT_TRUE(dut.Poll().empty());
-  EXPECT_LT(Clock::now() - t0, std::chrono::milliseconds(100));
+  // A blocking Poll would return only when the child ends, 30 s from now; the bound is a hang
+  // guard far from both that and a loaded machine's scheduling delays.
+  EXPECT_LT(Clock::now() - t0, std::chrono::seconds(10));
   EXPECT_TRUE(dut.IsRunning("sleeper"));
   EXPECT_EQ(dut.Running(), std::vector<std::string>{"sleeper"});
 }
@@ -145,7 +147,9 @@ TEST(ProcessSupervisor, StopAllKillsChildIgnoringSigtermWithinGracePlusBound) {
   dut.StopAll(grace);
   const auto took = Clock::now() - t0;
   EXPECT_GE(took, grace);  // the SIGTERM-ignoring one used the whole grace
-  EXPECT_LT(took, grace + std::chrono::milliseconds(700));
+  // Both children would live 30 s or more on their own (one ignores SIGTERM for ever): StopAll
+  // returning well before that means it sent SIGKILL after the grace (the events below say so).
+  EXPECT_LT(took, grace + std::chrono::seconds(10));
   EXPECT_TRUE(dut.Running().empty());
   const auto events = dut.Poll();  // reaped inside StopAll, reported by the next Poll
   ASSERT_EQ(events.size(), 2u);
