@@ -344,12 +344,25 @@ bool DdsBus::WaitForMatched(std::chrono::milliseconds timeout) {
 
 bool DdsBus::WaitForAcknowledgments(std::chrono::milliseconds timeout) {
   std::lock_guard lock(impl_->mutex);
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
   bool ok = true;
   for (const auto& w : impl_->writers) {
-    if (w.writer->wait_for_acknowledgments(ToDuration(timeout)) != ReturnCode_t::RETCODE_OK) {
-      spdlog::error("dds: writer on '{}' not acknowledged within {} ms", w.topic, timeout.count());
-      ok = false;
+    // In slices, so that a stop request (bus/stop_signal.h) ends the wait within half a second:
+    // a reader whose process was killed never acknowledges (the lease is infinite).
+    while (true) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+      if (w.writer->wait_for_acknowledgments(ToDuration(std::clamp(left, std::chrono::milliseconds(0),
+                                                                   std::chrono::milliseconds(500)))) ==
+          ReturnCode_t::RETCODE_OK) {
+        break;
+      }
+      if (StopRequested() || left <= std::chrono::milliseconds(0)) {
+        if (!StopRequested()) spdlog::error("dds: writer on '{}' not acknowledged within {} ms", w.topic, timeout.count());
+        ok = false;
+        break;
+      }
     }
+    if (!ok && StopRequested()) break;
   }
   return ok;
 }

@@ -226,6 +226,7 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
   if (!acked) {
     spdlog::warn("{}: not every sample was acknowledged within 120 s", node.name());
   }
+  if (StopRequested()) return rc != 0 ? rc : 128 + StopSignal();  // the launcher ended the wait
   member.AnnounceDone(rc == 0 ? "" : "failed");
   // The DONE sample must reach the master before this participant goes away.
   bus.WaitForAcknowledgments(milliseconds(5'000));

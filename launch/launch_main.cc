@@ -129,6 +129,22 @@ double ReadProgress(const std::string& path, double last) {
   return last;
 }
 
+// Writes `yaml` (with the header lines `header`) as the run folder's resolved scenario and loads
+// it; the file is replaced only once the loader accepted it. Throws what the loader throws.
+hpp::Scenario ReplaceResolvedScenario(const std::string& path, const std::string& header, const std::string& yaml) {
+  const std::string tmp = path + ".new";
+  std::ofstream(tmp) << header << yaml << "\n";
+  try {
+    hpp::Scenario sc = hpp::LoadScenario(tmp, {});
+    fs::rename(tmp, path);
+    return sc;
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw;
+  }
+}
+
 struct MultiProcessOutcome {
   bool ok = true;
   std::string failure;
@@ -172,6 +188,7 @@ constexpr auto kStopGrace = std::chrono::milliseconds(10'000);
 // still there (typically waiting for acknowledgments from a peer that died) are stopped with
 // SIGTERM and listed, so that a run always ends in bounded time.
 constexpr auto kEndGrace = std::chrono::seconds(15);
+constexpr auto kEndGraceAfterDeath = std::chrono::seconds(3);
 
 // Lockstep: a node stopped (SIGSTOP) longer than this is treated as dead (SIGKILL, then as a
 // crash). Half the input grace, so that the launcher acts before its peers give up waiting.
@@ -273,7 +290,7 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
   std::map<std::string, double> freeze_killed;      // name -> seconds it was stopped before our SIGKILL
   std::set<std::string> dead_unplanned;             // real time: died, the run goes on
   std::optional<std::chrono::steady_clock::time_point> grid_done;  // the grid wrote its statistics
-  std::set<std::string> ended_after_end;            // SIGTERMed by the end watchdog
+  std::map<std::string, std::chrono::steady_clock::time_point> ended_after_end;  // SIGTERMed by the end watchdog
   for (const auto& s : specs) sup.Start(s);
   std::size_t finished = 0;
   double sim_t = 0.0;
@@ -449,13 +466,22 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
     }
     // End watchdog: nobody may keep the run from ending (kEndGrace).
     if (!grid_done && fs::exists(logs + "/grid.stats.json")) grid_done = std::chrono::steady_clock::now();
-    if (grid_done && std::chrono::steady_clock::now() - *grid_done > kEndGrace) {
+    // A peer that died never acknowledges: with one, the others need not wait long.
+    const auto end_grace = dead_unplanned.empty() ? kEndGrace : kEndGraceAfterDeath;
+    if (grid_done && std::chrono::steady_clock::now() - *grid_done > end_grace) {
       for (const auto& name : sup.Running()) {
-        if (name == "discovery" || ended_after_end.count(name)) continue;
-        spdlog::warn("'{}' still running {} s after the grid finished: stopped", name, kEndGrace.count());
-        ended_after_end.insert(name);
-        outcome.stopped_after_end.push_back(name);
-        sup.Kill(name, SIGTERM);
+        if (name == "discovery") continue;
+        const auto asked = ended_after_end.find(name);
+        if (asked == ended_after_end.end()) {
+          spdlog::warn("'{}' still running {:.0f} s after the grid finished its ticks: stopped", name,
+                       std::chrono::duration<double>(end_grace).count());
+          ended_after_end[name] = std::chrono::steady_clock::now();
+          outcome.stopped_after_end.push_back(name);
+          sup.Kill(name, SIGTERM);
+        } else if (std::chrono::steady_clock::now() - asked->second > kStopGrace) {
+          spdlog::error("'{}' ignored SIGTERM for {} s: killed", name, kStopGrace.count() / 1000);
+          sup.Kill(name, SIGKILL);
+        }
       }
     }
     sim_t = ReadProgress(progress_file, sim_t);
@@ -623,6 +649,7 @@ int main(int argc, char** argv) {
     // Lockstep: an unplanned death becomes a scenario kill and the run starts again
     // (launch/unplanned_faults.h); the attempts' logs are kept under attempts/<n>/.
     int replays = 0;
+    std::string replay_notes;
     while (outcome.replay && replays < kMaxReplays && !hpp::StopRequested()) {
       ++replays;
       const hpp::UnplannedFault& f = outcome.unplanned.back();
@@ -633,14 +660,11 @@ int main(int argc, char** argv) {
       fs::remove_all(out_dir + "/record", ec);
       try {
         const std::string amended = hpp::AddKillEvent(sc->resolved_yaml, f.node, *f.died_at);
-        {
-          std::ofstream file(resolved);
-          file << "# Resolved from " << scenario_path << " with " << overrides.size() << " override(s)\n"
-               << "# The last kill event of '" << f.node << "' is an unplanned fault of the run (" << f.how
-               << "), replayed; see summary.json unplanned_faults\n"
-               << amended << "\n";
-        }
-        sc.emplace(hpp::LoadScenario(resolved, {}));
+        replay_notes += "# The kill event of '" + f.node + "' at " + f.died_at->ToString() +
+                        " is an unplanned fault of the run (" + f.how + "), replayed; see summary.json\n";
+        sc.emplace(ReplaceResolvedScenario(resolved, "# Resolved from " + scenario_path + " with " +
+                                                         std::to_string(overrides.size()) + " override(s)\n" + replay_notes,
+                                           amended));
       } catch (const std::exception& e) {
         outcome.ok = false;
         outcome.failure = "unplanned fault of '" + f.node + "' (" + f.how + ") at " + f.died_at->ToString() +
@@ -666,9 +690,9 @@ int main(int argc, char** argv) {
       }
       if (!notes.empty()) {
         try {
-          std::ofstream(resolved) << "# Resolved from " << scenario_path << " with " << overrides.size()
-                                  << " override(s)\n" << notes << yaml << "\n";
-          sc.emplace(hpp::LoadScenario(resolved, {}));
+          sc.emplace(ReplaceResolvedScenario(
+              resolved, "# Resolved from " + scenario_path + " with " + std::to_string(overrides.size()) + " override(s)\n" + notes,
+              yaml));
         } catch (const std::exception& e) {
           spdlog::error("record: cannot add the unplanned faults to the scenario: {}", e.what());
         }

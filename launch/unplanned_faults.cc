@@ -1,5 +1,6 @@
 #include "launch/unplanned_faults.h"
 
+#include <cctype>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -35,7 +36,10 @@ std::string AddKillEvent(const std::string& yaml, const std::string& node, SimTi
                 static_cast<long long>(at.ns() % 1'000'000'000));
   event["at_s"] = YAML::Load(at_text);
   event["kind"] = "kill";
-  event["node"] = node;
+  // Scenario node names are lower case (the plant processes are named WPP, SPP, ESS).
+  std::string name = node;
+  for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  event["node"] = name;
   event.SetStyle(YAML::EmitterStyle::Flow);
   YAML::Node events = root["events"];
   if (!events || events.IsNull()) {

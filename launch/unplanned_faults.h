@@ -49,8 +49,9 @@ nlohmann::json ToJson(const UnplannedFault& f);
 // first tick at or after `from` when it sent nothing.
 SimTime DeathStamp(const NodeSchedule& schedule, std::optional<std::int64_t> highest_stamp_ns, SimTime from);
 
-// The scenario YAML `yaml` with the event {at_s: at, kind: kill, node: node} appended to its
-// events (created if absent). The caller loads the result to validate it.
+// The scenario YAML `yaml` with the event {at_s: at, kind: kill, node: <node in lower case>}
+// appended to its events (created if absent). `node` is the process name (wt01, WPP, hppc).
+// The caller loads the result to validate it.
 std::string AddKillEvent(const std::string& yaml, const std::string& node, SimTime at);
 
 // Scheduler state of a process from /proc/<pid>/stat ('R', 'S', 'D', 'T' stopped, 't' traced,

@@ -1,6 +1,6 @@
 # End-to-end tests of hpp_launch (separate processes over DDS and in process), label "e2e".
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-foreach(case inprocess_physics strategies multiprocess_identical bad_input node_killed stress)
+foreach(case inprocess_physics strategies multiprocess_identical bad_input stress)
   add_test(NAME e2e.${case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_test.py --bin ${CMAKE_BINARY_DIR}/bin
                    --launch ${PROJECT_SOURCE_DIR}/launch --work ${CMAKE_CURRENT_BINARY_DIR}/work --case ${case})
@@ -8,7 +8,7 @@ foreach(case inprocess_physics strategies multiprocess_identical bad_input node_
 endforeach()
 # The multi-process cases each start 13 processes; running them side by side on 2 cores only
 # slows both down.
-set_tests_properties(e2e.multiprocess_identical e2e.node_killed e2e.stress PROPERTIES RUN_SERIAL TRUE)
+set_tests_properties(e2e.multiprocess_identical e2e.stress PROPERTIES RUN_SERIAL TRUE)
 # The paper's studies on the small plant, in process (issue #6).
 foreach(case delay_comparison robust_params robust_delay robust_malfunction sweep_cli bad_study)
   add_test(NAME e2e.study_${case}
@@ -26,6 +26,18 @@ endforeach()
 set_tests_properties(e2e.fault_kill_ess e2e.fault_kill_hppc e2e.fault_determinism PROPERTIES RUN_SERIAL TRUE)
 # Long runs, left out of the default `ctest -LE long` (scripts/run_tests.sh; --all runs them):
 # fault determinism and the HPPC kill (~25-45 s each, serial) and three paper studies. The default
-# keeps multiprocess_identical, stress, node_killed and fault_kill_ess/outage/loss.
+# keeps multiprocess_identical, stress, the unplanned faults and fault_kill_ess/outage/loss.
 set_tests_properties(e2e.fault_determinism e2e.fault_kill_hppc e2e.study_delay_comparison e2e.study_robust_delay
                      e2e.study_robust_malfunction PROPERTIES LABELS "e2e;long")
+# Faults nobody scripted (issue #12): crashes and freezes in lockstep and real time, Ctrl-C,
+# SIGTERM, a run folder in use, real time at 10x. The real-time cases run alone: a freeze or a
+# crash is detected on the wall clock.
+foreach(case lockstep_crash lockstep_freeze realtime_crash realtime_freeze sigint_launcher sigterm_inprocess
+             folder_in_use realtime_fast)
+  add_test(NAME e2e.unplanned_${case}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/unplanned_test.py --bin ${CMAKE_BINARY_DIR}/bin
+                   --launch ${PROJECT_SOURCE_DIR}/launch --work ${CMAKE_CURRENT_BINARY_DIR}/work --case ${case})
+  set_tests_properties(e2e.unplanned_${case} PROPERTIES LABELS e2e TIMEOUT 900)
+endforeach()
+set_tests_properties(e2e.unplanned_realtime_crash e2e.unplanned_realtime_freeze e2e.unplanned_realtime_fast
+                     PROPERTIES RUN_SERIAL TRUE)

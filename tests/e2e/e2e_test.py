@@ -3,7 +3,8 @@
 
   e2e_test.py --bin BUILD/bin --launch LAUNCH_DIR --work DIR --case NAME
 
-Cases: inprocess_physics, strategies, multiprocess_identical, bad_input, node_killed, stress.
+Cases: inprocess_physics, strategies, multiprocess_identical, bad_input, stress (a crashed node:
+unplanned_test.py).
 Only the Python standard library is used (no numpy), so any python3 runs it.
 """
 import os
@@ -119,32 +120,6 @@ def case_bad_input(args):
     p = subprocess.run([exe, os.path.join(args.launch, "benchmark_wpp_ess_small.yaml"), "--inprocess", "--no-plots",
                         "--set", "grid.inertia_h_s=-4", "--overwrite", "--out", os.path.join(args.work, "b2")], capture_output=True, text=True)
     expect(p.returncode == 2 and "grid.inertia_h_s" in p.stderr and "> 0" in p.stderr, f"out-of-range refused: {p.stderr.strip()}")
-
-
-def case_node_killed(args):
-    out = os.path.join(args.work, "killed")
-    cmd = [os.path.join(args.bin, "hpp_launch"), os.path.join(args.launch, "benchmark_wpp_ess_small.yaml"), "--out", out, "--no-plots", "--overwrite"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    victim = None
-    deadline = time.time() + 60
-    while victim is None and time.time() < deadline:
-        time.sleep(0.5)
-        ps = subprocess.run(["pgrep", "-f", f"asset_node.*--partition hpp-run-{proc.pid}.*--id 1002"], capture_output=True, text=True)
-        if ps.stdout.strip():
-            victim = int(ps.stdout.split()[0])
-    expect(victim is not None, "found the wt02 asset process")
-    time.sleep(3)  # let the run start
-    os.kill(victim, signal.SIGKILL)
-    stdout, stderr = proc.communicate(timeout=120)
-    s = rt.summary(out)
-    expect(proc.returncode == 3, f"launcher stops the run with exit code 3 (got {proc.returncode})")
-    expect("wt02" in stderr and "signal 9" in stderr, f"clear message: {stderr.strip().splitlines()[-1]}")
-    expect(s["complete"] is False and "wt02" in s.get("failure", ""), "summary.json says the record is incomplete and why")
-    # The record up to the kill survives (every node wrote its own shard, SPEC R-S3).
-    f = rt.read_topic(out, "grid_frequency")
-    expect(len(f) > 50, f"the record keeps the samples sent before the kill ({len(f)} grid frequency rows)")
-    expect(0 < s.get("sim_time_reached_s", 0) < 600 and s["real_time_factor"] > 0,
-           f"sim time reached {s.get('sim_time_reached_s')} s of 600 and RTF from it ({s['real_time_factor']:.2f})")
 
 
 def case_stress(args):

@@ -30,4 +30,4 @@ target_compile_definitions(run_summary_test PRIVATE HPP_SOURCE_DIR="${PROJECT_SO
 hpp_add_gtest(record_shard_test SOURCES record_shard_test.cc LIBS hpp_record GTest::gmock)
 
 # Run folder lock / reuse and zombie shared-memory cleanup (issue #12).
-hpp_add_gtest(run_folder_test SOURCES run_folder_test.cc LIBS hpp_study GTest::gmock)
+hpp_add_gtest(run_folder_test SOURCES run_folder_test.cc unplanned_faults_test.cc LIBS hpp_study GTest::gmock)

@@ -3,12 +3,16 @@
 // a shard give the same record.
 #include "host/record_shard.h"
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <thread>
-#include <unistd.h>
 #include <string>
 #include <vector>
 
@@ -109,25 +113,33 @@ TEST(RecordShard, CorruptOrForeignFilesAreErrorsNamingTheFile) {
   EXPECT_NE(ReadShard(TempPath("missing.shard"), c).error, "");
 }
 
-TEST(RecordShard, DataIsOnDiskWithinAFlushPeriodWhileTheWriterLives) {
-  const std::string path = TempPath("live.shard");
-  ShardWriter w(path);
-  const msg::GridFrequency f = [] {
-    msg::GridFrequency g;
-    g.id(0);
-    g.f_hz(49.9);
-    return g;
-  }();
-  w.Record(std::type_index(typeid(msg::GridFrequency)), &f, 5);
-  // The background flusher writes at least every 200 ms; wait up to 5 s for it (no fixed sleep).
-  Collect c;
-  for (int i = 0; i < 500 && c.frequencies.empty(); ++i) {
-    c = Collect{};
-    ReadShard(path, c);
-    if (c.frequencies.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+// A process killed by SIGKILL right after recording keeps every sample it recorded: each one is
+// handed to the kernel before Record returns (the launcher finds a dead node's last tick there).
+TEST(RecordShard, ASigkilledWriterLosesNoRecordedSample) {
+  const std::string path = TempPath("killed.shard");
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ShardWriter w(path);
+    for (int k = 0; k < 100; ++k) {
+      msg::GridFrequency g;
+      g.id(0);
+      g.stamp_ns(20'000'000LL * k);
+      g.f_hz(49.9);
+      w.Record(std::type_index(typeid(msg::GridFrequency)), &g, k);
+    }
+    ::kill(::getpid(), SIGKILL);
   }
-  ASSERT_EQ(c.frequencies.size(), 1u) << "the sample reached the file while the process still runs";
-  EXPECT_DOUBLE_EQ(c.frequencies[0].f_hz(), 49.9);
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+  Collect c;
+  const ShardReadResult r = ReadShard(path, c);
+  EXPECT_EQ(r.samples, 100u);
+  EXPECT_EQ(r.truncated_bytes, 0u);
+  ASSERT_EQ(c.frequencies.size(), 100u);
+  EXPECT_EQ(ShardHighestStamp(path), std::optional<std::int64_t>(20'000'000LL * 99));
+  EXPECT_EQ(ShardHighestStamp(TempPath("no_such.shard")), std::nullopt);
 }
 
 // A writer on a bus records what it sends, stamped: the same through a shard as directly.

@@ -76,6 +76,8 @@ TEST(ShmCleanup, RemovesOnlyUnlockedOldSegmentsAndPorts) {
                         "fastrtps_fedcba9876543210", "fastrtps_fedcba9876543210_el",   // live segment
                         "fastrtps_port7411", "fastrtps_port7411_el", "sem.fastrtps_port7411_mutex",  // zombie port
                         "fastrtps_1111222233334444", "fastrtps_1111222233334444_el",   // fresh: too young
+                        "fastrtps_port7660", "sem.fastrtps_port7660_mutex",  // own domain, lock file gone
+                        "fastrtps_port9999", "sem.fastrtps_port9999_mutex",  // another domain's
                         "unrelated_el"}) {
     Touch(dir / f);
     if (std::string(f).find("1111") == std::string::npos) fs::last_write_time(dir / f, old);
@@ -85,10 +87,10 @@ TEST(ShmCleanup, RemovesOnlyUnlockedOldSegmentsAndPorts) {
   ASSERT_GE(fd, 0);
   ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
 
-  const ShmCleanupResult r = RemoveZombieShmFiles(dir.string(), std::chrono::seconds(10));
+  const ShmCleanupResult r = RemoveZombieShmFiles(dir.string(), std::chrono::seconds(10), DomainPortRange(1));
   ::close(fd);
   EXPECT_EQ(r.segments, 1);
-  EXPECT_EQ(r.ports, 1);
+  EXPECT_EQ(r.ports, 2);
   EXPECT_EQ(r.in_use, 1);
   EXPECT_FALSE(fs::exists(dir / "fastrtps_0123456789abcdef"));
   EXPECT_FALSE(fs::exists(dir / "fastrtps_0123456789abcdef_el"));
@@ -97,6 +99,10 @@ TEST(ShmCleanup, RemovesOnlyUnlockedOldSegmentsAndPorts) {
   EXPECT_TRUE(fs::exists(dir / "fastrtps_fedcba9876543210"));
   EXPECT_TRUE(fs::exists(dir / "fastrtps_1111222233334444"));
   EXPECT_TRUE(fs::exists(dir / "unrelated_el"));
+  EXPECT_FALSE(fs::exists(dir / "fastrtps_port7660"));
+  EXPECT_FALSE(fs::exists(dir / "sem.fastrtps_port7660_mutex"));
+  EXPECT_TRUE(fs::exists(dir / "fastrtps_port9999"));
+  EXPECT_EQ(DomainPortRange(1), std::make_pair(7650, 7899));
 }
 
 }  // namespace
