@@ -43,7 +43,7 @@ def node_pid(launcher, pattern, timeout_s=90):
     """pid of the node process of this launcher whose command line matches `pattern`."""
     deadline = time.time() + timeout_s
     while time.time() < deadline:
-        ps = subprocess.run(["pgrep", "-f", f"--partition hpp-run-{launcher.pid} .*{pattern}"],
+        ps = subprocess.run(["pgrep", "-f", "--", f"--partition hpp-run-{launcher.pid} .*{pattern}"],
                             capture_output=True, text=True)
         if ps.stdout.strip():
             return int(ps.stdout.split()[0])
@@ -68,7 +68,7 @@ def wait_for_sim(out, sim_s, timeout_s=120):
 
 def nothing_left(launcher_pid, s):
     """No process of the run is alive and no shared-memory port of its domain is left."""
-    ps = subprocess.run(["pgrep", "-f", f"--partition hpp-run-{launcher_pid} "], capture_output=True, text=True)
+    ps = subprocess.run(["pgrep", "-f", "--", f"--partition hpp-run-{launcher_pid} "], capture_output=True, text=True)
     expect(ps.stdout.strip() == "", "no node process of the run is left")
     lo = 7400 + 250 * s["domain_id"]
     left = [f for f in os.listdir("/dev/shm")
@@ -136,7 +136,7 @@ def case_realtime_crash(args):
     out = os.path.join(args.work, "run")
     t0 = time.time()
     p = start(args, out, RT_SHORT)
-    victim = node_pid(p, "plant_node.*--plant WPP")
+    victim = node_pid(p, "--plant WPP")
     wait_for_sim(out, 10)
     os.kill(victim, signal.SIGKILL)
     _, stderr = p.communicate(timeout=300)
