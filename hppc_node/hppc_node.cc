@@ -1,6 +1,7 @@
 #include "hppc_node/hppc_node.h"
 
 #include "core/control/fcr_droop.h"
+#include "core/plant_control/nominal_models.h"
 #include "host/controller_config.h"
 #include "host/fc_messages.h"
 
@@ -31,6 +32,38 @@ HppcNode::HppcNode(const Scenario& sc, const OperatingPoint& start, Bus& bus)
   y_m_mw_ = start.p_hpp_mw;
   f_hz_ = sc.grid.power_system.f_nominal_hz;
   controller_.Reset(state_, y_m_mw_, p_ref_now, 0.0);
+  for (PlantId p : topology_.plants) {
+    const auto i = static_cast<std::size_t>(p);
+    estimator_reserves_[i] = {start.plant[i].dispatch.up, start.plant[i].dispatch.down};
+    estimator_[i].emplace(EstimatorParams(p, start.plant[i].dispatch.up, start.plant[i].dispatch.down));
+    estimator_[i]->Reset(estimator_state_[i]);
+  }
+}
+
+AssetFcSettings HppcNode::PlantFcSettings(PlantId p, const Reserve& up, const Reserve& down) const {
+  AssetFcSettings s;
+  s.f_nominal_hz = scenario_.grid.power_system.f_nominal_hz;
+  s.p_rated_mw = scenario_.PlantRatingMw(p);
+  s.ffr_rearm_s = scenario_.fc.ffr_rearm_s;
+  s.fcr_full_activation_hz = scenario_.fc.fcr_full_activation_hz;
+  s.reserve_up = up;
+  s.reserve_down = down;
+  s.t_ffr = FfrTiming{scenario_.fc.ffr_rise_s, scenario_.fc.ffr_duration_s, scenario_.fc.ffr_fall_s};
+  s.ffr_deadband_hz = scenario_.fc.ffr_deadband_hz;
+  s.fcr_deadband_hz = scenario_.fc.fcr_deadband_hz;
+  return s;
+}
+
+ModelBasedEstimatorParams HppcNode::EstimatorParams(PlantId p, const Reserve& up, const Reserve& down) const {
+  ModelBasedEstimatorParams m;
+  m.period_s = topology_.hppc_schedule.period.seconds();
+  m.asset_fc = {PlantFcSettings(p, up, down)};
+  // Distributed: the assets' response passes the plant controller (G_A,red). Centralized: the
+  // HPPC's offsets pass the plant's closed loop (the model its MISO FROB uses too).
+  m.asset_model = scenario_.hpp.architecture == Architecture::kCentralized
+                      ? controller_.params().plant_models[static_cast<std::size_t>(p)]
+                      : ReducedAssetModel(AssetKindOf(p));
+  return m;
 }
 
 void HppcNode::PrepareRejoin(SimTime join_at) {
@@ -78,6 +111,11 @@ void HppcNode::Tick(SimTime t) {
   in.y_m_mw = y_m_mw_;
   in.f_hz = f_hz_;
   in.capability = capability_;
+  const double dt_s = topology_.hppc_schedule.period.seconds();
+  for (PlantId p : topology_.plants) {
+    const auto i = static_cast<std::size_t>(p);
+    in.y_d_model_mw += estimator_[i]->Step(estimator_state_[i], f_hz_, dt_s).y_d_model_mw;
+  }
   const HppControllerOutput out = controller_.Step(state_, in);
 
   // 3. References to the plants (paper eqs. 1-3) and diagnostics.
@@ -102,6 +140,13 @@ void HppcNode::Tick(SimTime t) {
                                  : 0.0);
     r.p_offset_mw(c.p_offset_mw);
     reference_out_.at(PlantEntityId(p)).Write(r, t);
+    // New reserves reach the estimate from the next period, as they reach the plant. The
+    // dynamics' state and a running FFR shot carry over (model_based_estimator.h).
+    const auto i = static_cast<std::size_t>(p);
+    if (estimator_reserves_[i] != std::make_pair(c.up, c.down)) {
+      estimator_reserves_[i] = {c.up, c.down};
+      estimator_[i].emplace(EstimatorParams(p, c.up, c.down));
+    }
   }
   msg::PlantDiagnostics d;
   d.id(kHppId);
@@ -109,7 +154,7 @@ void HppcNode::Tick(SimTime t) {
   d.p_ref_mw(out.r_mw);
   d.u_mw(out.u_hpp_mw);
   d.frob_estimate_mw(out.frob_estimate_mw);
-  d.y_d_model_mw(0.0);
+  d.y_d_model_mw(in.y_d_model_mw);
   d.p_frr_mw(out.p_frr_mw);
   diagnostics_out_.Write(d, t);
 }

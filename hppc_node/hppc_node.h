@@ -10,6 +10,16 @@
 //      mode also FFR and FCR from the HPP PoC frequency, sent down as offsets;
 //   3. send each present plant its reference (paper eqs. 1-3) and publish the HPPC diagnostics
 //      (key 0 of the plant-diagnostics topic).
+//
+// Model-based estimate (strategy #2 at the HPP level, hpp.strategy: model_based): the HPPC knows
+// the FC settings it sends each plant (its reserve vectors, the FFR timing and deadbands), so it
+// runs, per plant, one ModelBasedEstimator over an aggregate FC with the plant's reserves and
+// rating, fed with the HPP PoC frequency, through the plant's nominal response from FC power to
+// the PoC: the reduced asset model G_A,red of its kind (distributed: the plant controller passes
+// its assets' response through), or the plant's closed loop G_yry (centralized: the HPPC's own
+// FC offsets travel through the plant's reference). ŷ_d,model = Σ over the plants. Blind to
+// malfunctions by construction, as the plant-level estimator. It is computed (and written to the
+// diagnostics) for every strategy; only model_based feeds it back.
 
 #include <map>
 #include <array>
@@ -18,6 +28,7 @@
 
 #include "bus/bus.h"
 #include "core/plant_control/hpp_controller.h"
+#include "core/plant_control/model_based_estimator.h"
 #include "core/scenario/operating_point.h"
 #include "host/emulator_node.h"
 #include "host/topology.h"
@@ -39,6 +50,10 @@ class HppcNode final : public EmulatorNode {
   void PrepareRejoin(SimTime join_at) override;
 
  private:
+  // The aggregate FC of plant p with the reserves the HPPC sends it (see the header comment).
+  AssetFcSettings PlantFcSettings(PlantId p, const Reserve& up, const Reserve& down) const;
+  ModelBasedEstimatorParams EstimatorParams(PlantId p, const Reserve& up, const Reserve& down) const;
+
   const Scenario& scenario_;
   Topology topology_;
   HppController controller_;
@@ -50,6 +65,10 @@ class HppcNode final : public EmulatorNode {
   double f_hz_ = 50.0;
   bool agc_on_ = false;
   double p_frr_set_mw_ = 0.0;
+  // Model-based estimate per present plant, and the reserves its settings were built from.
+  std::array<std::optional<ModelBasedEstimator>, kPlantCount> estimator_{};
+  std::array<ModelBasedEstimatorState, kPlantCount> estimator_state_{};
+  std::array<std::pair<Reserve, Reserve>, kPlantCount> estimator_reserves_{};
 
   std::shared_ptr<Reader<msg::MeterSample>> meter_in_;
   std::shared_ptr<Reader<msg::PlantMeasurement>> plants_in_;

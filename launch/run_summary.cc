@@ -33,7 +33,7 @@ std::map<std::int64_t, double> SumPd(const Recorder& rec, const std::function<bo
 }
 
 struct ControllerSeries {
-  Series estimate, truth, correction, p_d;
+  Series estimate, model, truth, correction, p_d;
 };
 
 ControllerSeries SeriesFor(const Recorder& rec, std::uint32_t diag_id, const std::map<std::int64_t, double>& pd) {
@@ -45,6 +45,8 @@ ControllerSeries SeriesFor(const Recorder& rec, std::uint32_t diag_id, const std
     const double t = T(r.sample.stamp_ns());
     s.estimate.t_s.push_back(t);
     s.estimate.v.push_back(r.sample.frob_estimate_mw());
+    s.model.t_s.push_back(t);
+    s.model.v.push_back(r.sample.y_d_model_mw());
     s.truth.t_s.push_back(t);
     s.truth.v.push_back(it->second);
     s.correction.t_s.push_back(t);
@@ -174,6 +176,7 @@ nlohmann::json ComputeSummary(const Scenario& sc, const Recorder& rec, const Rec
       {"rocof_max_hz_per_s", "largest |df/dt| over a 500 ms window after the event"},
       {"rise_time_s", "HPP PoC response from f leaving the FCR deadband to 90 % of its first peak (max within 20 s, 0.2 s centred smoothing)"},
       {"frob_rmse_mw", "RMS(FROB estimate - sum of the assets' P_d) over the run"},
+      {"model_rmse_mw", "RMS(model-based estimate y_d_model - sum of the assets' P_d) over the run"},
       {"counteraction_mwh", "integral of max(0, -(u - r) * sign(sum P_d)) per controller"},
       {"response_energy_30s_mws", "integral of (P_HPP - P_pre) over 30 s from the event"},
       {"tracking_rms_mw", "RMS(P_HPP - r_HPP) over the 60 s before the event"},
@@ -295,13 +298,14 @@ nlohmann::json ComputeSummary(const Scenario& sc, const Recorder& rec, const Rec
   }
 
   // FROB RMSE and counteraction per controller.
-  nlohmann::json frob = nlohmann::json::object(), counter = nlohmann::json::object();
+  nlohmann::json frob = nlohmann::json::object(), model = nlohmann::json::object(), counter = nlohmann::json::object();
   double counter_total = 0.0;
   auto controller = [&](const std::string& name, std::uint32_t diag_id, const std::function<bool(std::uint32_t)>& keep) {
     const auto pd = SumPd(rec, keep);
     const ControllerSeries s = SeriesFor(rec, diag_id, pd);
     if (s.estimate.size() < 2) return;
     frob[name] = Rmse(s.estimate, s.truth, s.estimate.t_s.front(), s.estimate.t_s.back());
+    model[name] = Rmse(s.model, s.truth, s.model.t_s.front(), s.model.t_s.back());
     const double c = CounteractionEnergyMwh(s.correction, s.p_d);
     counter[name] = c;
     counter_total += c;
@@ -313,6 +317,7 @@ nlohmann::json ComputeSummary(const Scenario& sc, const Recorder& rec, const Rec
   }
   controller("HPPC", kHppId, [](std::uint32_t) { return true; });
   j["frob_rmse_mw"] = frob;
+  j["model_rmse_mw"] = model;
   j["counteraction_mwh"] = counter;
   j["counteraction_total_mwh"] = counter_total;
 
