@@ -64,6 +64,16 @@ def case_delay_comparison(args):
     expect(all(b >= a - 0.05 for a, b in zip(cent, cent[1:])), f"centralized rise time does not fall with T_cd: {cent}")
     expect(cent[-1] >= cent[0] + 1.0, f"centralized rise time grows by >= 1 s from T_cd 0 to 2 s: {cent}")
     expect(cent[0] > dist[0] + 0.5, f"centralized slower than distributed even without delay: {cent[0]} vs {dist[0]}")
+    # The runs are long enough to judge the ringing after the step (120 s: 3 windows of 20 s).
+    verdicts = {(r["architecture"], r["T_cd_s"]): r["stability_HPP"] for r in rows}
+    expect("too short" not in verdicts.values(), f"every case gets a stability verdict: {verdicts}")
+    expect(all(v == "stable" for (a, _), v in verdicts.items() if a == "distributed"),
+           f"distributed: stable at every delay {verdicts}")
+    c2 = pick(rows, architecture="centralized", T_cd_s=2.0)
+    c0 = pick(rows, architecture="centralized", T_cd_s=0.0)
+    expect(c2["stability_HPP"] in ("oscillating", "unstable"), f"centralized at T_cd = 2 s rings: {c2['stability_HPP']}")
+    expect(c2["response_peak_mw"] > 1.5 * c0["response_peak_mw"],
+           f"and overshoots: peak {c2['response_peak_mw']} MW against {c0['response_peak_mw']} MW at T_cd = 0")
     report = open(os.path.join(out, "report.md")).read()
     expect("Table I" in report and "| centralized | 2 | 4.6 |" in report, "report.md puts the paper's Table I beside ours")
     expect(os.path.exists(os.path.join(out, "plots", "overlay_T_cd_s_2.png")), "overlay plot per delay")
