@@ -8,7 +8,7 @@ study:
   title: "FROB robustness to time-varying communication delay (paper §IV-C, Fig. 21)"
   scenario: ../benchmark_wpp_ess.yaml
   set:
-    - duration_s=60
+    - duration_s=120
     - "events=[{at_s: 20, kind: load_step, pu: 0.05}]"
     - hpp.strategy=open_loop
   variables:
