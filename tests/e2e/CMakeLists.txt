@@ -10,7 +10,7 @@ endforeach()
 # slows both down.
 set_tests_properties(e2e.multiprocess_identical e2e.stress PROPERTIES RUN_SERIAL TRUE)
 # The paper's studies on the small plant, in process (issue #6).
-foreach(case delay_comparison robust_params robust_delay robust_malfunction sweep_cli bad_study)
+foreach(case delay_comparison robust_params robust_delay robust_malfunction delay_margin sweep_cli bad_study)
   add_test(NAME e2e.study_${case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/study_test.py --bin ${CMAKE_BINARY_DIR}/bin
                    --launch ${PROJECT_SOURCE_DIR}/launch --work ${CMAKE_CURRENT_BINARY_DIR}/work --case ${case})

@@ -9,6 +9,8 @@ Cases:
   robust_params     #3 deviates from #1 less than #2 does at both δ bounds (Fig. 18)
   robust_delay      under a large time-varying delay #2 degrades markedly, #3 stays near #1 (Fig. 21)
   robust_malfunction #2 over-compensates an unknown FC malfunction, #3 stays near #1 (Fig. 20)
+  delay_margin      a constant plant->asset delay: #2's ESS loop goes unstable above a critical
+                    delay, #3 stays stable at every delay (issue #13)
   sweep_cli         --sweep key=v1,v2 gives one row per case with the swept key as a column
   bad_study         a study file with a mistake is refused with file:line and field
 Tolerances are stated in each check. Standard library only.
@@ -106,6 +108,20 @@ def case_robust_delay(args):
     # Tolerance for #3: its largest deviation from #1 within 5 % of #1's response peak.
     expect(d3["deviation_max_mw"] < 0.05 * peak["response_peak_mw"],
            f"#3 stays within 5 % of #1's response peak ({d3['deviation_max_mw']:.4f} vs {peak['response_peak_mw']:.3f} MW)")
+
+
+def case_delay_margin(args):
+    rows = robust(args, "delay_margin")
+    ts = sorted({r["T_s"] for r in rows})
+    v2 = {t: pick(rows, strategy="model_based", T_s=t)["stability_ESS"] for t in ts}
+    v3 = {t: pick(rows, strategy="frob", T_s=t)["stability_ESS"] for t in ts}
+    expect(all(v == "stable" for v in v3.values()), f"#3 (FROB): the ESS loop is stable at every delay {v3}")
+    expect(v2[0.0] == "stable" and v2[max(ts)] == "unstable", f"#2: stable without delay, unstable at {max(ts)} s {v2}")
+    first = min(t for t in ts if v2[t] == "unstable")
+    expect(all(v2[t] == "unstable" for t in ts if t >= first), f"#2: unstable at every delay from {first} s on {v2}")
+    # hpp_analyze's M2 (a sufficient condition) guarantees #2's loop for T <= 0.5 s: no run may
+    # contradict it.
+    expect(first > 0.5, f"the measured critical delay {first} s is above the one M2 guarantees (0.5 s)")
 
 
 def case_robust_malfunction(args):
