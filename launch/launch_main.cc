@@ -650,18 +650,29 @@ int main(int argc, char** argv) {
     // (launch/unplanned_faults.h); the attempts' logs are kept under attempts/<n>/.
     int replays = 0;
     std::string replay_notes;
+    std::map<std::string, int> restarts_of;  // supervision.restart: on_crash, per node
     while (outcome.replay && replays < kMaxReplays && !hpp::StopRequested()) {
       ++replays;
-      const hpp::UnplannedFault& f = outcome.unplanned.back();
+      const hpp::UnplannedFault f = outcome.unplanned.back();
       const std::string keep = out_dir + "/attempts/" + std::to_string(replays);
       std::error_code ec;
       fs::create_directories(keep, ec);
       fs::rename(out_dir + "/logs", keep + "/logs", ec);
       fs::remove_all(out_dir + "/record", ec);
       try {
-        const std::string amended = hpp::AddKillEvent(sc->resolved_yaml, f.node, *f.died_at);
+        std::string amended = hpp::AddKillEvent(sc->resolved_yaml, f.node, *f.died_at);
         replay_notes += "# The kill event of '" + f.node + "' at " + f.died_at->ToString() +
                         " is an unplanned fault of the run (" + f.how + "), replayed; see summary.json\n";
+        const hpp::SimTime restart_at = *f.died_at + hpp::SimTime::FromSeconds(sc->supervision.restart_delay_s);
+        if (sc->supervision.restart == hpp::SupervisionSpec::Restart::kOnCrash && restart_at < sc->timing.duration &&
+            restarts_of[f.node] < sc->supervision.max_restarts) {
+          ++restarts_of[f.node];
+          amended = hpp::AddRestartEvent(amended, f.node, restart_at);
+          replay_notes += "# The restart event of '" + f.node + "' at " + restart_at.ToString() +
+                          " is supervision.restart: on_crash\n";
+          outcome.unplanned.back().effect += "; restarted at " + restart_at.ToString() + " (supervision: on_crash)";
+          unplanned.back().effect = outcome.unplanned.back().effect;
+        }
         sc.emplace(ReplaceResolvedScenario(resolved, "# Resolved from " + scenario_path + " with " +
                                                          std::to_string(overrides.size()) + " override(s)\n" + replay_notes,
                                            amended));

@@ -27,7 +27,8 @@ SimTime DeathStamp(const NodeSchedule& schedule, std::optional<std::int64_t> hig
   return schedule.NextTickAtOrAfter(SimTime::FromNanoseconds(*highest_stamp_ns + 1));
 }
 
-std::string AddKillEvent(const std::string& yaml, const std::string& node, SimTime at) {
+namespace {
+std::string AddNodeEvent(const std::string& yaml, const char* kind, const std::string& node, SimTime at) {
   YAML::Node root = YAML::Load(yaml);
   YAML::Node event(YAML::NodeType::Map);
   char at_text[40];
@@ -35,7 +36,7 @@ std::string AddKillEvent(const std::string& yaml, const std::string& node, SimTi
   std::snprintf(at_text, sizeof at_text, "%lld.%09lld", static_cast<long long>(at.ns() / 1'000'000'000),
                 static_cast<long long>(at.ns() % 1'000'000'000));
   event["at_s"] = YAML::Load(at_text);
-  event["kind"] = "kill";
+  event["kind"] = kind;
   // Scenario node names are lower case (the plant processes are named WPP, SPP, ESS).
   std::string name = node;
   for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -50,6 +51,15 @@ std::string AddKillEvent(const std::string& yaml, const std::string& node, SimTi
   YAML::Emitter out;
   out << root;
   return out.c_str();
+}
+}  // namespace
+
+std::string AddKillEvent(const std::string& yaml, const std::string& node, SimTime at) {
+  return AddNodeEvent(yaml, "kill", node, at);
+}
+
+std::string AddRestartEvent(const std::string& yaml, const std::string& node, SimTime at) {
+  return AddNodeEvent(yaml, "restart", node, at);
 }
 
 char ProcessState(pid_t pid) {

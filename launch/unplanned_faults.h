@@ -8,7 +8,8 @@
 //     which is where a scenario `kill` of that node would have stopped it (DeathStamp);
 //   * lockstep: every consumer is now blocked at that stamp. The launcher stops the run and runs
 //     it again from the start with the fault written into the run folder's resolved scenario as
-//     a `kill` event at that stamp (AddKillEvent). Lockstep is deterministic, so the new record
+//     a `kill` event at that stamp (AddKillEvent), and with `supervision: {restart: on_crash}` a
+//     `restart` event restart_delay_s later (AddRestartEvent; at most max_restarts per node). Lockstep is deterministic, so the new record
 //     is the one the crashed run would have produced had the node been killed there, and
 //     re-running the run folder's scenario.resolved.yaml reproduces it byte for byte. A frozen
 //     node is killed (SIGKILL) once it has been stopped longer than the freeze grace, then
@@ -53,6 +54,8 @@ SimTime DeathStamp(const NodeSchedule& schedule, std::optional<std::int64_t> hig
 // appended to its events (created if absent). `node` is the process name (wt01, WPP, hppc).
 // The caller loads the result to validate it.
 std::string AddKillEvent(const std::string& yaml, const std::string& node, SimTime at);
+// The same with a `restart` event (supervision.restart: on_crash).
+std::string AddRestartEvent(const std::string& yaml, const std::string& node, SimTime at);
 
 // Scheduler state of a process from /proc/<pid>/stat ('R', 'S', 'D', 'T' stopped, 't' traced,
 // 'Z' zombie, ...); 0 if it cannot be read.

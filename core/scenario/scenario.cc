@@ -618,6 +618,18 @@ Scenario ReadScenario(ConfigNode& root, const std::string& source) {
   }
   sc.timing.duration = ReadPeriod(root, "duration_s", sc.timing.duration, sc.timing.base_step);
 
+  // Supervision of unplanned deaths (the launcher).
+  if (const auto v = root.OptionalChild("supervision")) {
+    auto& sv = sc.supervision;
+    sv.restart = v->Choice("restart", "never", {"never", "on_crash"}) == "on_crash" ? SupervisionSpec::Restart::kOnCrash
+                                                                                   : SupervisionSpec::Restart::kNever;
+    sv.restart_delay_s = v->Number("restart_delay_s", sv.restart_delay_s, Range::Positive());
+    sv.max_restarts = static_cast<int>(v->Integer("max_restarts", sv.max_restarts, 1, 100));
+    if (sv.restart == SupervisionSpec::Restart::kOnCrash && sc.timing.mode == TimeModeSpec::kRealTime) {
+      v->Fail("restart", "on_crash restarts run in lockstep mode only (time.mode is realtime)");
+    }
+  }
+
   // Grid.
   if (const auto g = root.OptionalChild("grid")) {
     auto& ps = sc.grid.power_system;

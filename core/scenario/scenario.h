@@ -196,6 +196,16 @@ struct AssetInfo {
   double rated_mw = 0.0;
 };
 
+// What the launcher does when a node process dies unplanned (issue #12; launch/unplanned_faults.h).
+// Lockstep only: restarts are scenario restarts, and lockstep runs replay an unplanned death as
+// a scenario kill; with on_crash the replay also restarts the node restart_delay_s later.
+struct SupervisionSpec {
+  enum class Restart { kNever, kOnCrash };
+  Restart restart = Restart::kNever;
+  double restart_delay_s = 1.0;  // simulated seconds from the death to the restart, > 0
+  int max_restarts = 3;          // per node and run, >= 1
+};
+
 struct Scenario {
   std::string name;
   std::string source_path;          // file it was read from
@@ -209,6 +219,7 @@ struct Scenario {
   std::vector<EventSpec> events;
   std::vector<FaultSpec> faults;               // executed by the asset and grid nodes
   std::vector<ProcessFault> process_faults;    // executed by the launcher
+  SupervisionSpec supervision;                 // unplanned deaths (the launcher)
   std::string resolved_yaml;        // the tree after --set overrides, for the run folder
 
   PlantSpec& plant(PlantId p) { return plants[static_cast<std::size_t>(p)]; }

@@ -32,7 +32,7 @@ set_tests_properties(e2e.fault_determinism e2e.fault_kill_hppc e2e.study_delay_c
 # Faults nobody scripted (issue #12): crashes and freezes in lockstep and real time, Ctrl-C,
 # SIGTERM, a run folder in use, real time at 10x. The real-time cases run alone: a freeze or a
 # crash is detected on the wall clock.
-foreach(case lockstep_crash lockstep_freeze realtime_crash realtime_freeze sigint_launcher sigterm_inprocess
+foreach(case lockstep_crash lockstep_restart lockstep_freeze realtime_crash realtime_freeze sigint_launcher sigterm_inprocess
              folder_in_use realtime_fast)
   add_test(NAME e2e.unplanned_${case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/unplanned_test.py --bin ${CMAKE_BINARY_DIR}/bin

@@ -6,6 +6,7 @@
 Cases:
   lockstep_crash    SIGKILL of an asset: the run starts again with the fault as a scenario kill,
                     completes (exit 5), and re-running the run folder reproduces the record
+  lockstep_restart  the same with supervision.restart: on_crash: the node comes back 2 s later
   lockstep_freeze   SIGSTOP of an asset past the freeze grace: killed by the launcher, then as above
   realtime_crash    SIGKILL of the WPP plant controller in real time: the run goes on, its assets
                     keep running on their last reference, the run ends in bounded time (exit 5)
@@ -112,6 +113,30 @@ def case_lockstep_crash(args):
     # Where it died is a tick of its schedule (20 ms), and its last sample is the tick before.
     m = [r for r in rt.read_topic(out, "asset_measurement") if r["id"] == 1002]
     expect(abs(max(r["t_s"] for r in m) + 0.02 - f["died_at_s"]) < 1e-6, "its last sample is one tick before the death")
+    nothing_left(p.pid, s)
+    check_replay(args, out, f)
+
+
+def case_lockstep_restart(args):
+    """supervision.restart: on_crash: the replay restarts the node restart_delay_s after its death."""
+    out = os.path.join(args.work, "run")
+    p = start(args, out, SHORT + ["--set", "supervision={restart: on_crash, restart_delay_s: 2}"])
+    victim = node_pid(p, "--id 3002 ")
+    wait_for_sim(out, 40)
+    os.kill(victim, signal.SIGKILL)
+    _, stderr = p.communicate(timeout=600)
+    s = rt.summary(out)
+    expect(p.returncode == 5, f"exit 5 (got {p.returncode}) {stderr[-300:]}")
+    f = only_fault(s, "es02", "crash")
+    expect("restarted at" in f["effect"], f"the effect says it was restarted: {f['effect']}")
+    expect(s["complete"] and s["lost_samples"] == 0, "record complete, nothing lost")
+    kinds = [e["kind"] for e in s["process_faults_executed"] if e["node"] == "es02"]
+    expect(kinds == ["kill", "restart"], f"the launcher killed and restarted es02 in the replay ({kinds})")
+    m = sorted(r["t_s"] for r in rt.read_topic(out, "asset_measurement") if r["id"] == 3002)
+    gap = [b for a, b in zip(m, m[1:]) if b - a > 0.03]
+    # It rejoins at its first tick after the restart that the plant's schedule allows (topology.h).
+    expect(len(gap) == 1 and f["died_at_s"] + 2.0 - 1e-6 <= gap[0] < f["died_at_s"] + 2.2 and m[-1] > 199.9,
+           f"es02 is silent from its death until 2 s later, then runs to the end (back at {gap})")
     nothing_left(p.pid, s)
     check_replay(args, out, f)
 

@@ -75,6 +75,19 @@ TEST(ScenarioTest, OverridesApplyAndReachTheStruct) {
   EXPECT_THAT(dut.resolved_yaml, HasSubstr("count: 5"));
 }
 
+TEST(ScenarioTest, SupervisionIsReadAndOnCrashIsLockstepOnly) {
+  const Scenario sc = ParseScenario(kMinimal + "supervision: {restart: on_crash, restart_delay_s: 2.5, max_restarts: 2}\n", "s.yaml");
+  EXPECT_EQ(sc.supervision.restart, SupervisionSpec::Restart::kOnCrash);
+  EXPECT_DOUBLE_EQ(sc.supervision.restart_delay_s, 2.5);
+  EXPECT_EQ(sc.supervision.max_restarts, 2);
+  EXPECT_EQ(ParseScenario(kMinimal, "s.yaml").supervision.restart, SupervisionSpec::Restart::kNever);
+  EXPECT_THAT(ErrorOf(kMinimal + "time: {mode: realtime}\nsupervision: {restart: on_crash}\n"),
+              HasSubstr("supervision.restart: on_crash restarts run in lockstep mode only"));
+  EXPECT_THAT(ErrorOf(kMinimal + "supervision: {restart: always}\n"), HasSubstr("supervision.restart"));
+  EXPECT_THAT(ErrorOf(kMinimal + "supervision: {restart_delay_s: 0}\n"), HasSubstr("supervision.restart_delay_s"));
+  EXPECT_THAT(ErrorOf(kMinimal + "supervision: {max_restarts: 0}\n"), HasSubstr("supervision.max_restarts"));
+}
+
 TEST(ScenarioTest, TypoedKeyIsRefusedWithLineAndHint) {
   const std::string msg = ErrorOf(kMinimal + "time: {plant_perod_s: 0.1}\n");
   EXPECT_THAT(msg, HasSubstr("s.yaml:6:"));
