@@ -57,8 +57,25 @@ bool OthersDeadAt(const Topology& topo, std::uint32_t self, SimTime t) {
   return false;
 }
 
+// The node as RunLockstep ticks it: after every tick its samples go to the record shard.
+class ShardedTicks final : public LockstepNode {
+ public:
+  ShardedTicks(LockstepNode& node, ShardWriter* shard) : node_(node), shard_(shard) {}
+  std::string name() const override { return node_.name(); }
+  NodeSchedule schedule() const override { return node_.schedule(); }
+  void Tick(SimTime t) override {
+    node_.Tick(t);
+    if (shard_ != nullptr) shard_->EndOfTick();
+  }
+
+ private:
+  LockstepNode& node_;
+  ShardWriter* shard_;
+};
+
 int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNode& node,
-              const std::string& stats_out, const Topology::Rejoin* rejoin) {
+              const std::string& stats_out, const Topology::Rejoin* rejoin, ShardWriter* shard) {
+  ShardedTicks ticked(node, shard);
   const Topology topo(sc);
   // Rejoin announcements travel member to member: only scenarios with restarts pay for it.
   LifecycleMember member(bus, node.id(), node.name(), !topo.rejoins.empty());
@@ -135,7 +152,7 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
     }
     for (const auto& other : topo.rejoins) {
       if (other.node_id == node.id() || other.restart_at < from || other.restart_at >= stop) continue;
-      LockstepRunResult part = RunLockstep(node, gate, other.restart_at, at);
+      LockstepRunResult part = RunLockstep(ticked, gate, other.restart_at, at);
       result.ticks += part.ticks;
       result.failure = part.failure;
       result.stopped = part.stopped;
@@ -155,7 +172,7 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
       spdlog::info("{}: '{}' rejoined (restart at {})", node.name(), other.node_name, other.restart_at.ToString());
     }
     if (!result.failure && !result.stopped) {
-      LockstepRunResult part = RunLockstep(node, gate, stop, at);
+      LockstepRunResult part = RunLockstep(ticked, gate, stop, at);
       result.ticks += part.ticks;
       result.failure = part.failure;
       result.stopped = part.stopped;
@@ -185,7 +202,7 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
   } else {
     const PeriodicLoop loop({node.schedule().period, sc.timing.speed});
     const PeriodicLoopStats stats = loop.Run(end, [&](SimTime t) {
-      node.Tick(t);
+      ticked.Tick(t);
       return !StopRequested();
     });
     if (StopRequested()) {
@@ -331,7 +348,7 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
     std::fprintf(stderr, "%s: %s\n", spec.executable.c_str(), e.what());
     return 3;
   }
-  int rc = RunHosted(*sc, spec, *bus, *node, stats_out, rejoin);
+  int rc = RunHosted(*sc, spec, *bus, *node, stats_out, rejoin, shard.get());
   if (StopRequested() && rc != kKilled) rc = 128 + StopSignal();
   const std::string name = node->name();
   node.reset();  // endpoints before the bus

@@ -112,8 +112,12 @@ void ShardWriter::Record(std::type_index type, const void* sample, std::int64_t 
     Append(buffer_, m, wall_ns);
     highest_stamp_ns_ = std::max<std::int64_t>(highest_stamp_ns_, m.stamp_ns());
     ++samples_;
-    WriteBufferLocked();  // in the kernel's hands now: a SIGKILL cannot lose it any more
   });
+}
+
+void ShardWriter::EndOfTick() {
+  std::lock_guard lock(mutex_);
+  WriteBufferLocked();  // in the kernel's hands now: a SIGKILL cannot lose it any more
 }
 
 void ShardWriter::Flush() {
@@ -151,6 +155,7 @@ void ShardWriter::FlusherLoop() {
   std::unique_lock lock(mutex_);
   while (!stop_) {
     cv_.wait_for(lock, std::chrono::milliseconds(200), [this] { return stop_; });
+    WriteBufferLocked();  // samples sent outside a tick (none today), as a safety net
     WriteProgressLocked();
   }
 }

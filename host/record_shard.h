@@ -7,11 +7,13 @@
 // File layout: the line "HPPSHARD 1\n", then one entry per sample:
 //   u8 type tag (ShardTag), u32 payload length, i64 wall_ns, payload (the message in CDR,
 //   little endian, as fastcdr writes it for the generated type).
-// All integers little endian. Every sample is handed to the kernel (write) as it is recorded,
-// so a process that dies, even by SIGKILL, loses none it has sent (one small write per sample:
-// about 75 per 20 ms tick for the 40-process plant, against hundreds of DDS wake-ups); a
-// truncated last entry (killed mid-write) is detected and reported by the reader, never read
-// as data. The progress file is rewritten at most every 200 ms by a background thread.
+// All integers little endian. The node host calls EndOfTick after every tick, which hands the
+// tick's samples to the kernel in one write: a process that dies, even by SIGKILL, loses at most
+// the samples of the tick it was in (so the launcher sees from the shard which ticks a dead node
+// completed). One write per sample instead cost 10-20 % more CPU on the 40-process plant (A/B of
+// 60 s runs on 2 cores). A truncated last entry (killed mid-write) is detected and reported by
+// the reader, never read as data. A background thread rewrites the progress file (and writes
+// anything recorded outside a tick) at most every 200 ms.
 
 #include <condition_variable>
 #include <cstdint>
@@ -68,6 +70,8 @@ class ShardWriter final : public RecordSink {
   ShardWriter& operator=(const ShardWriter&) = delete;
 
   void Record(std::type_index type, const void* sample, std::int64_t wall_ns) override;
+  // Writes the samples recorded since the last call to the file (the end of a node's tick).
+  void EndOfTick();
   // Writes everything buffered to the file now.
   void Flush();
   std::uint64_t samples() const { return samples_; }

@@ -97,14 +97,25 @@ def check_replay(args, out, f):
     expect(rt.compare_records(out, again) == [], "re-running the run folder reproduces the record (wall_ aside)")
 
 
-def case_lockstep_crash(args):
+def hit(args, extra, pattern, at_sim_s, sig, resume_after_s=None, timeout_s=600):
+    """Starts a run, sends `sig` to the node matching `pattern` once the run reached `at_sim_s`
+    (SIGCONT `resume_after_s` later if given) and waits for the launcher: (launcher, run folder,
+    its stderr, summary.json, wall seconds of the whole run)."""
     out = os.path.join(args.work, "run")
-    p = start(args, out, SHORT)
-    victim = node_pid(p, "--id 1002 ")
-    wait_for_sim(out, 40)
-    os.kill(victim, signal.SIGKILL)
-    _, stderr = p.communicate(timeout=600)
-    s = rt.summary(out)
+    t0 = time.time()
+    p = start(args, out, extra)
+    victim = node_pid(p, pattern)
+    wait_for_sim(out, at_sim_s)
+    os.kill(victim, sig)
+    if resume_after_s is not None:
+        time.sleep(resume_after_s)
+        os.kill(victim, signal.SIGCONT)
+    _, stderr = p.communicate(timeout=timeout_s)
+    return p, out, stderr, rt.summary(out), time.time() - t0
+
+
+def case_lockstep_crash(args):
+    p, out, stderr, s, _ = hit(args, SHORT, "--id 1002 ", 40, signal.SIGKILL)
     expect(p.returncode == 5, f"the run completes with an unplanned fault: exit 5 (got {p.returncode}) {stderr[-300:]}")
     expect(s["complete"] and s["lost_samples"] == 0, "record complete, nothing lost")
     f = only_fault(s, "wt02", "crash")
@@ -119,13 +130,8 @@ def case_lockstep_crash(args):
 
 def case_lockstep_restart(args):
     """supervision.restart: on_crash: the replay restarts the node restart_delay_s after its death."""
-    out = os.path.join(args.work, "run")
-    p = start(args, out, SHORT + ["--set", "supervision={restart: on_crash, restart_delay_s: 2}"])
-    victim = node_pid(p, "--id 3002 ")
-    wait_for_sim(out, 40)
-    os.kill(victim, signal.SIGKILL)
-    _, stderr = p.communicate(timeout=600)
-    s = rt.summary(out)
+    extra = SHORT + ["--set", "supervision={restart: on_crash, restart_delay_s: 2}"]
+    p, out, stderr, s, _ = hit(args, extra, "--id 3002 ", 40, signal.SIGKILL)
     expect(p.returncode == 5, f"exit 5 (got {p.returncode}) {stderr[-300:]}")
     f = only_fault(s, "es02", "crash")
     expect("restarted at" in f["effect"], f"the effect says it was restarted: {f['effect']}")
@@ -142,13 +148,8 @@ def case_lockstep_restart(args):
 
 
 def case_lockstep_freeze(args):
-    out = os.path.join(args.work, "run")
-    p = start(args, out, SHORT)
-    victim = node_pid(p, "--id 1002 ")
-    wait_for_sim(out, 40)
-    os.kill(victim, signal.SIGSTOP)  # and never continued: the launcher must act
-    _, stderr = p.communicate(timeout=600)
-    s = rt.summary(out)
+    # Stopped and never continued: the launcher must act.
+    p, out, stderr, s, _ = hit(args, SHORT, "--id 1002 ", 40, signal.SIGSTOP)
     expect(p.returncode == 5, f"exit 5 (got {p.returncode}) {stderr[-300:]}")
     f = only_fault(s, "wt02", "freeze")
     expect(f["frozen_for_s"] >= 5.0, f"killed after the freeze grace ({f['frozen_for_s']:.1f} s)")
@@ -158,15 +159,7 @@ def case_lockstep_freeze(args):
 
 
 def case_realtime_crash(args):
-    out = os.path.join(args.work, "run")
-    t0 = time.time()
-    p = start(args, out, RT_SHORT)
-    victim = node_pid(p, "--plant WPP")
-    wait_for_sim(out, 10)
-    os.kill(victim, signal.SIGKILL)
-    _, stderr = p.communicate(timeout=300)
-    wall = time.time() - t0
-    s = rt.summary(out)
+    p, out, stderr, s, wall = hit(args, RT_SHORT, "--plant WPP", 10, signal.SIGKILL, timeout_s=300)
     expect(p.returncode == 5, f"the run completes with an unplanned fault: exit 5 (got {p.returncode}) {stderr[-300:]}")
     # 30 s of wall time at speed 2, start-up, the 3 s end grace and the stop of the stragglers.
     expect(wall < 90, f"the run ended in bounded time ({wall:.1f} s for 30 s of real time)")
@@ -183,15 +176,7 @@ def case_realtime_crash(args):
 
 
 def case_realtime_freeze(args):
-    out = os.path.join(args.work, "run")
-    p = start(args, out, RT_SHORT)
-    victim = node_pid(p, "--id 3001 ")
-    wait_for_sim(out, 10)
-    os.kill(victim, signal.SIGSTOP)
-    time.sleep(3)
-    os.kill(victim, signal.SIGCONT)
-    _, stderr = p.communicate(timeout=300)
-    s = rt.summary(out)
+    p, out, stderr, s, _ = hit(args, RT_SHORT, "--id 3001 ", 10, signal.SIGSTOP, resume_after_s=3, timeout_s=300)
     expect(p.returncode == 5, f"exit 5 (got {p.returncode}) {stderr[-300:]}")
     f = only_fault(s, "es01", "freeze")
     expect(2.0 <= f["frozen_for_s"] <= 10.0, f"the freeze lasted about 3 s ({f['frozen_for_s']:.2f} s)")

@@ -113,9 +113,9 @@ TEST(RecordShard, CorruptOrForeignFilesAreErrorsNamingTheFile) {
   EXPECT_NE(ReadShard(TempPath("missing.shard"), c).error, "");
 }
 
-// A process killed by SIGKILL right after recording keeps every sample it recorded: each one is
-// handed to the kernel before Record returns (the launcher finds a dead node's last tick there).
-TEST(RecordShard, ASigkilledWriterLosesNoRecordedSample) {
+// A process killed by SIGKILL keeps every sample of its completed ticks: EndOfTick hands them to
+// the kernel (the launcher finds a dead node's last tick there); the tick in progress is lost.
+TEST(RecordShard, ASigkilledWriterKeepsEveryCompletedTick) {
   const std::string path = TempPath("killed.shard");
   const pid_t child = ::fork();
   ASSERT_GE(child, 0);
@@ -127,6 +127,7 @@ TEST(RecordShard, ASigkilledWriterLosesNoRecordedSample) {
       g.stamp_ns(20'000'000LL * k);
       g.f_hz(49.9);
       w.Record(std::type_index(typeid(msg::GridFrequency)), &g, k);
+      if (k < 90) w.EndOfTick();  // ticks 0..89 complete, 90..99 in progress at the kill
     }
     ::kill(::getpid(), SIGKILL);
   }
@@ -135,10 +136,10 @@ TEST(RecordShard, ASigkilledWriterLosesNoRecordedSample) {
   ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
   Collect c;
   const ShardReadResult r = ReadShard(path, c);
-  EXPECT_EQ(r.samples, 100u);
+  EXPECT_EQ(r.samples, 90u);
   EXPECT_EQ(r.truncated_bytes, 0u);
-  ASSERT_EQ(c.frequencies.size(), 100u);
-  EXPECT_EQ(ShardHighestStamp(path), std::optional<std::int64_t>(20'000'000LL * 99));
+  ASSERT_EQ(c.frequencies.size(), 90u);
+  EXPECT_EQ(ShardHighestStamp(path), std::optional<std::int64_t>(20'000'000LL * 89));
   EXPECT_EQ(ShardHighestStamp(TempPath("no_such.shard")), std::nullopt);
 }
 
