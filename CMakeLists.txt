@@ -30,6 +30,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 find_package(GTest REQUIRED)
+find_package(ZLIB REQUIRED)  # the gzip-compressed record (launch/record_file.h)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 enable_testing()

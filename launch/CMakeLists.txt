@@ -2,9 +2,9 @@
 # scenario files of the product (*.yaml in this folder and in studies/).
 include(${CMAKE_CURRENT_SOURCE_DIR}/supervisor.cmake)
 
-add_library(hpp_record STATIC node_stats.cc recorder.cc run_summary.cc)
+add_library(hpp_record STATIC node_stats.cc record_file.cc recorder.cc run_summary.cc)
 target_include_directories(hpp_record PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hpp_record PUBLIC hpp_host nlohmann_json::nlohmann_json PRIVATE hpp_warnings)
+target_link_libraries(hpp_record PUBLIC hpp_host nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB hpp_warnings)
 
 add_library(hpp_inprocess STATIC inprocess_run.cc)
 target_link_libraries(hpp_inprocess PUBLIC hpp_record hpp_asset_node hpp_plant_node hpp_hppc_node hpp_grid_node

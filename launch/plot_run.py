@@ -3,7 +3,7 @@
 
 Usage:
   /usr/bin/python3 launch/plot_run.py RUN_DIR [--max-points N]
-      reads RUN_DIR/record/<topic>.csv (and RUN_DIR/summary.json for the title, if present)
+      reads RUN_DIR/record/<topic>.csv.gz or <topic>.csv (and RUN_DIR/summary.json for the title, if present)
       and writes into RUN_DIR/plots/:
         frequency.png    grid frequency and HPP PoC meter frequency, 49.9 / 49.7 Hz lines
         hpp_power.png    HPP PoC power vs the HPPC reference (plant_diagnostics id 0)
@@ -26,6 +26,7 @@ Runs on Debian's python3 with python3-numpy and python3-matplotlib (no pandas ne
 
 import argparse
 import csv
+import gzip
 import json
 import math
 import os
@@ -77,18 +78,31 @@ def _to_float(text):
     return float(text)
 
 
+def record_path(record_dir, topic):
+    """record/<topic>.csv.gz (the recorder's default) when it exists, else record/<topic>.csv."""
+    path = os.path.join(record_dir, topic + ".csv")
+    return path + ".gz" if os.path.isfile(path + ".gz") else path
+
+
+def open_record(path):
+    """A record file as text (gzip-decoded for .gz)."""
+    if path.endswith(".gz"):
+        return gzip.open(path, "rt", newline="")
+    return open(path, newline="")
+
+
 def read_table(record_dir, topic, fields):
-    """Reads t_s, id and those of `fields` that exist from record/<topic>.csv.
+    """Reads t_s, id and those of `fields` that exist from record/<topic>.csv[.gz].
 
     Returns None (after a note) when the file is missing, empty or lacks id/time columns.
     Uses numpy's C loadtxt on the selected columns only; falls back to the csv module (which
     also accepts true/false) when a value does not parse as a number.
     """
-    path = os.path.join(record_dir, topic + ".csv")
+    path = record_path(record_dir, topic)
     if not os.path.isfile(path):
         note(f"{path} missing, skipped")
         return None
-    with open(path, newline="") as f:
+    with open_record(path) as f:
         header = next(csv.reader(f), None)
     if not header:
         note(f"{path} is empty, skipped")
@@ -108,18 +122,22 @@ def read_table(record_dir, topic, fields):
     usecols = [index[w] for w in wanted]
     data = None
     try:
-        data = np.loadtxt(path, delimiter=",", skiprows=1, usecols=usecols, dtype=np.float64,
-                          ndmin=2)
-    except ValueError:
+        with open_record(path) as f:
+            data = np.loadtxt(f, delimiter=",", skiprows=1, usecols=usecols, dtype=np.float64,
+                              ndmin=2)
+    except (ValueError, EOFError, OSError):  # EOFError / OSError: a .gz cut short
         rows = []
-        with open(path, newline="") as f:
+        with open_record(path) as f:
             reader = csv.reader(f)
             next(reader, None)
-            for row in reader:
-                try:
-                    rows.append([_to_float(row[i]) for i in usecols])
-                except (ValueError, IndexError):
-                    continue  # a damaged line (e.g. cut short by a crash)
+            try:
+                for row in reader:
+                    try:
+                        rows.append([_to_float(row[i]) for i in usecols])
+                    except (ValueError, IndexError):
+                        continue  # a damaged line (e.g. cut short by a crash)
+            except (EOFError, OSError) as e:
+                note(f"{path}: {e}; using the {len(rows)} rows before it")
         data = np.array(rows, dtype=np.float64).reshape(-1, len(usecols))
     if data.shape[0] == 0:
         note(f"{path} has no samples, skipped")

@@ -1,12 +1,14 @@
 #include "launch/recorder.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cinttypes>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <set>
 #include <stdexcept>
+
+#include "launch/record_file.h"
 
 namespace hpp {
 namespace {
@@ -102,14 +104,24 @@ void SortSamples(std::vector<Recorded<T>>& v) {
   });
 }
 
+// Decimation keeps the samples of producer ticks 0, k, 2k, ... of every key: the same instants
+// for all keys of a topic, and the same rows in two runs even if one of them lost samples.
 template <class T>
-void WriteCsv(const std::filesystem::path& path, const std::vector<Recorded<T>>& v) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw std::runtime_error("recorder: cannot write " + path.string());
-  out << "stamp_ns,t_s,id,seq" << Columns(static_cast<const T*>(nullptr)) << ",wall_send_ns,wall_recv_ns\n";
-  std::string line;
+bool Kept(const T& m, std::uint32_t decimate) {
+  return decimate <= 1 || static_cast<std::uint64_t>(m.seq()) % decimate == 0;
+}
+
+// Writes one topic's file (plain or gzip, RecordSpec) and returns the number of data rows.
+template <class T>
+std::uint64_t WriteCsv(const std::filesystem::path& path, const std::vector<Recorded<T>>& v, const RecordSpec& spec,
+                       std::uint32_t decimate) {
+  RecordFileWriter out(path.string(), spec.compress, spec.level);
+  std::string line = "stamp_ns,t_s,id,seq" + Columns(static_cast<const T*>(nullptr)) + ",wall_send_ns,wall_recv_ns\n";
+  out.Append(line);
+  std::uint64_t rows = 0;
   for (const auto& rec : v) {
     const T& m = rec.sample;
+    if (!Kept(m, decimate)) continue;
     line.clear();
     char head[96];
     // t_s from the integer stamp, exact to the nanosecond.
@@ -121,9 +133,11 @@ void WriteCsv(const std::filesystem::path& path, const std::vector<Recorded<T>>&
     Fields(row, m);
     row.Int(m.wall_send_ns()).Int(rec.wall_recv_ns);
     line += '\n';
-    out << line;
+    out.Append(line);
+    ++rows;
   }
-  if (!out.flush()) throw std::runtime_error("recorder: write failed for " + path.string());
+  out.Close();
+  return rows;
 }
 
 // Seq k of a key is expected when tick k of its producer (offset 0: t_k = k·period) lies before
@@ -135,10 +149,12 @@ bool SeqExpected(const NodeSchedule& producer, std::uint64_t seq, std::uint64_t 
 template <class T>
 TopicCompleteness CheckTopic(const std::string& topic, const std::vector<Recorded<T>>& v,
                              const std::vector<std::uint32_t>& keys, std::uint64_t per_key,
-                             const std::map<std::uint32_t, NodeSchedule>& producer) {
+                             const std::map<std::uint32_t, NodeSchedule>& producer, std::uint32_t decimate) {
   TopicCompleteness c;
   c.topic = topic;
   c.received = v.size();
+  c.decimate = std::max<std::uint32_t>(decimate, 1);
+  for (const auto& r : v) c.written += Kept(r.sample, decimate) ? 1 : 0;
   for (auto key : keys) {
     const NodeSchedule& p = producer.at(key);
     for (std::uint64_t k = 0; k < per_key; ++k) c.expected += SeqExpected(p, k, per_key) ? 1 : 0;
@@ -237,22 +253,23 @@ std::uint64_t Recorder::total_samples() const {
 
 RecordManifest Recorder::Check() const {
   RecordManifest m;
-  auto add = [&](const std::string& topic, const auto& v, const Expectation& e) {
-    m.topics.push_back(CheckTopic(topic, v, e.keys, e.per_key, e.producer));
+  // `file`: the record file of the topic (its decimation applies).
+  auto add = [&](const std::string& topic, const auto& v, const Expectation& e, const std::string& file) {
+    m.topics.push_back(CheckTopic(topic, v, e.keys, e.per_key, e.producer, scenario_.record.DecimationOf(file)));
   };
-  add("grid_frequency", grid_frequency_, expected_.at("grid_frequency"));
-  add("meter_sample", meter_, expected_.at("meter_sample"));
-  add("operator_command", operator_, expected_.at("operator_command"));
-  add("asset_measurement", asset_measurement_, expected_.at("asset_measurement"));
-  add("asset_diagnostics", asset_diagnostics_, expected_.at("asset_diagnostics"));
-  add("asset_reference", asset_reference_, expected_.at("asset_reference"));
-  add("plant_reference", plant_reference_, expected_.at("plant_reference"));
-  add("plant_measurement", plant_measurement_, expected_.at("plant_measurement"));
+  add("grid_frequency", grid_frequency_, expected_.at("grid_frequency"), "grid_frequency");
+  add("meter_sample", meter_, expected_.at("meter_sample"), "meter_sample");
+  add("operator_command", operator_, expected_.at("operator_command"), "operator_command");
+  add("asset_measurement", asset_measurement_, expected_.at("asset_measurement"), "asset_measurement");
+  add("asset_diagnostics", asset_diagnostics_, expected_.at("asset_diagnostics"), "asset_diagnostics");
+  add("asset_reference", asset_reference_, expected_.at("asset_reference"), "asset_reference");
+  add("plant_reference", plant_reference_, expected_.at("plant_reference"), "plant_reference");
+  add("plant_measurement", plant_measurement_, expected_.at("plant_measurement"), "plant_measurement");
   // Plant diagnostics come from two producer kinds with different periods.
   std::vector<Recorded<msg::PlantDiagnostics>> plants, hppc;
   for (const auto& r : plant_diagnostics_) (r.sample.id() == kHppId ? hppc : plants).push_back(r);
-  add("plant_diagnostics", plants, expected_.at("plant_diagnostics_plants"));
-  add("plant_diagnostics(hppc)", hppc, expected_.at("plant_diagnostics_hppc"));
+  add("plant_diagnostics", plants, expected_.at("plant_diagnostics_plants"), "plant_diagnostics");
+  add("plant_diagnostics(hppc)", hppc, expected_.at("plant_diagnostics_hppc"), "plant_diagnostics");
   for (const auto& t : m.topics) {
     m.lost_samples += t.lost;
     if (t.lost != 0 || t.duplicates != 0 || t.unexpected != 0) m.complete = false;
@@ -278,19 +295,33 @@ void Recorder::SortAll() {
 }
 
 RecordManifest Recorder::Write(const std::string& dir) {
+  const auto started = std::chrono::steady_clock::now();
   SortAll();
   const std::filesystem::path rec = std::filesystem::path(dir) / "record";
   std::filesystem::create_directories(rec);
-  WriteCsv(rec / "grid_frequency.csv", grid_frequency_);
-  WriteCsv(rec / "meter_sample.csv", meter_);
-  WriteCsv(rec / "operator_command.csv", operator_);
-  WriteCsv(rec / "asset_measurement.csv", asset_measurement_);
-  WriteCsv(rec / "asset_diagnostics.csv", asset_diagnostics_);
-  WriteCsv(rec / "asset_reference.csv", asset_reference_);
-  WriteCsv(rec / "plant_reference.csv", plant_reference_);
-  WriteCsv(rec / "plant_measurement.csv", plant_measurement_);
-  WriteCsv(rec / "plant_diagnostics.csv", plant_diagnostics_);
-  return Check();
+  const RecordSpec& spec = scenario_.record;
+  RecordManifest manifest = Check();
+  manifest.compressed = spec.compress;
+  const auto write = [&](const std::string& topic, const auto& samples) {
+    // A file of the other form left by an earlier run would shadow or contradict this one.
+    std::error_code ec;
+    std::filesystem::remove(rec / RecordFileName(topic, !spec.compress), ec);
+    const std::uint32_t k = spec.DecimationOf(topic);
+    const std::string name = RecordFileName(topic, spec.compress);
+    const std::uint64_t rows = WriteCsv(rec / name, samples, spec, k);
+    manifest.files.push_back({topic, name, rows, k});
+  };
+  write("grid_frequency", grid_frequency_);
+  write("meter_sample", meter_);
+  write("operator_command", operator_);
+  write("asset_measurement", asset_measurement_);
+  write("asset_diagnostics", asset_diagnostics_);
+  write("asset_reference", asset_reference_);
+  write("plant_reference", plant_reference_);
+  write("plant_measurement", plant_measurement_);
+  write("plant_diagnostics", plant_diagnostics_);
+  manifest.write_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return manifest;
 }
 
 }  // namespace hpp

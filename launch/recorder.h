@@ -3,10 +3,14 @@
 // model (the record is the ground truth of what was sent). It is a RecordSink
 // (bus/record_sink.h): in process the bus's writers hand it their samples directly; over DDS
 // every node process writes its own record shard (launch/record_shard.h) and the launcher feeds
-// the shards to a Recorder after (or when stopping) the run. At the end it writes one CSV per topic, rows sorted by (stamp_ns, id, seq), and a manifest that says
+// the shards to a Recorder after (or when stopping) the run. At the end it writes one CSV per topic
+// (gzip-compressed <topic>.csv.gz unless the scenario says `record: {compress: false}`,
+// launch/record_file.h), rows sorted by (stamp_ns, id, seq), and a manifest that says
 // whether the record is complete: for every expected (topic, key) the number of samples is the
 // number of producer ticks in [0, end), and the sequence numbers are 0, 1, 2, ... without gaps
-// or repeats. Missing samples are counted per topic ("lost"), never papered over. A producer
+// or repeats. The check runs on every sample kept in memory, so a topic decimated in its file
+// (`record: {decimate: {topic: k}}`, only seq % k == 0 written) is still judged on all of them;
+// the manifest says per topic how many rows were written and with which factor. Missing samples are counted per topic ("lost"), never papered over. A producer
 // killed by the scenario is not expected while it is dead (its absence windows, host/topology.h):
 // the gap in its sequence numbers is the outage, and summary.json lists the process faults.
 //
@@ -41,12 +45,25 @@ struct TopicCompleteness {
   std::uint64_t lost = 0;        // expected (key, seq) never received
   std::uint64_t duplicates = 0;  // a (key, seq) received twice
   std::uint64_t unexpected = 0;  // samples of keys nobody should produce, or stamps past the end
+  std::uint32_t decimate = 1;    // record.decimate of the topic's file (1: every sample written)
+  std::uint64_t written = 0;     // rows of these samples in the file (received when not decimated)
+};
+
+// One file of the record as written.
+struct RecordFileEntry {
+  std::string topic;
+  std::string file;              // name in DIR/record
+  std::uint64_t rows = 0;        // data rows (header aside)
+  std::uint32_t decimate = 1;
 };
 
 struct RecordManifest {
   bool complete = true;
   std::uint64_t lost_samples = 0;
   std::vector<TopicCompleteness> topics;
+  bool compressed = false;              // set by Write: gzip files
+  std::vector<RecordFileEntry> files;   // set by Write
+  double write_wall_s = 0.0;            // set by Write: wall time of sorting and writing the files
 };
 
 class Recorder final : public RecordSink {
@@ -62,8 +79,8 @@ class Recorder final : public RecordSink {
   // Cheap necessary condition for HasEverything: enough samples have arrived.
   bool MayBeComplete() const { return total_samples() >= expected_total_; }
   RecordManifest Check() const;
-  // Writes DIR/record/<topic>.csv and returns the manifest (also written as
-  // DIR/record/manifest.json by the caller that owns the JSON summary).
+  // Writes DIR/record/<topic>.csv.gz (or .csv, scenario.record) and returns the manifest, which
+  // the caller puts into summary.json ("record", "record_files").
   RecordManifest Write(const std::string& dir);
 
   // Sorted typed data for metrics (valid after Write or SortAll).

@@ -165,10 +165,28 @@ nlohmann::json ComputeSummary(const Scenario& sc, const Recorder& rec, const Rec
   j["lost_samples"] = manifest.lost_samples;
   nlohmann::json topics = nlohmann::json::array();
   for (const auto& t : manifest.topics) {
-    topics.push_back({{"topic", t.topic}, {"expected", t.expected}, {"received", t.received}, {"lost", t.lost},
-                      {"duplicates", t.duplicates}, {"unexpected", t.unexpected}});
+    nlohmann::json e = {{"topic", t.topic},   {"expected", t.expected},     {"received", t.received},
+                        {"lost", t.lost},     {"duplicates", t.duplicates}, {"unexpected", t.unexpected},
+                        {"written", t.written}};
+    if (t.decimate > 1) e["decimate"] = t.decimate;  // the file keeps seq % decimate == 0 only
+    topics.push_back(std::move(e));
   }
   j["record"] = topics;
+  // The files as written (empty before Recorder::Write): name, data rows, decimation.
+  if (!manifest.files.empty()) {
+    nlohmann::json files = nlohmann::json::array();
+    nlohmann::json decimated = nlohmann::json::object();
+    for (const auto& f : manifest.files) {
+      files.push_back({{"topic", f.topic}, {"file", f.file}, {"rows", f.rows}, {"decimate", f.decimate}});
+      if (f.decimate > 1) decimated[f.topic] = f.decimate;
+    }
+    j["record_files"] = {{"format", manifest.compressed ? "csv.gz" : "csv"},
+                         {"compression", manifest.compressed ? "gzip" : "none"},
+                         {"level", manifest.compressed ? nlohmann::json(sc.record.level) : nlohmann::json(nullptr)},
+                         {"decimated", decimated},
+                         {"files", files},
+                         {"write_wall_s", manifest.write_wall_s}};
+  }
   j["definitions"] = {
       {"nadir_hz", "minimum grid frequency after the first load event"},
       {"rocof_max_hz_per_s", "largest |df/dt| over a 500 ms window after the event"},

@@ -10,6 +10,7 @@
 
 #include "core/config/config_node.h"
 #include "core/scenario/scenario.h"
+#include "launch/record_file.h"
 #include "launch/run_summary.h"
 
 namespace hpp {
@@ -213,11 +214,10 @@ std::vector<StudyCase> ExpandStudy(const StudySpec& spec) {
 }
 
 Series ReadMeterSeries(const std::string& run_dir, unsigned meter_id) {
-  const std::string path = run_dir + "/record/meter_sample.csv";
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read " + path);
+  const std::string path = FindRecordFile(run_dir + "/record", "meter_sample");  // .csv.gz or .csv
+  RecordLineReader in(path);
   std::string line;
-  std::getline(in, line);
+  in.Next(line);
   std::vector<std::string> header;
   {
     std::stringstream h(line);
@@ -232,7 +232,7 @@ Series ReadMeterSeries(const std::string& run_dir, unsigned meter_id) {
   std::vector<std::pair<double, double>> samples;
   std::vector<std::string> cells;
   int line_no = 1;
-  while (std::getline(in, line)) {
+  while (in.Next(line)) {
     ++line_no;
     cells.clear();
     std::stringstream r(line);

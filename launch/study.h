@@ -102,7 +102,7 @@ nlohmann::json CaseRow(const StudySpec& spec, const StudyCase& c, const std::str
 void WriteStudyTable(const StudySpec& spec, const std::vector<StudyCase>& cases,
                      const std::vector<nlohmann::json>& rows, const std::string& study_dir);
 
-// P(t) of one meter from a run folder's record/meter_sample.csv, sorted by time (a separate
+// P(t) of one meter from a run folder's record/meter_sample.csv.gz (or .csv), sorted by time (a separate
 // process wrote it, so the record is only on disk here). Throws std::runtime_error.
 Series ReadMeterSeries(const std::string& run_dir, unsigned meter_id);
 

@@ -5,7 +5,7 @@ Usage:
   /usr/bin/python3 launch/study_report.py STUDY_DIR [--window-s 40]
 
 Reads STUDY_DIR/study.json (the cases, their variables and table rows, the paper's numbers) and
-each case's record (cases/*/record/meter_sample.csv) and writes:
+each case's record (cases/*/record/meter_sample.csv.gz, or .csv when written plain) and writes:
   STUDY_DIR/plots/overlay_<panel>.png  one figure per value of the LAST variable; in it, one line
                                        per combination of the other variables: HPP PoC frequency
                                        (top) and the power of the study's deviation meter
@@ -18,6 +18,7 @@ Exit status 0 when the report was written, 1 when the study folder is unusable.
 
 import argparse
 import csv
+import gzip
 import json
 import os
 import sys
@@ -27,16 +28,18 @@ METER_IDS = {"hpp": 0, "wpp": 1, "spp": 2, "ess": 3}
 
 def read_meter(case_dir, meter_id):
     path = os.path.join(case_dir, "record", "meter_sample.csv")
+    if os.path.isfile(path + ".gz"):
+        path += ".gz"
     t, p, f = [], [], []
     try:
-        with open(path, newline="") as fh:
+        with (gzip.open(path, "rt", newline="") if path.endswith(".gz") else open(path, newline="")) as fh:
             for row in csv.DictReader(fh):
                 if int(row["id"]) != meter_id:
                     continue
                 t.append(float(row["t_s"]))
                 p.append(float(row["p_mw"]))
                 f.append(float(row["f_hz"]))
-    except (OSError, KeyError, ValueError) as e:
+    except (OSError, EOFError, KeyError, ValueError) as e:
         print(f"study_report: {path}: {e}", file=sys.stderr)
     return t, p, f
 

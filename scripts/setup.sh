@@ -9,7 +9,7 @@ packages=(
   build-essential cmake pkg-config clang
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libeigen3-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev
+  libgtest-dev libgmock-dev zlib1g-dev
   python3-matplotlib python3-numpy
 )
 missing=()

@@ -843,12 +843,39 @@ Scenario ReadScenario(ConfigNode& root, const std::string& source) {
     sc.process_faults.push_back(pf);
   }
 
+  // Record.
+  if (const auto r = root.OptionalChild("record")) {
+    RecordSpec& rs = sc.record;
+    rs.compress = r->Bool("compress", rs.compress);
+    if (r->Has("level") && !rs.compress) r->Fail("level", "a gzip level needs record.compress: true");
+    rs.level = static_cast<int>(r->Integer("level", rs.level, 1, 9));
+    if (const auto d = r->OptionalChild("decimate")) {
+      const auto& topics = RecordTopicNames();
+      for (const auto& topic : d->Keys()) {
+        if (std::find(topics.begin(), topics.end(), topic) == topics.end()) {
+          std::string list;
+          for (const auto& t : topics) list += (list.empty() ? "" : ", ") + t;
+          d->Fail(topic, "unknown record topic '" + topic + "' (topics: " + list + ")");
+        }
+        const auto k = static_cast<std::uint32_t>(d->Integer(topic, 1, 1'000'000));
+        if (k > 1) rs.decimate[topic] = k;
+      }
+    }
+  }
+
   root.Finish();
   sc.resolved_yaml = root.Dump();
   return sc;
 }
 
 }  // namespace
+
+const std::vector<std::string>& RecordTopicNames() {
+  static const std::vector<std::string> names = {
+      "grid_frequency",    "meter_sample",    "operator_command",  "asset_measurement", "asset_diagnostics",
+      "asset_reference",   "plant_reference", "plant_measurement", "plant_diagnostics"};
+  return names;
+}
 
 Scenario ParseScenario(const std::string& text, const std::string& source_name,
                        const std::vector<std::string>& overrides) {

@@ -13,6 +13,7 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <utility>
@@ -187,6 +188,28 @@ struct ProcessFault {
   std::uint32_t node_id = 0;   // lifecycle node id (kHppcNodeId, plant or asset id)
 };
 
+// What the recorder writes into RUN/record (scenario section `record:`).
+//   compress  true (default): one gzip-compressed CSV per topic, <topic>.csv.gz; false: <topic>.csv
+//   level     gzip level 1..9 of a compressed record (default kDefaultLevel)
+//   decimate  {topic: k}: of every key of that topic only the samples with seq % k == 0 are
+//             written (every k-th producer tick, the first included). The completeness check and
+//             the metrics of summary.json still see every sample; only the files are thinner.
+struct RecordSpec {
+  // Level 1 writes the reference record about 3x faster than zlib's default 6 for files about
+  // 10 % larger (measured on benchmark_wpp_ess.yaml, see README "Record size").
+  static constexpr int kDefaultLevel = 1;
+  bool compress = true;
+  int level = kDefaultLevel;
+  std::map<std::string, std::uint32_t> decimate;  // topic -> k >= 2 (k = 1 is stored as absent)
+
+  std::uint32_t DecimationOf(const std::string& topic) const {
+    const auto it = decimate.find(topic);
+    return it == decimate.end() ? 1u : it->second;
+  }
+};
+// The topics of a record, one file each (the names `record.decimate` accepts).
+const std::vector<std::string>& RecordTopicNames();
+
 struct AssetInfo {
   std::uint32_t id = 0;
   PlantId plant = PlantId::kWpp;
@@ -209,6 +232,7 @@ struct Scenario {
   std::vector<EventSpec> events;
   std::vector<FaultSpec> faults;               // executed by the asset and grid nodes
   std::vector<ProcessFault> process_faults;    // executed by the launcher
+  RecordSpec record;                // how the run's record is written
   std::string resolved_yaml;        // the tree after --set overrides, for the run folder
 
   PlantSpec& plant(PlantId p) { return plants[static_cast<std::size_t>(p)]; }

@@ -2,16 +2,29 @@
 report, and the common command line (--bin --launch --work --case) of the test scripts."""
 import argparse
 import csv
+import gzip
 import json
 import os
 import shutil
 
 
+def record_file(run_dir, topic):
+    """Path of a topic's record file: record/<topic>.csv.gz (the default) or record/<topic>.csv."""
+    base = os.path.join(run_dir, "record", topic + ".csv")
+    return base + ".gz" if os.path.exists(base + ".gz") else base
+
+
+def open_text(path):
+    """A record file opened as text, decoded when it is gzip-compressed."""
+    if path.endswith(".gz"):
+        return gzip.open(path, "rt", newline="")
+    return open(path, newline="")
+
+
 def read_topic(run_dir, topic):
-    """Rows of record/<topic>.csv as a list of dicts with float values (id, seq as int)."""
-    path = os.path.join(run_dir, "record", topic + ".csv")
+    """Rows of record/<topic>.csv[.gz] as a list of dicts with float values (id, seq as int)."""
     out = []
-    with open(path, newline="") as f:
+    with open_text(record_file(run_dir, topic)) as f:
         for row in csv.DictReader(f):
             r = {}
             for k, v in row.items():
@@ -32,26 +45,37 @@ def summary(run_dir):
 
 
 def stripped_lines(path):
-    """Lines of a CSV with every column whose name starts with wall_ removed."""
-    with open(path, newline="") as f:
+    """Lines of a CSV (plain or .gz) with every column whose name starts with wall_ removed."""
+    with open_text(path) as f:
         rows = list(csv.reader(f))
     keep = [i for i, name in enumerate(rows[0]) if not name.startswith("wall_")]
     return [",".join(row[i] for i in keep) for row in rows]
 
 
+def _record_files(record_dir):
+    """{topic: file name} of a record folder (.csv or .csv.gz)."""
+    out = {}
+    for name in os.listdir(record_dir):
+        for ext in (".csv.gz", ".csv"):
+            if name.endswith(ext):
+                out[name[: -len(ext)]] = name
+                break
+    return out
+
+
 def compare_records(run_a, run_b):
-    """Returns a list of differences (empty when the records are identical apart from wall_ columns)."""
+    """Returns a list of differences (empty when the decoded records are identical apart from
+    wall_ columns; a compressed and a plain record of the same rows are identical)."""
     diffs = []
     dir_a, dir_b = os.path.join(run_a, "record"), os.path.join(run_b, "record")
-    files = sorted(set(os.listdir(dir_a)) | set(os.listdir(dir_b)))
-    for name in files:
-        if not name.endswith(".csv"):
+    files_a, files_b = _record_files(dir_a), _record_files(dir_b)
+    for topic in sorted(set(files_a) | set(files_b)):
+        if topic not in files_a or topic not in files_b:
+            diffs.append(f"{topic}: only in one run")
             continue
-        pa, pb = os.path.join(dir_a, name), os.path.join(dir_b, name)
-        if not (os.path.exists(pa) and os.path.exists(pb)):
-            diffs.append(f"{name}: only in one run")
-            continue
-        la, lb = stripped_lines(pa), stripped_lines(pb)
+        name = files_a[topic]
+        la = stripped_lines(os.path.join(dir_a, files_a[topic]))
+        lb = stripped_lines(os.path.join(dir_b, files_b[topic]))
         if la == lb:
             continue
         if len(la) != len(lb):

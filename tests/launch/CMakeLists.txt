@@ -12,7 +12,7 @@ find_program(HPP_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(HPP_SYSTEM_PYTHON3)
   set(_plot_test ${CMAKE_CURRENT_SOURCE_DIR}/plot_run_test.py)
   set(_plot_script ${CMAKE_CURRENT_SOURCE_DIR}/../../launch/plot_run.py)
-  foreach(_case full partial compare functions)
+  foreach(_case full partial compare functions gzip)
     add_test(NAME plot_run_${_case}
       COMMAND ${HPP_SYSTEM_PYTHON3} ${_plot_test} --case ${_case} --script ${_plot_script}
               --work ${CMAKE_CURRENT_BINARY_DIR}/plot_run_${_case})
@@ -31,3 +31,6 @@ hpp_add_gtest(record_shard_test SOURCES record_shard_test.cc LIBS hpp_record GTe
 
 # Run folder lock / reuse and zombie shared-memory cleanup (issue #12).
 hpp_add_gtest(run_folder_test SOURCES run_folder_test.cc unplanned_faults_test.cc LIBS hpp_study GTest::gmock)
+
+# The record files: gzip vs plain, per-topic decimation, the line reader (issue #14).
+hpp_add_gtest(recorder_file_test SOURCES recorder_file_test.cc LIBS hpp_record ZLIB::ZLIB GTest::gmock)

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Tests of launch/plot_run.py on synthetic records from fake_record.py.
 
-  plot_run_test.py --case full|partial|compare|functions --script PATH/plot_run.py --work DIR
+  plot_run_test.py --case full|partial|compare|functions|gzip --script PATH/plot_run.py --work DIR
 
 Exit 0 = pass, 1 = fail, 77 = skipped (numpy or matplotlib missing in this python).
 """
@@ -188,8 +188,50 @@ def case_functions(script, work):
     check(abs(float(ffr.max()) - 2.0) < 1e-12, f"ESS sum P_FFR max {ffr.max()}, want 2 MW")
 
 
+def case_gzip(script, work):
+    """A gzip-compressed record (the recorder's default) is read like the plain one: the same
+    tables, all plots, no notes; a .gz cut short is read up to the cut with a note."""
+    import gzip
+    import numpy as np
+    import fake_record
+    spec = importlib.util.spec_from_file_location("plot_run", script)
+    pr = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(pr)
+    plain = fresh(os.path.join(work, "plain"))
+    fake_record.write_fake_record(plain)
+    run = fresh(os.path.join(work, "run"))
+    os.makedirs(os.path.join(run, "record"))
+    for name in os.listdir(os.path.join(plain, "record")):
+        with open(os.path.join(plain, "record", name), "rb") as src, \
+                gzip.open(os.path.join(run, "record", name + ".gz"), "wb") as dst:
+            dst.write(src.read())
+    check(not any(n.endswith(".csv") for n in os.listdir(os.path.join(run, "record"))),
+          "the compressed run has no plain CSV left")
+    fields = ["p_mw", "p_available_mw", "soc_pu", "status_code"]
+    a = pr.read_table(os.path.join(plain, "record"), "asset_measurement", fields)
+    b = pr.read_table(os.path.join(run, "record"), "asset_measurement", fields)
+    check(a is not None and b is not None, "asset_measurement read from both records")
+    if a is not None and b is not None:
+        for col in ["id", "t_s"] + fields:
+            check(np.array_equal(a.columns[col], b.columns[col]), f"column {col} differs between .csv and .csv.gz")
+    proc = run_script(script, [run])
+    check(proc.returncode == 0, f"exit code {proc.returncode}, stderr:\n{proc.stderr}")
+    for name in ALL_PLOTS:
+        check_png(os.path.join(run, "plots", name))
+    check("note" not in proc.stderr, f"unexpected notes on a complete compressed record:\n{proc.stderr}")
+    path = os.path.join(run, "record", "grid_frequency.csv.gz")
+    with open(path, "rb") as f:
+        raw = f.read()
+    with open(path, "wb") as f:
+        f.write(raw[: len(raw) // 2])
+    g = pr.read_table(os.path.join(run, "record"), "grid_frequency", ["f_hz"])
+    full = pr.read_table(os.path.join(plain, "record"), "grid_frequency", ["f_hz"])
+    check(g is not None and 0 < len(g.columns["t_s"]) < len(full.columns["t_s"]),
+          "a truncated .csv.gz gives the rows before the cut")
+
+
 CASES = {"full": case_full, "partial": case_partial, "compare": case_compare,
-         "functions": case_functions}
+         "functions": case_functions, "gzip": case_gzip}
 
 
 def main():

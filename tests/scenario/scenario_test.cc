@@ -154,5 +154,50 @@ TEST(OperatingPointTest, SplitConservesTotals) {
   EXPECT_DOUBLE_EQ(equal[2], 2.0);
 }
 
+// The `record:` section: compression on by default, a plain switch, per-topic decimation.
+TEST(ScenarioRecordTest, CompressedByDefaultWithoutDecimation) {
+  const Scenario dut = ParseScenario(kMinimal, "s.yaml");
+  EXPECT_TRUE(dut.record.compress);
+  EXPECT_EQ(dut.record.level, RecordSpec::kDefaultLevel);
+  EXPECT_TRUE(dut.record.decimate.empty());
+  EXPECT_EQ(dut.record.DecimationOf("asset_measurement"), 1u);
+}
+
+TEST(ScenarioRecordTest, PlainSwitchLevelAndDecimationAreRead) {
+  const Scenario plain = ParseScenario(kMinimal + "record: {compress: false}\n", "s.yaml");
+  EXPECT_FALSE(plain.record.compress);
+  const Scenario dut = ParseScenario(
+      kMinimal + "record: {level: 6, decimate: {asset_measurement: 5, grid_frequency: 1, plant_diagnostics: 2}}\n",
+      "s.yaml");
+  EXPECT_TRUE(dut.record.compress);
+  EXPECT_EQ(dut.record.level, 6);
+  EXPECT_EQ(dut.record.DecimationOf("asset_measurement"), 5u);
+  EXPECT_EQ(dut.record.DecimationOf("plant_diagnostics"), 2u);
+  EXPECT_EQ(dut.record.DecimationOf("grid_frequency"), 1u);  // k = 1: every sample
+  EXPECT_EQ(dut.record.decimate.size(), 2u);
+  // The command line switch of a run: --set record.compress=false.
+  EXPECT_FALSE(ParseScenario(kMinimal, "s.yaml", {"record.compress=false"}).record.compress);
+}
+
+TEST(ScenarioRecordTest, BadRecordKeysGiveLocatedErrors) {
+  EXPECT_THAT(ErrorOf(kMinimal + "record: {decimate: {asset_measurment: 5}}\n"),
+              HasSubstr("s.yaml:6:20: record.decimate.asset_measurment: unknown record topic 'asset_measurment' "
+                        "(topics: grid_frequency, meter_sample,"));
+  EXPECT_THAT(ErrorOf(kMinimal + "record: {decimate: {asset_measurement: 0}}\n"),
+              HasSubstr("s.yaml:6:40: record.decimate.asset_measurement:"));
+  EXPECT_THAT(ErrorOf(kMinimal + "record: {decimate: {asset_measurement: 2.5}}\n"),
+              HasSubstr("record.decimate.asset_measurement:"));
+  EXPECT_THAT(ErrorOf(kMinimal + "record: {decimate: {asset_measurement: -3}}\n"),
+              HasSubstr("record.decimate.asset_measurement:"));
+  EXPECT_THAT(ErrorOf(kMinimal + "record: {decimate: 5}\n"), HasSubstr("s.yaml:6:21: record.decimate:"));
+  EXPECT_THAT(ErrorOf(kMinimal + "record: {compress: maybe}\n"), HasSubstr("s.yaml:6:21: record.compress:"));
+  EXPECT_THAT(ErrorOf(kMinimal + "record: {compres: false}\n"), HasSubstr("record.compres"));
+  EXPECT_THAT(ErrorOf(kMinimal + "record: {level: 12}\n"), HasSubstr("s.yaml:6:18: record.level:"));
+  EXPECT_THAT(ErrorOf(kMinimal + "record: {compress: false, level: 3}\n"),
+              HasSubstr("record.level: a gzip level needs record.compress: true"));
+  EXPECT_THAT(ErrorOf(kMinimal, {"record.decimate.meter=2"}), HasSubstr("unknown record topic 'meter'"));
+  EXPECT_THAT(ErrorOf(kMinimal, {"record.decimate.meter=2"}), HasSubstr("(--set)"));
+}
+
 }  // namespace
 }  // namespace hpp
