@@ -181,7 +181,7 @@ TEST(ScenarioRecordTest, PlainSwitchLevelAndDecimationAreRead) {
 
 TEST(ScenarioRecordTest, BadRecordKeysGiveLocatedErrors) {
   EXPECT_THAT(ErrorOf(kMinimal + "record: {decimate: {asset_measurment: 5}}\n"),
-              HasSubstr("s.yaml:6:20: record.decimate.asset_measurment: unknown record topic 'asset_measurment' "
+              HasSubstr("s.yaml:6:39: record.decimate.asset_measurment: unknown record topic 'asset_measurment' "
                         "(topics: grid_frequency, meter_sample,"));
   EXPECT_THAT(ErrorOf(kMinimal + "record: {decimate: {asset_measurement: 0}}\n"),
               HasSubstr("s.yaml:6:40: record.decimate.asset_measurement:"));
@@ -189,14 +189,14 @@ TEST(ScenarioRecordTest, BadRecordKeysGiveLocatedErrors) {
               HasSubstr("record.decimate.asset_measurement:"));
   EXPECT_THAT(ErrorOf(kMinimal + "record: {decimate: {asset_measurement: -3}}\n"),
               HasSubstr("record.decimate.asset_measurement:"));
-  EXPECT_THAT(ErrorOf(kMinimal + "record: {decimate: 5}\n"), HasSubstr("s.yaml:6:21: record.decimate:"));
-  EXPECT_THAT(ErrorOf(kMinimal + "record: {compress: maybe}\n"), HasSubstr("s.yaml:6:21: record.compress:"));
+  EXPECT_THAT(ErrorOf(kMinimal + "record: {decimate: 5}\n"), HasSubstr("s.yaml:6:20: record.decimate: expected a section"));
+  EXPECT_THAT(ErrorOf(kMinimal + "record: {compress: maybe}\n"), HasSubstr("s.yaml:6:20: record.compress: expected true or false"));
   EXPECT_THAT(ErrorOf(kMinimal + "record: {compres: false}\n"), HasSubstr("record.compres"));
-  EXPECT_THAT(ErrorOf(kMinimal + "record: {level: 12}\n"), HasSubstr("s.yaml:6:18: record.level:"));
+  EXPECT_THAT(ErrorOf(kMinimal + "record: {level: 12}\n"), HasSubstr("s.yaml:6:17: record.level: expected an integer in [1, 9]"));
   EXPECT_THAT(ErrorOf(kMinimal + "record: {compress: false, level: 3}\n"),
               HasSubstr("record.level: a gzip level needs record.compress: true"));
   EXPECT_THAT(ErrorOf(kMinimal, {"record.decimate.meter=2"}), HasSubstr("unknown record topic 'meter'"));
-  EXPECT_THAT(ErrorOf(kMinimal, {"record.decimate.meter=2"}), HasSubstr("(--set)"));
+  EXPECT_THAT(ErrorOf(kMinimal, {"record.decimate.meter=2"}), HasSubstr("s.yaml (--set record.decimate.meter)"));
 }
 
 }  // namespace
