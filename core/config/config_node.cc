@@ -129,6 +129,13 @@ std::string ConfigNode::ChildPath(std::string_view key) const {
 
 std::string ConfigNode::LocationOf(const YAML::Node& n, const std::string& path) const {
   if (shared_->overridden.count(path) != 0) return shared_->source + " (--set " + path + ")";
+  // Inside a map or list given by --set (`--set 'record.decimate={a: 5}'`): the marks are those
+  // of the override's text, not of the file, so name the override instead.
+  for (const auto& o : shared_->overridden) {
+    if (path.size() > o.size() && path.compare(0, o.size(), o) == 0 && (path[o.size()] == '.' || path[o.size()] == '[')) {
+      return shared_->source + " (--set " + o + ")";
+    }
+  }
   const YAML::Mark m = n.Mark();
   if (m.line < 0) return shared_->source + ":1";  // no mark: an empty document
   return shared_->source + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);

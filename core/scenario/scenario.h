@@ -195,12 +195,13 @@ struct ProcessFault {
 //             written (every k-th producer tick, the first included). The completeness check and
 //             the metrics of summary.json still see every sample; only the files are thinner.
 struct RecordSpec {
-  // Level 1 writes the reference record about 3x faster than zlib's default 6 for files about
-  // 10 % larger (measured on benchmark_wpp_ess.yaml, see README "Record size").
+  // Level 1: the reference run's record (benchmark_wpp_ess.yaml, 306 MB as plain CSV) becomes
+  // 43 MB for about 0.5 s more writing time; level 6 gives 32 MB but adds about 6 s (measured,
+  // README "Record size").
   static constexpr int kDefaultLevel = 1;
   bool compress = true;
   int level = kDefaultLevel;
-  std::map<std::string, std::uint32_t> decimate;  // topic -> k >= 2 (k = 1 is stored as absent)
+  std::map<std::string, std::uint32_t> decimate;  // topic -> k >= 2 (a topic given k = 1 is left out)
 
   std::uint32_t DecimationOf(const std::string& topic) const {
     const auto it = decimate.find(topic);

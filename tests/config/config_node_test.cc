@@ -152,6 +152,10 @@ TEST(ConfigNodeTest, OverridesReplaceCreateAndAreLocated) {
   EXPECT_THAT(ErrorOf([&] { dut.ApplyOverride("novalue"); }), HasSubstr("key.path=value"));
   EXPECT_THAT(ErrorOf([&] { dut.ApplyOverride("grid.inertia_s.x=1"); }),
               HasSubstr("is not a section"));
+  // A key inside a map given by --set is located at the override, not at a line of the file.
+  dut.ApplyOverride("record={decimate: {x: -1}}");
+  EXPECT_THAT(ErrorOf([&] { dut.Child("record").Child("decimate").Integer("x", 1, 9); }),
+              HasSubstr("s.yaml (--set record): record.decimate.x: expected an integer in [1, 9]"));
 }
 
 TEST(ConfigNodeTest, RangeDescriptions) {

@@ -3,11 +3,14 @@
 
   e2e_test.py --bin BUILD/bin --launch LAUNCH_DIR --work DIR --case NAME
 
-Cases: inprocess_physics, strategies, multiprocess_identical, bad_input, stress (a crashed node:
-unplanned_test.py).
+Cases: inprocess_physics, strategies, multiprocess_identical, bad_input, stress, record_formats
+(a crashed node: unplanned_test.py).
 Only the Python standard library is used (no numpy), so any python3 runs it.
 """
+import gzip
+import math
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -120,6 +123,72 @@ def case_bad_input(args):
     p = subprocess.run([exe, os.path.join(args.launch, "benchmark_wpp_ess_small.yaml"), "--inprocess", "--no-plots",
                         "--set", "grid.inertia_h_s=-4", "--overwrite", "--out", os.path.join(args.work, "b2")], capture_output=True, text=True)
     expect(p.returncode == 2 and "grid.inertia_h_s" in p.stderr and "> 0" in p.stderr, f"out-of-range refused: {p.stderr.strip()}")
+
+
+def case_record_formats(args):
+    """The record as hpp_launch writes it (issue #14): gzip CSV by default, plain with
+    --set record.compress=false, the same decoded rows; per-topic decimation keeps ceil(n/k)
+    rows per key and the run stays complete; compare_records sees a change inside a .gz; bad
+    record keys exit 2 with a located error."""
+    extra = ["--inprocess", "--set", "duration_s=60", "--set", "events=[{at_s: 20, kind: load_step, pu: 0.05}]"]
+    gz, plain, dec = (os.path.join(args.work, n) for n in ("gz", "plain", "dec"))
+    launch(args, gz, extra)
+    launch(args, plain, extra + ["--set", "record.compress=false"])
+    names = sorted(os.listdir(os.path.join(gz, "record")))
+    expect(names and all(n.endswith(".csv.gz") for n in names), f"default record is gzip CSV ({names})")
+    expect(all(n.endswith(".csv") for n in os.listdir(os.path.join(plain, "record"))), "record.compress=false: plain CSV")
+    s = rt.summary(gz)
+    expect(s["complete"] and s["record_files"]["format"] == "csv.gz" and s["record_files"]["decimated"] == {},
+           "summary says the record is csv.gz, complete, not decimated")
+    expect(rt.compare_records(gz, plain) == [], "gzip and plain records decode to the same rows (wall_ aside)")
+    # compare_records reads inside the .gz: one changed digit is found.
+    changed = os.path.join(args.work, "changed")
+    shutil.copytree(gz, changed)
+    path = os.path.join(changed, "record", "grid_frequency.csv.gz")
+    with gzip.open(path, "rt", newline="") as f:
+        lines = f.read().split("\n")
+    cells = lines[5].split(",")
+    cells[4] = repr(float(cells[4]) + 1e-9)
+    lines[5] = ",".join(cells)
+    with gzip.open(path, "wt", newline="") as f:
+        f.write("\n".join(lines))
+    diffs = rt.compare_records(gz, changed)
+    expect(len(diffs) == 1 and diffs[0].startswith("grid_frequency.csv.gz: first difference at line 6"),
+           f"a changed value inside a .csv.gz is reported ({diffs})")
+
+    launch(args, dec, extra + ["--set", "record.decimate={asset_measurement: 4, meter_sample: 7}"])
+    s = rt.summary(dec)
+    expect(s["complete"] and s["lost_samples"] == 0, "decimated record is complete")
+    expect(s["record_files"]["decimated"] == {"asset_measurement": 4, "meter_sample": 7}, "summary lists the decimated topics")
+    for topic, k in (("asset_measurement", 4), ("meter_sample", 7)):
+        full = rt.read_topic(gz, topic)
+        thin = rt.read_topic(dec, topic)
+        per_key_full, per_key_thin = {}, {}
+        for r in full:
+            per_key_full.setdefault(r["id"], []).append(r)
+        for r in thin:
+            per_key_thin.setdefault(r["id"], []).append(r)
+        expect(sorted(per_key_thin) == sorted(per_key_full), f"{topic}: every key kept")
+        counts = {i: (len(per_key_thin[i]), math.ceil(len(per_key_full[i]) / k)) for i in per_key_full}
+        expect(all(a == b for a, b in counts.values()), f"{topic}: ceil(n/{k}) rows per key ({counts})")
+        strip = lambda rows: [{c: v for c, v in r.items() if not c.startswith("wall_")} for r in rows]  # noqa: E731
+        expect(strip(thin) == strip([r for r in full if r["seq"] % k == 0]), f"{topic}: the kept rows are seq % {k} == 0, unchanged")
+        entry = next(t for t in s["record"] if t["topic"] == topic)
+        expect(entry["decimate"] == k and entry["written"] == len(thin) and entry["received"] == len(full),
+               f"{topic}: summary says decimate {k}, {len(thin)} of {len(full)} written")
+    expect(len(rt.read_topic(dec, "asset_diagnostics")) == len(rt.read_topic(gz, "asset_diagnostics")),
+           "an undecimated topic keeps every row")
+
+    exe = os.path.join(args.bin, "hpp_launch")
+    scenario = os.path.join(args.launch, "benchmark_wpp_ess_small.yaml")
+    for setting, message in (("record.decimate={asset_measurment: 5}", "record.decimate.asset_measurment: unknown record topic"),
+                             ("record.decimate={asset_measurement: 0}", "record.decimate.asset_measurement: expected an integer"),
+                             ("record.compress=perhaps", "record.compress: expected true or false"),
+                             ("record.level=0", "record.level: expected an integer in [1, 9]")):
+        p = subprocess.run([exe, scenario, "--inprocess", "--no-plots", "--overwrite", "--set", setting,
+                            "--out", os.path.join(args.work, "bad_record")], capture_output=True, text=True)
+        expect(p.returncode == 2 and message in p.stderr and "benchmark_wpp_ess_small.yaml (--set record" in p.stderr,
+               f"{setting}: exit 2, {p.stderr.strip()}")
 
 
 def case_stress(args):
