@@ -30,8 +30,7 @@ set_tests_properties(e2e.fault_kill_ess e2e.fault_kill_hppc e2e.fault_determinis
 set_tests_properties(e2e.fault_determinism e2e.fault_kill_hppc e2e.study_delay_comparison e2e.study_robust_delay
                      e2e.study_robust_malfunction PROPERTIES LABELS "e2e;long")
 # Faults nobody scripted (issue #12): crashes and freezes in lockstep and real time, Ctrl-C,
-# SIGTERM, a run folder in use, real time at 10x. The real-time cases run alone: a freeze or a
-# crash is detected on the wall clock.
+# SIGTERM, a run folder in use, real time at 10x.
 foreach(case lockstep_crash lockstep_restart lockstep_freeze realtime_crash realtime_freeze sigint_launcher sigterm_inprocess
              folder_in_use realtime_fast)
   add_test(NAME e2e.unplanned_${case}
@@ -39,5 +38,8 @@ foreach(case lockstep_crash lockstep_restart lockstep_freeze realtime_crash real
                    --launch ${PROJECT_SOURCE_DIR}/launch --work ${CMAKE_CURRENT_BINARY_DIR}/work --case ${case})
   set_tests_properties(e2e.unplanned_${case} PROPERTIES LABELS e2e TIMEOUT 900)
 endforeach()
-set_tests_properties(e2e.unplanned_realtime_crash e2e.unplanned_realtime_freeze e2e.unplanned_realtime_fast
-                     PROPERTIES RUN_SERIAL TRUE)
+# Every case with DDS processes runs alone: next to another 13-process run on 2 cores, start-up
+# and acknowledgment waits were seen to run out (load average 14), which is not what they test.
+set_tests_properties(e2e.unplanned_lockstep_crash e2e.unplanned_lockstep_restart e2e.unplanned_lockstep_freeze
+                     e2e.unplanned_realtime_crash e2e.unplanned_realtime_freeze e2e.unplanned_realtime_fast
+                     e2e.unplanned_sigint_launcher PROPERTIES RUN_SERIAL TRUE)
