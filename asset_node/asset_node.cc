@@ -16,7 +16,7 @@ AssetControllerParams ControllerParams(const Scenario& sc, const AssetOperatingP
   p.fc.fcr_full_activation_hz = sc.fc.fcr_full_activation_hz;
   p.fc.reserve_up = {op.reserve_up.ffr_mw, op.reserve_up.fcr_mw, op.reserve_up.frr_mw};
   p.fc.reserve_down = {op.reserve_down.ffr_mw, op.reserve_down.fcr_mw, op.reserve_down.frr_mw};
-  p.fc.t_ffr = {sc.fc.ffr_rise_s, sc.fc.ffr_duration_s, sc.fc.ffr_fall_s};
+  p.fc.t_ffr = sc.fc.ffr_timing();
   p.fc.ffr_deadband_hz = sc.fc.ffr_deadband_hz;
   p.fc.fcr_deadband_hz = sc.fc.fcr_deadband_hz;
   // Centralized mode: FFR and FCR live in the HPPC, the assets only follow setpoints.

@@ -69,7 +69,7 @@ HppControllerParams HppControllerParamsFor(const Scenario& sc) {
   fc.fcr_full_activation_hz = sc.fc.fcr_full_activation_hz;
   fc.reserve_up = {sc.hpp.reserve_up.ffr_mw, sc.hpp.reserve_up.fcr_mw, sc.hpp.reserve_up.frr_mw};
   fc.reserve_down = {sc.hpp.reserve_down.ffr_mw, sc.hpp.reserve_down.fcr_mw, sc.hpp.reserve_down.frr_mw};
-  fc.t_ffr = {sc.fc.ffr_rise_s, sc.fc.ffr_duration_s, sc.fc.ffr_fall_s};
+  fc.t_ffr = sc.fc.ffr_timing();
   fc.ffr_deadband_hz = sc.fc.ffr_deadband_hz;
   fc.fcr_deadband_hz = sc.fc.fcr_deadband_hz;
   return p;

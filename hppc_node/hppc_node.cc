@@ -48,7 +48,7 @@ AssetFcSettings HppcNode::PlantFcSettings(PlantId p, const Reserve& up, const Re
   s.fcr_full_activation_hz = scenario_.fc.fcr_full_activation_hz;
   s.reserve_up = up;
   s.reserve_down = down;
-  s.t_ffr = FfrTiming{scenario_.fc.ffr_rise_s, scenario_.fc.ffr_duration_s, scenario_.fc.ffr_fall_s};
+  s.t_ffr = scenario_.fc.ffr_timing();
   s.ffr_deadband_hz = scenario_.fc.ffr_deadband_hz;
   s.fcr_deadband_hz = scenario_.fc.fcr_deadband_hz;
   return s;
@@ -120,10 +120,7 @@ void HppcNode::Tick(SimTime t) {
 
   // 3. References to the plants (paper eqs. 1-3) and diagnostics.
   const double f_n = scenario_.grid.power_system.f_nominal_hz;
-  msg::FfrTiming timing;
-  timing.rise_s(scenario_.fc.ffr_rise_s);
-  timing.duration_s(scenario_.fc.ffr_duration_s);
-  timing.fall_s(scenario_.fc.ffr_fall_s);
+  const msg::FfrTiming timing = ToMsg(scenario_.fc.ffr_timing());
   for (PlantId p : topology_.plants) {
     const HppPlantCommand& c = out[p];
     msg::PlantReference r;

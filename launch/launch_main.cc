@@ -395,6 +395,7 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
           outcome.replay = true;
         } else {
           f.effect = "real time: the run goes on without it from " + f.died_at->ToString();
+          f.dead_for_the_rest = true;
           dead_unplanned.insert(e.name);
         }
         spdlog::warn("unplanned fault: '{}' (pid {}) {} at sim {:.3f} s; {}", f.node, f.pid, f.how, sim_t, f.effect);
@@ -616,10 +617,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "hpp_launch: %s\n", e.what());
     return 2;
   }
+  const std::string resolved_header =
+      "# Resolved from " + scenario_path + " with " + std::to_string(overrides.size()) + " override(s)\n";
   const std::string resolved = out_dir + "/scenario.resolved.yaml";
   {
     std::ofstream f(resolved);
-    f << "# Resolved from " << scenario_path << " with " << overrides.size() << " override(s)\n" << sc->resolved_yaml << "\n";
+    f << resolved_header << sc->resolved_yaml << "\n";
   }
   hpp::InstallStopSignalHandlers();
   hpp::ProgressBar progress(sc->timing.duration.seconds(), std::cerr, hpp::ProgressBar::IsTerminal(2));
@@ -670,12 +673,9 @@ int main(int argc, char** argv) {
           amended = hpp::AddRestartEvent(amended, f.node, restart_at);
           replay_notes += "# The restart event of '" + f.node + "' at " + restart_at.ToString() +
                           " is supervision.restart: on_crash\n";
-          outcome.unplanned.back().effect += "; restarted at " + restart_at.ToString() + " (supervision: on_crash)";
-          unplanned.back().effect = outcome.unplanned.back().effect;
+          unplanned.back().effect += "; restarted at " + restart_at.ToString() + " (supervision: on_crash)";
         }
-        sc.emplace(ReplaceResolvedScenario(resolved, "# Resolved from " + scenario_path + " with " +
-                                                         std::to_string(overrides.size()) + " override(s)\n" + replay_notes,
-                                           amended));
+        sc.emplace(ReplaceResolvedScenario(resolved, resolved_header + replay_notes, amended));
       } catch (const std::exception& e) {
         outcome.ok = false;
         outcome.failure = "unplanned fault of '" + f.node + "' (" + f.how + ") at " + f.died_at->ToString() +
@@ -695,15 +695,13 @@ int main(int argc, char** argv) {
       // with their kills (so their missing samples after the death are no loss of the record).
       std::string yaml = sc->resolved_yaml, notes;
       for (const auto& f : unplanned) {
-        if (!f.died_at || *f.died_at >= sc->timing.duration || f.effect.rfind("real time: the run goes on", 0) != 0) continue;
+        if (!f.dead_for_the_rest) continue;
         yaml = hpp::AddKillEvent(yaml, f.node, *f.died_at);
         notes += "# A kill event of '" + f.node + "' is an unplanned fault of the run (" + f.how + ")\n";
       }
       if (!notes.empty()) {
         try {
-          sc.emplace(ReplaceResolvedScenario(
-              resolved, "# Resolved from " + scenario_path + " with " + std::to_string(overrides.size()) + " override(s)\n" + notes,
-              yaml));
+          sc.emplace(ReplaceResolvedScenario(resolved, resolved_header + notes, yaml));
         } catch (const std::exception& e) {
           spdlog::error("record: cannot add the unplanned faults to the scenario: {}", e.what());
         }

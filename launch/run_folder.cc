@@ -41,9 +41,8 @@ RunFolder::RunFolder(std::string dir, Earlier earlier) : dir_(std::move(dir)) {
                       (owner.empty() ? std::string("pid unknown") : owner) + "); choose another --out");
   }
   const std::string me = "pid " + std::to_string(::getpid()) + "\n";
-  if (::ftruncate(lock_fd_, 0) != 0 || ::write(lock_fd_, me.data(), me.size()) < 0) {
-    // The pid is only a courtesy for the message above; the lock itself is what counts.
-  }
+  // The pid is only a courtesy for the message above (a failed write is harmless): the lock counts.
+  [[maybe_unused]] const bool named = ::ftruncate(lock_fd_, 0) == 0 && ::write(lock_fd_, me.data(), me.size()) > 0;
   std::string found;
   for (const auto& name : kOwnEntries) {
     if (earlier == Earlier::kKeep) break;

@@ -42,6 +42,7 @@ struct UnplannedFault {
   std::optional<SimTime> died_at;    // first tick the node did not run (crash, or freeze ended by a kill)
   double frozen_for_s = 0.0;         // freeze: wall time stopped
   std::string effect;                // what the launcher did about it
+  bool dead_for_the_rest = false;    // real time: the run went on without it from died_at
 };
 
 nlohmann::json ToJson(const UnplannedFault& f);

@@ -37,7 +37,7 @@ msg::PlantReference InitialPlantReference(const Scenario& sc, const OperatingPoi
   r.p_ref_mw(d.p_ref_mw);
   r.reserve_up(ToMsg(d.up));
   r.reserve_down(ToMsg(d.down));
-  r.t_ffr(ToMsg(FfrTiming{sc.fc.ffr_rise_s, sc.fc.ffr_duration_s, sc.fc.ffr_fall_s}));
+  r.t_ffr(ToMsg(sc.fc.ffr_timing()));
   r.db_ffr_hz(sc.fc.ffr_deadband_hz);
   r.db_fcr_hz(sc.fc.fcr_deadband_hz);
   const double rating = sc.PlantRatingMw(plant);

@@ -91,6 +91,7 @@ struct FcSpec {
   double ffr_duration_s = 5.0;
   double ffr_fall_s = 5.0;
   double ffr_rearm_s = 900.0;
+  FfrTiming ffr_timing() const { return {ffr_rise_s, ffr_duration_s, ffr_fall_s}; }
 };
 
 struct AssetGroupSpec {
