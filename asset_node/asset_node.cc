@@ -49,8 +49,10 @@ AssetNode::AssetNode(const Scenario& sc, const OperatingPoint& start, std::uint3
       f_local_hz_(f_grid_hz_),
       setpoint_mw_(start.asset(asset_id).p_setpoint_mw),
       faults_(sc.FaultsOfAsset(asset_id)),
-      measurement_(bus.CreateWriter<msg::AssetMeasurement>(
-          AssetMeasurementTopic(info_.plant), Peers(Topology(sc).readers_of_asset_measurement()))),
+      output_(bus.CreateWriter<msg::AssetMeasurement>(kTopicAssetOutput, Peers(Topology(sc).readers_of_asset_output()))),
+      measurement_(bus.CreateWriter<msg::AssetMeasurement>(AssetMeasurementTopic(info_.plant),
+                                                           NotRecorded(Peers(Topology(sc).readers_of_asset_measurement())))),
+      reports_(Topology(sc).AssetReportsOf(asset_id)),
       diagnostics_(bus.CreateWriter<msg::AssetDiagnostics>(
           kTopicAssetDiagnostics, Diagnostics(Topology(sc).readers_of_asset_diagnostics()))) {
   const Topology topo(sc);
@@ -134,7 +136,8 @@ void AssetNode::Tick(SimTime t) {
   m.status_code(last_.watchdog_tripped ? 1u : 0u);
   m.f_hz(f_local_hz_);
   m.p_setpoint_mw(setpoint_mw_);
-  measurement_.Write(m, t);
+  output_.Write(m, t);
+  if (reports_.SendsAt(t)) measurement_.Write(m, t);
 
   msg::AssetDiagnostics d;
   d.id(info_.id);

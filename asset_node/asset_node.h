@@ -69,7 +69,9 @@ class AssetNode final : public EmulatorNode {
 
   std::shared_ptr<Reader<msg::GridFrequency>> grid_frequency_;
   std::shared_ptr<Reader<msg::AssetReference>> reference_;
-  Writer<msg::AssetMeasurement> measurement_;
+  Writer<msg::AssetMeasurement> output_;       // -> grid, every tick (recorded)
+  Writer<msg::AssetMeasurement> measurement_;  // -> plant, at the report ticks (host/topology.h)
+  Topology::Reports reports_;
   Writer<msg::AssetDiagnostics> diagnostics_;
 };
 

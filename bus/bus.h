@@ -35,6 +35,7 @@ namespace hpp {
 inline constexpr const char* kTopicPlantReference = "hpp/plant_reference";
 inline constexpr const char* kTopicAssetReference = "hpp/asset_reference";
 inline constexpr const char* kTopicAssetMeasurement = "hpp/asset_measurement";
+inline constexpr const char* kTopicAssetOutput = "hpp/asset_output";  // asset -> grid
 inline constexpr const char* kTopicPlantMeasurement = "hpp/plant_measurement";
 inline constexpr const char* kTopicMeterSample = "hpp/meter_sample";
 inline constexpr const char* kTopicGridFrequency = "hpp/grid_frequency";
@@ -63,6 +64,9 @@ struct EndpointOptions {
   // Readers only: receive only samples with these keys (empty = all keys). Applied on arrival by
   // the Reader (over DDS the other keys still cross the wire; see dds_bus.cc).
   std::vector<std::uint32_t> keys;
+  // Writers only: hand every sample to the bus's record sink. A writer that sends a subset of
+  // what another writer of the node already records (a decimated copy) sets it to false.
+  bool record = true;
 };
 
 class Bus {
@@ -75,7 +79,7 @@ class Bus {
   template <BusMessage T>
   Writer<T> CreateWriter(const std::string& topic, const EndpointOptions& options = {}) {
     return Writer<T>(CreateRawWriter(EndpointSpec{topic, std::type_index(typeid(T)), options}), topic, first_seq_,
-                     record_sink_);
+                     options.record ? record_sink_ : nullptr);
   }
 
   // `link_class` names the link model class of this input ("plant->asset", ...; see link_model.h).

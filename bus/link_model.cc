@@ -200,6 +200,15 @@ const LinkModelParams& LinkTable::Resolve(const std::string& link_class, std::ui
   return Resolve(Find(link_class, key), stamp_ns);
 }
 
+std::optional<LinkModelParams> LinkTable::FixedModel(const std::string& link_class, std::uint32_t key) const {
+  const LinkHandle h = Find(link_class, key);
+  // The single link overrides its class from its first entry on; before it the class applies.
+  const Schedule* s = h.single != nullptr ? h.single : h.cls;
+  if (s == nullptr) return default_model_;
+  if (s->size() != 1 || s->front().first > 0) return std::nullopt;
+  return s->front().second;
+}
+
 std::string LinkTable::LinkName(const std::string& link_class, std::uint32_t key) {
   return link_class + ":" + std::to_string(key);
 }

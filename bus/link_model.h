@@ -105,6 +105,10 @@ class LinkTable {
   LinkHandle Find(const std::string& link_class, std::uint32_t key) const;
   const LinkModelParams& Resolve(const LinkHandle& link, std::int64_t stamp_ns) const;
 
+  // The model of (link_class, key) when one model is in force for every stamp of the run (no
+  // scheduled replacement); nullopt when the model changes over time.
+  std::optional<LinkModelParams> FixedModel(const std::string& link_class, std::uint32_t key) const;
+
   // "<class>:<key>", the name hashed for the draws.
   static std::string LinkName(const std::string& link_class, std::uint32_t key);
 

@@ -63,4 +63,19 @@ std::optional<SimTime> NodeSchedule::LastTickAtOrBefore(SimTime t) const {
   return tick;
 }
 
+std::optional<NodeSchedule> NewestSeenTicks(const NodeSchedule& producer, const NodeSchedule& consumer,
+                                            SimTime base_step, SimTime delay) {
+  if (!consumer.period.IsMultipleOf(producer.period)) return std::nullopt;
+  // Last producer tick <= the consumer's first tick - base_step - delay, then every consumer period.
+  const SimTime latest = consumer.offset - base_step - delay;
+  SimTime first = producer.offset + producer.period * (latest - producer.offset).DivFloor(producer.period);
+  const std::int64_t wraps = (first - producer.offset).DivFloor(consumer.period);  // <= 0: move to >= offset
+  first = first - consumer.period * wraps;
+  NodeSchedule s;
+  s.period = consumer.period;
+  s.offset = first;
+  s.absent = producer.absent;
+  return s;
+}
+
 }  // namespace hpp

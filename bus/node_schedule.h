@@ -37,4 +37,15 @@ struct NodeSchedule {
   std::int64_t TickIndex(SimTime t) const { return (t - offset).DivFloor(period); }
 };
 
+// Producer ticks whose samples a consumer can see as its newest input. A consumer ticking on
+// `consumer` takes, at its tick T, the newest sample visible by T; over a link with the constant
+// delay d a sample stamped t is visible at t + base_step + d (bus/reader.h), so the consumer only
+// ever uses the sample of the last producer tick <= T - base_step - d. When the consumer's period
+// is a whole multiple of the producer's, those ticks form a schedule of the consumer's period: a
+// producer that sends only at them changes nothing the consumer computes, with fewer deliveries.
+// nullopt when the periods do not nest (then send at every tick). The producer's absences are
+// copied; the caller also sends the last tick before each absence (see SendsAt).
+std::optional<NodeSchedule> NewestSeenTicks(const NodeSchedule& producer, const NodeSchedule& consumer,
+                                            SimTime base_step, SimTime delay);
+
 }  // namespace hpp

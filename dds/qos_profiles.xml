@@ -13,6 +13,12 @@
      periodic heartbeat, whose default of 3 s would stall every shutdown; every heartbeat is
      answered by each matched reader, and at 50 ms these answers cost the 40-process reference
      plant about a fifth of its CPU in real time (measured: 106 -> 84 CPU-s per 60 s).
+     NACK suppression 250 ms instead of 0: after each sample sent to a reliable remote reader Fast
+     DDS 2.9 restarts that reader's nack-suppression timer, and with a zero duration that woke the
+     participant's event thread once per sample sent (measured: 1.5 wake-ups of that thread per
+     20 ms tick in an asset process, more than its main thread; 0.5 with 100 ms). A NACK within
+     250 ms of a send is ignored; the next heartbeat repairs a loss (UDP only: shared memory
+     loses nothing).
      Resource limits are raised everywhere: the default of 10 instances per reader would drop
      assets silently. Fast DDS requires max_samples >= max_instances * max_samples_per_instance. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
@@ -78,6 +84,7 @@
            unacknowledged backlog far below max_samples_per_instance at 10x real time. -->
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>250000000</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>250000000</nanosec></nackSupressionDuration>
       </times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
@@ -114,6 +121,7 @@
       </qos>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>250000000</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>250000000</nanosec></nackSupressionDuration>
       </times>
     </data_writer>
     <data_reader profile_name="hpp_setpoint">
@@ -148,6 +156,7 @@
       </qos>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>250000000</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>250000000</nanosec></nackSupressionDuration>
       </times>
     </data_writer>
     <data_reader profile_name="hpp_measurement">
@@ -182,6 +191,7 @@
       </qos>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>250000000</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>250000000</nanosec></nackSupressionDuration>
       </times>
     </data_writer>
     <data_reader profile_name="hpp_sensor">
@@ -246,6 +256,7 @@
       </qos>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>250000000</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>250000000</nanosec></nackSupressionDuration>
       </times>
     </data_writer>
     <data_reader profile_name="hpp_lifecycle">

@@ -28,14 +28,9 @@ GridNode::GridNode(const Scenario& sc, const OperatingPoint& start, Bus& bus)
                                                           Peers(topology_.readers_of_grid_frequency()))),
       operator_out_(bus.CreateWriter<msg::OperatorCommand>(kTopicOperatorCommand,
                                                            Peers(topology_.readers_of_operator()))) {
-  for (PlantId p : topology_.plants) {
-    const auto n = static_cast<int>(sc.AssetsOf(p).size());
-    assets_in_.push_back(bus.CreateReader<msg::AssetMeasurement>(AssetMeasurementTopic(p), "asset->grid", Peers(n)));
-  }
+  assets_in_ = bus.CreateReader<msg::AssetMeasurement>(kTopicAssetOutput, "asset->grid", Peers(topology_.asset_count));
   for (const auto& a : start.assets) {
-    for (auto& r : assets_in_) {
-      if (r->topic() == AssetMeasurementTopic(a.info.plant)) r->ExpectProducer(a.info.id, topology_.ScheduleOf(a.info.id));
-    }
+    assets_in_->ExpectProducer(a.info.id, topology_.ScheduleOf(a.info.id));
     asset_p_mw_[a.info.id] = a.p_setpoint_mw;
   }
   auto add_meter = [&](std::uint32_t id, double rating_mw) {
@@ -50,9 +45,7 @@ GridNode::GridNode(const Scenario& sc, const OperatingPoint& start, Bus& bus)
 
 void GridNode::Tick(SimTime t) {
   // 1. Asset powers visible now.
-  for (auto& r : assets_in_) {
-    for (const auto& item : r->Take(t)) asset_p_mw_[item.sample.id()] = item.sample.p_mw();
-  }
+  for (const auto& item : assets_in_->Take(t)) asset_p_mw_[item.sample.id()] = item.sample.p_mw();
 
   // Operator events due by t (the AGC itself is a scheduled event of the power system).
   for (const auto& e : scenario_.events) {

@@ -39,11 +39,7 @@ class GridNode final : public EmulatorNode {
   std::string name() const override { return "grid"; }
   std::uint32_t id() const override { return kGridNodeId; }
   NodeSchedule schedule() const override { return topology_.grid_schedule; }
-  std::vector<const ReaderBase*> gated_inputs() const override {
-    std::vector<const ReaderBase*> in;
-    for (const auto& r : assets_in_) in.push_back(r.get());
-    return in;
-  }
+  std::vector<const ReaderBase*> gated_inputs() const override { return {assets_in_.get()}; }
   void Tick(SimTime t) override;
 
  private:
@@ -67,7 +63,7 @@ class GridNode final : public EmulatorNode {
   bool agc_on_ = false;
   double p_frr_set_mw_ = 0.0;
 
-  std::vector<std::shared_ptr<Reader<msg::AssetMeasurement>>> assets_in_;  // per plant topic
+  std::shared_ptr<Reader<msg::AssetMeasurement>> assets_in_;  // every asset (hpp/asset_output)
   Writer<msg::GridFrequency> frequency_out_;
   Writer<msg::OperatorCommand> operator_out_;
 };

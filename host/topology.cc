@@ -49,7 +49,27 @@ Topology::Topology(const Scenario& sc) {
     absent_[node].push_back({at, kMaxSimTime});
     dead_at_end.push_back(node);
   }
+
+  for (const auto& a : sc.Assets()) {
+    NodeSchedule report = asset_schedule;
+    const auto model = sc.links.FixedModel("asset->plant", a.id);
+    if (sc.timing.plant_inputs == TimingSpec::PlantInputs::kNewest && model &&
+        model->delay_kind == DelayKind::kConstant && model->loss_probability == 0.0 && model->outages.empty()) {
+      if (auto newest = NewestSeenTicks(asset_schedule, plant_schedule, sc.timing.base_step,
+                                        SimTime::FromNanoseconds(model->delay_ns))) {
+        report = *newest;
+      }
+    }
+    asset_report_[a.id] = report;
+  }
 }
+
+NodeSchedule Topology::AssetReportScheduleOf(std::uint32_t asset_id) const {
+  NodeSchedule s = asset_report_.at(asset_id);
+  s.absent = ScheduleOf(asset_id).absent;
+  return s;
+}
+
 
 NodeSchedule Topology::ScheduleOf(std::uint32_t node_id) const {
   NodeSchedule s = asset_schedule;

@@ -43,6 +43,22 @@ struct Topology {
   std::vector<Rejoin> rejoins;
   // Schedule of the node `node_id` with its absence windows (what receivers expect from it).
   NodeSchedule ScheduleOf(std::uint32_t node_id) const;
+  // Ticks at which asset `asset_id` sends its measurement to its plant (SPEC R-S2: a plant
+  // receives its assets at its own period): the ticks whose samples the plant can see as newest
+  // at its ticks (NewestSeenTicks, bus/node_schedule.h), when time.plant_inputs is "newest" and
+  // the asset->plant link of the asset keeps one constant delay without loss or outages for the
+  // whole run; otherwise (delay steps, jitter, loss: the newest visible sample is not known in
+  // advance) every asset tick. The plant's barrier expects exactly these ticks.
+  NodeSchedule AssetReportScheduleOf(std::uint32_t asset_id) const;
+  struct Reports {
+    NodeSchedule report;  // AssetReportScheduleOf
+    NodeSchedule own;     // ScheduleOf (the asset's ticks)
+    // Whether the asset sends at its tick t: a report tick, or its last tick before an absence
+    // (a plant then sees the last sample of a killed asset, as with every-tick sending).
+    bool SendsAt(SimTime t) const { return report.IsTick(t) || (own.IsTick(t) && own.IsAbsent(t + own.period)); }
+  };
+  Reports AssetReportsOf(std::uint32_t asset_id) const { return {AssetReportScheduleOf(asset_id), ScheduleOf(asset_id)}; }
+
   // Nodes that are dead at the end of the run (killed, never restarted).
   std::vector<std::uint32_t> dead_at_end;
   // The rejoin of `node_id` whose new process starts at t_r (nullptr if none).
@@ -53,7 +69,8 @@ struct Topology {
   int readers_of_grid_frequency() const { return asset_count; }
   int readers_of_meter() const { return 1; }                 // per meter topic: its plant or the HPPC
   int readers_of_operator() const { return 1; }              // hppc
-  int readers_of_asset_measurement() const { return 2; }     // per plant topic: grid and the plant
+  int readers_of_asset_measurement() const { return 1; }     // per plant topic: the plant
+  int readers_of_asset_output() const { return 1; }          // grid
   int readers_of_asset_diagnostics() const { return 0; }
   int readers_of_asset_reference() const { return 1; }       // per asset topic: the asset
   int readers_of_plant_reference() const { return 1; }       // per plant topic: the plant
@@ -62,12 +79,15 @@ struct Topology {
 
  private:
   std::map<std::uint32_t, std::vector<NodeSchedule::Window>> absent_;
+  std::map<std::uint32_t, NodeSchedule> asset_report_;  // without absences (ScheduleOf adds them)
 };
 
 // Routing (SPEC R-S2: a process receives only what it uses). Data with one consumer per key goes
 // on a topic per destination, so the transport never hands a process a sample it would drop:
 //   hpp/asset_reference/<asset id>    plant -> that asset
-//   hpp/asset_measurement/<plant>     the plant's assets -> that plant and the grid
+//   hpp/asset_measurement/<plant>     the plant's assets -> that plant, at the plant's period
+//                                     (AssetReportScheduleOf)
+//   hpp/asset_output                  every asset -> the grid, every asset tick (the recorded copy)
 //   hpp/plant_reference/<plant>       HPPC -> that plant
 //   hpp/meter_sample/<hpp|plant>      grid -> the HPPC (hpp) or that plant
 // Every sample keeps its key (asset or plant id), so link names, draws, sequence numbers and the
@@ -84,6 +104,12 @@ inline EndpointOptions Peers(int min_matched, std::vector<std::uint32_t> keys = 
   EndpointOptions o;
   o.min_matched = min_matched;
   o.keys = std::move(keys);
+  return o;
+}
+
+// A writer whose samples another writer of the node records already.
+inline EndpointOptions NotRecorded(EndpointOptions o) {
+  o.record = false;
   return o;
 }
 

@@ -74,7 +74,7 @@ PlantNode::PlantNode(const Scenario& sc, const OperatingPoint& start, PlantId pl
 
   double y0 = 0.0;
   for (const AssetInfo& a : assets_) {
-    assets_in_->ExpectProducer(a.id, topology_.ScheduleOf(a.id));
+    assets_in_->ExpectProducer(a.id, topology_.AssetReportScheduleOf(a.id));
     const AssetOperatingPoint& op = start.asset(a.id);
     capability_.push_back({op.p_available_mw, -op.p_min_mw});
     y0 += op.p_setpoint_mw;

@@ -615,6 +615,9 @@ Scenario ReadScenario(ConfigNode& root, const std::string& source) {
       t->Fail("physics_substep_s", "must divide asset_period_s exactly");
     }
     tm.grace_s = t->Number("grace_s", tm.grace_s, Range::Positive());
+    tm.plant_inputs = t->Choice("plant_inputs", "newest", {"newest", "every_tick"}) == "newest"
+                          ? TimingSpec::PlantInputs::kNewest
+                          : TimingSpec::PlantInputs::kEveryTick;
   }
   sc.timing.duration = ReadPeriod(root, "duration_s", sc.timing.duration, sc.timing.base_step);
 

@@ -66,6 +66,11 @@ struct TimingSpec {
   SimTime plant_period = SimTime::FromMilliseconds(100);
   SimTime hppc_period = SimTime::FromMilliseconds(100);
   double grace_s = 20.0;                    // lockstep: wall-clock grace for a missing input
+  // What an asset sends its plant (time.plant_inputs): kNewest, only the samples the plant can
+  // use at its ticks (host/topology.h); kEveryTick, every asset tick (the same results, five
+  // times the deliveries at the default periods).
+  enum class PlantInputs { kNewest, kEveryTick };
+  PlantInputs plant_inputs = PlantInputs::kNewest;
 };
 
 struct PiSpec {

@@ -179,5 +179,23 @@ TEST(DelayTrace, ErrorsNameTheFileAndLine) {
   EXPECT_THROW(LoadDelayTrace("/nonexistent/trace.csv"), std::invalid_argument);
 }
 
+TEST(LinkTable, FixedModelOnlyWhenOneModelHoldsForTheWholeRun) {
+  LinkModelParams a;
+  a.delay_ns = 250'000'000;
+  LinkModelParams b;
+  b.delay_ns = 10'000'000;
+  LinkTable dut;
+  EXPECT_EQ(dut.FixedModel("asset->plant", 3)->delay_ns, 0);  // nothing set: the default
+  dut.Set("asset->plant", a);
+  EXPECT_EQ(dut.FixedModel("asset->plant", 3)->delay_ns, 250'000'000);
+  dut.Set("asset->plant:4", b);
+  EXPECT_EQ(dut.FixedModel("asset->plant", 4)->delay_ns, 10'000'000);  // the single link wins
+  dut.Set("asset->plant:5", b, SimTime::FromWholeSeconds(1));          // class before 1 s, then b
+  EXPECT_FALSE(dut.FixedModel("asset->plant", 5).has_value());
+  dut.Set("asset->plant", b, SimTime::FromWholeSeconds(2));            // a delay step on the class
+  EXPECT_FALSE(dut.FixedModel("asset->plant", 3).has_value());
+  EXPECT_EQ(dut.FixedModel("asset->plant", 4)->delay_ns, 10'000'000);
+}
+
 }  // namespace
 }  // namespace hpp

@@ -216,5 +216,32 @@ def case_stress(args):
     expect(rt.compare_records(out, ip) == [], "record under load identical to the in-process one (wall_ aside)")
 
 
+def case_plant_inputs(args):
+    """An asset sends its plant only the samples the plant can use (time.plant_inputs: newest, the
+    default): the records equal those of every-tick sending, with zero delay and with a constant
+    delay that is no multiple of the plant period, while the plant receives a fifth of the samples
+    (plant period 0.1 s, asset period 0.02 s); with a random delay every tick is sent."""
+    base = ["--inprocess", "--set", "duration_s=170", "--set", EVENT_ONLY]
+    for label, link in (("nodelay", []), ("delay", ["--set", "links.asset->plant.delay_s=0.25"]),
+                        ("jitter", ["--set", "links.asset->plant.uniform_delay_s=[0.05, 0.3]"])):
+        runs = {}
+        for mode in ("newest", "every_tick"):
+            out = os.path.join(args.work, f"inputs_{label}_{mode}")
+            launch(args, out, base + link + ["--set", f"time.plant_inputs={mode}"])
+            s = rt.summary(out)
+            expect(s["complete"] and s["lost_samples"] == 0, f"{label}/{mode}: complete, 0 lost")
+            runs[mode] = (out, s["deliveries"]["by_topic"])
+        expect(rt.compare_records(runs["newest"][0], runs["every_tick"][0]) == [],
+               f"{label}: newest-only sending gives the every-tick record (wall_ aside)")
+        newest = runs["newest"][1]["hpp/asset_measurement"]
+        every = runs["every_tick"][1]["hpp/asset_measurement"]
+        grid = runs["newest"][1]["hpp/asset_output"]
+        expect(grid == every, f"{label}: the grid receives every asset tick ({grid} == {every})")
+        if label == "jitter":
+            expect(newest == every, f"{label}: a random delay sends every tick ({newest} == {every})")
+        else:
+            expect(abs(newest * 5 - every) <= 5 * 13, f"{label}: the plants receive a fifth ({newest} * 5 ~ {every})")
+
+
 if __name__ == "__main__":
     rt.run_case(globals(), "")
