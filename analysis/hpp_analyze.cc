@@ -29,6 +29,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <numbers>
 #include <optional>
@@ -40,6 +41,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "analysis/discrete_loop.h"
 #include "analysis/loop_analysis.h"
 #include "core/config/config_node.h"
 #include "core/lti/frob_filter.h"
@@ -82,6 +84,9 @@ struct Options {
   std::string delta_sets = "grid";
   double delta4_max_s = 0.099;
   double tau_spread = 0.5;
+  std::optional<double> loop_delay_s;         // plant loop delay τ (default: LockstepLoopDelay)
+  std::vector<double> hppc_dispatch{0.0, 0.0, 1.0};  // d_WPP, d_SPP, d_ESS of the HPPC's PI correction
+  double delay_scan_max_s = 10.0;             // critical-delay scan of the discrete loops
 };
 
 // One loop to analyse.
@@ -100,6 +105,21 @@ struct Case {
   std::vector<TransferFunction> perturbed_tf;    // G_k as TFs (exact pole check), may be empty
   std::vector<std::string> labels;               // one per perturbed set
   std::vector<Complex> m1_lo, m1_hi;             // M1 of the all-lower / all-upper sets (plots)
+  std::optional<TransferFunction> lo_tf, hi_tf;  // the all-lower / all-upper plants (PlantCase)
+  // Sampled-data loop as implemented (discrete_loop.h).
+  std::vector<TransferFunction> frob_models;     // the controller's FROB models G_n,i
+  std::vector<double> frob_weights;              // and the weights of their inputs
+  DiscretizationMethod frob_method = DiscretizationMethod::kTustin;
+  double frob_prewarp_rad_s = 0.0;
+  FrobInputTiming frob_timing = FrobInputTiming::kHeldAverage;
+  std::string discrete_model;                    // human description
+  std::string discrete_unavailable;              // non-empty: why there is no discrete analysis
+  double delay_step_s = 0.1;                     // critical-delay scan step
+  // Discrete plant with an extra delay (s) on the controller's command path.
+  std::function<DiscreteStateSpace(double)> discrete_plant;
+  // The M1 sets as discrete plants (ZOH of G_k with the loop delay; HPPC: the plants' discrete
+  // loops with the perturbed plant), one per perturbed[k]; empty: M1 uses the continuous W1.
+  std::vector<DiscreteStateSpace> discrete_perturbed;
 };
 
 std::vector<Complex> Sample(const TransferFunction& g, const std::vector<double>& w) {
@@ -128,6 +148,10 @@ NominalAssetParams NominalFor(const Scenario& sc, PlantId p) {
   return nom;
 }
 
+double PlantLoopDelay(const Scenario& sc, const Options& o) {
+  return o.loop_delay_s.value_or(LockstepLoopDelay(sc.timing.base_step.seconds(), sc.timing.asset_period.seconds()));
+}
+
 Case PlantCase(const Scenario& sc, PlantId id, const Options& o, const std::vector<double>& grid) {
   const PlantControllerParams pc = PlantControllerParamsFor(sc, id);
   const NominalAssetParams nom = NominalFor(sc, id);
@@ -144,6 +168,20 @@ Case PlantCase(const Scenario& sc, PlantId id, const Options& o, const std::vect
   c.crossover_hz = sc.plant(id).pi.crossover_hz;
   c.scenario_order = pc.frob_order;
   c.scenario_omega_c_rad_s = pc.frob_omega_c_rad_s;
+  c.frob_models = {pc.nominal_model};
+  c.frob_weights = {1.0};
+  c.frob_method = pc.frob_method;
+  c.frob_prewarp_rad_s = pc.frob_prewarp_rad_s;
+  c.frob_timing = pc.frob_input_timing;
+  const double tau = PlantLoopDelay(sc, o);
+  c.discrete_model = "ZOH plant G with loop delay " + Fmt(tau) + " s" +
+                     (o.loop_delay_s ? std::string(" (--loop-delay)")
+                                     : std::string(" (lockstep: command, asset->grid and meter->plant hops of " +
+                                                   Fmt(tau / 3.0) + " s)")) +
+                     ", PI forward Euler, FROB " + ToString(pc.frob_method) + " with v = " +
+                     (pc.frob_input_timing == FrobInputTiming::kHeldAverage ? "(u[k] + u[k-1])/2" : "u[k-1]");
+  c.delay_step_s = sc.timing.asset_period.seconds();
+  c.discrete_plant = [g = c.loop.g, t = c.period_s, tau](double extra) { return ZohWithInputDelay(g, t, tau + extra); };
   const TransferFunction lag = NominalSetpointLag(nom);
   const std::vector<Complex> gn = Sample(c.loop.g_n, grid);
   auto add = [&](const TransferFunction& gk, const std::string& label) {
@@ -172,8 +210,10 @@ Case PlantCase(const Scenario& sc, PlantId id, const Options& o, const std::vect
                        " sets with delta4 >= delta5/delta6 are unstable converters and excluded";
     WtConverterParams hi = WtConverterParams::UpperBound();
     hi.t_cc_gsc_s = o.delta4_max_s;
-    c.m1_lo = RelativeError(Sample(lag * ToTransferFunction(WtConverter::TransferFunction(WtConverterParams::LowerBound())), grid), gn);
-    c.m1_hi = RelativeError(Sample(lag * ToTransferFunction(WtConverter::TransferFunction(hi)), grid), gn);
+    c.lo_tf = lag * ToTransferFunction(WtConverter::TransferFunction(WtConverterParams::LowerBound()));
+    c.hi_tf = lag * ToTransferFunction(WtConverter::TransferFunction(hi));
+    c.m1_lo = RelativeError(Sample(*c.lo_tf, grid), gn);
+    c.m1_hi = RelativeError(Sample(*c.hi_tf, grid), gn);
   } else {
     const std::vector<double> f = LinearLevels(1.0 - o.tau_spread, 1.0 + o.tau_spread, o.delta_levels);
     auto model = [&](double k1, double k2) {
@@ -201,30 +241,56 @@ Case PlantCase(const Scenario& sc, PlantId id, const Options& o, const std::vect
                          Fmt(1.0 + o.tau_spread) + "] (" + std::to_string(f.size() * f.size()) + " sets)";
     }
     c.m1_total = static_cast<int>(c.perturbed.size());
-    c.m1_lo = RelativeError(Sample(model(f.front(), f.front()), grid), gn);
-    c.m1_hi = RelativeError(Sample(model(f.back(), f.back()), grid), gn);
+    c.lo_tf = model(f.front(), f.front());
+    c.hi_tf = model(f.back(), f.back());
+    c.m1_lo = RelativeError(Sample(*c.lo_tf, grid), gn);
+    c.m1_hi = RelativeError(Sample(*c.hi_tf, grid), gn);
   }
+  for (const TransferFunction& gk : c.perturbed_tf) c.discrete_perturbed.push_back(ZohWithInputDelay(gk, c.period_s, tau));
   return c;
+}
+
+// Plant i's loop r_i -> y_m,i in discrete time as the HPPC sees it: the scenario's strategy and
+// FROB on the nominal plant (G = G_n), loop delay τ. Open loop: the plant itself (u = r); the
+// model-based strategy has the loop of "none" (its estimate is an input, not a feedback).
+DiscreteStateSpace PlantDiscreteClosedLoop(const Scenario& sc, PlantId id, double tau,
+                                           const std::optional<TransferFunction>& actual = std::nullopt) {
+  const PlantControllerParams pc = PlantControllerParamsFor(sc, id);
+  const DiscreteStateSpace plant = ZohWithInputDelay(actual.value_or(pc.nominal_model), pc.period_s, tau);
+  if (pc.strategy == CompensationStrategy::kOpenLoop) return plant;
+  DiscreteLoop l;
+  l.plant = plant;
+  const int order = pc.strategy == CompensationStrategy::kFrob ? pc.frob_order : 0;
+  l.controller = MakeDiscreteController(pc.kp, pc.ki, pc.period_s, order, pc.frob_omega_c_rad_s, {pc.nominal_model},
+                                        {1.0}, pc.frob_method, pc.frob_prewarp_rad_s, pc.frob_input_timing);
+  return DiscreteClosedLoop(l);
 }
 
 Case HppcCase(const Scenario& sc, const Options& o, const std::vector<double>& grid) {
   const HppControllerParams hp = HppControllerParamsFor(sc);
+  const std::vector<double>& d = o.hppc_dispatch;
+  const std::vector<TransferFunction> models(hp.plant_models.begin(), hp.plant_models.end());
   const Case ess = PlantCase(sc, PlantId::kEss, o, grid);
   const PlantControllerParams pc = PlantControllerParamsFor(sc, PlantId::kEss);
   const TransferFunction q_ess = FrobFilterOrNone(pc.frob_order, pc.frob_omega_c_rad_s);
   Case c;
   c.name = "hppc";
-  c.model = "G = G_n = G_yry,ESS = C_p G_n,ESS/(1 + C_p G_n,ESS); FC path G_Pdy,ESS with the ESS FROB (n = " +
-            std::to_string(pc.frob_order) + ", omega_c = " + Fmt(pc.frob_omega_c_rad_s) + " rad/s)";
-  c.loop.g = hp.plant_models[static_cast<std::size_t>(PlantId::kEss)];
+  const std::string weights = "d = (WPP, SPP, ESS) = (" + Fmt(d[0]) + ", " + Fmt(d[1]) + ", " + Fmt(d[2]) + ")";
+  c.model = "MISO (eq. 20): G = G_n = sum_i d_i G_yry,i, G_yry,i = C_p,i G_n,i/(1 + C_p,i G_n,i), " + weights +
+            " (the share of the HPPC's PI correction each plant gets; the dispatcher puts it on the ESS: (0, 0, 1)); "
+            "FC path G_Pdy,ESS with the ESS FROB (n = " + std::to_string(pc.frob_order) +
+            ", omega_c = " + Fmt(pc.frob_omega_c_rad_s) + " rad/s)";
+  c.loop.g = WeightedSum(models, d);
   c.loop.g_n = c.loop.g;
-  // G_Pdy,ESS (G = G_n) = G_pd (1 + Q C G_n)/(1 + C G_n).
+  // G_Pdy,ESS (G = G_n) = G_pd (1 + Q C G_n)/(1 + C G_n). The acceptance G_Pdy/G_pd at the HPPC
+  // does not depend on which plant's FC response it is.
   const TransferFunction qcg = q_ess * ess.loop.c * ess.loop.g_n;
   c.loop.g_pd = ess.loop.g_pd * (TransferFunction::Gain(1.0) + qcg) *
                 Feedback(TransferFunction::Gain(1.0), ess.loop.c * ess.loop.g_n);
+  // The node tunes on the ESS model whatever the dispatch (hpp_controller.h).
   PiTuningResult tuned;
   if (hp.auto_tune) {
-    tuned = TunedHppGains(c.loop.g_n, hp.tuning_targets);
+    tuned = TunedHppGains(models[static_cast<std::size_t>(PlantId::kEss)], hp.tuning_targets);
     if (!tuned.feasible) throw std::invalid_argument("hpp.pi: " + tuned.message);
   }
   c.kp = hp.auto_tune ? tuned.kp : hp.kp;
@@ -234,26 +300,72 @@ Case HppcCase(const Scenario& sc, const Options& o, const std::vector<double>& g
   c.crossover_hz = sc.hpp.pi.crossover_hz;
   c.scenario_order = hp.frob_order;
   c.scenario_omega_c_rad_s = hp.frob_omega_c_rad_s;
-  // M1: the ESS plant's uncertain time constants seen through its closed loop (with its FROB).
-  auto yry = [&](const TransferFunction& gk) {
-    PlantLoop l = ess.loop;
-    l.g = gk;
-    std::vector<Complex> out;
-    for (double w : grid) out.push_back(EvaluateLoop(l, q_ess, w).gyry);
-    return out;
-  };
+  // M1: each weighted plant's uncertain parameters seen through its closed loop (with its FROB),
+  // one plant at a time (the others nominal).
   const std::vector<Complex> g0 = Sample(c.loop.g, grid);
-  for (const TransferFunction& gk : ess.perturbed_tf) c.perturbed.push_back(yry(gk));
-  c.labels = ess.labels;
+  std::vector<Complex> lo = g0, hi = g0;
+  std::vector<std::string> descr;
+  std::vector<std::pair<PlantId, TransferFunction>> perturbed_sets;
+  for (std::size_t i = 0; i < kPlantCount; ++i) {
+    if (d[i] == 0.0) continue;
+    const auto id = static_cast<PlantId>(i);
+    const Case pcase = id == PlantId::kEss ? ess : PlantCase(sc, id, o, grid);
+    const PlantControllerParams pci = PlantControllerParamsFor(sc, id);
+    const TransferFunction qi = FrobFilterOrNone(pci.frob_order, pci.frob_omega_c_rad_s);
+    const std::vector<Complex> yry0 = Sample(models[i], grid);
+    auto yry = [&](const TransferFunction& gk) {
+      PlantLoop l = pcase.loop;
+      l.g = gk;
+      std::vector<Complex> out(grid.size());
+      for (std::size_t j = 0; j < grid.size(); ++j) {
+        out[j] = g0[j] + d[i] * (EvaluateLoop(l, qi, grid[j]).gyry - yry0[j]);
+      }
+      return out;
+    };
+    for (std::size_t k = 0; k < pcase.perturbed_tf.size(); ++k) {
+      c.perturbed.push_back(yry(pcase.perturbed_tf[k]));
+      c.labels.push_back(pcase.name + ": " + pcase.labels[k]);
+      perturbed_sets.emplace_back(id, pcase.perturbed_tf[k]);
+    }
+    const std::vector<Complex> l_i = yry(*pcase.lo_tf), h_i = yry(*pcase.hi_tf);
+    for (std::size_t j = 0; j < grid.size(); ++j) {
+      lo[j] += l_i[j] - g0[j];
+      hi[j] += h_i[j] - g0[j];
+    }
+    descr.push_back(pcase.name + " (weight " + Fmt(d[i]) + "): closed loop G_yry with " + pcase.m1_description);
+  }
   c.m1_total = static_cast<int>(c.perturbed.size());
-  c.m1_description = "ESS plant closed loop G_yry,ESS with " + ess.m1_description;
-  NominalAssetParams lo = NominalFor(sc, PlantId::kEss), hi = lo;
-  lo.es_order_time_constant_s *= 1.0 - o.tau_spread;
-  lo.es_current_time_constant_s *= 1.0 - o.tau_spread;
-  hi.es_order_time_constant_s *= 1.0 + o.tau_spread;
-  hi.es_current_time_constant_s *= 1.0 + o.tau_spread;
-  c.m1_lo = RelativeError(yry(NominalPlantModel(AssetKind::kEs, lo)), g0);
-  c.m1_hi = RelativeError(yry(NominalPlantModel(AssetKind::kEs, hi)), g0);
+  c.m1_description = "one plant at a time, ";
+  for (std::size_t k = 0; k < descr.size(); ++k) c.m1_description += (k ? "; " : "") + descr[k];
+  c.m1_lo = RelativeError(lo, g0);
+  c.m1_hi = RelativeError(hi, g0);
+  // Sampled-data loop: the HPPC's Tustin MISO FROB on u_i[k-1], each plant's own discrete loop
+  // one HPPC period after the HPPC's tick.
+  c.frob_models = models;
+  c.frob_weights = d;
+  c.frob_method = hp.frob_method;
+  c.frob_prewarp_rad_s = hp.frob_prewarp_rad_s;
+  c.frob_timing = FrobInputTiming::kPreviousCommand;
+  c.delay_step_s = hp.period_s;
+  const double tau = PlantLoopDelay(sc, o);
+  if (std::abs(sc.timing.plant_period.seconds() - hp.period_s) > 1e-12) {
+    c.discrete_unavailable = "the sampled-data HPPC loop needs equal HPPC and plant periods (" + Fmt(hp.period_s) +
+                             " s vs " + Fmt(sc.timing.plant_period.seconds()) + " s)";
+  } else {
+    std::vector<DiscreteStateSpace> loops;
+    for (std::size_t i = 0; i < kPlantCount; ++i) loops.push_back(PlantDiscreteClosedLoop(sc, static_cast<PlantId>(i), tau));
+    c.discrete_model = "sum_i d_i z^-(1 + hops) T_i(z): each plant's discrete loop (scenario strategy and FROB, plant "
+                       "loop delay " + Fmt(tau) + " s) one HPPC period after the HPPC's tick, " + weights +
+                       "; HPPC PI forward Euler, MISO FROB " + ToString(hp.frob_method) + " on u_i[k-1]";
+    c.discrete_plant = [loops, d, t = hp.period_s](double extra) {
+      return HppcDiscretePlant(loops, d, 1 + static_cast<int>(std::lround(extra / t)));
+    };
+    for (const auto& [id, gk] : perturbed_sets) {
+      std::vector<DiscreteStateSpace> pert = loops;
+      pert[static_cast<std::size_t>(id)] = PlantDiscreteClosedLoop(sc, id, tau, gk);
+      c.discrete_perturbed.push_back(HppcDiscretePlant(pert, d, 1));
+    }
+  }
   return c;
 }
 
@@ -444,6 +556,196 @@ json Analyse(const Case& c, const Options& o, const std::vector<double>& grid, c
       f << "\n";
     }
   }
+  // Sampled-data loop as implemented, beside the continuous one (discrete_loop.h).
+  json disagreements = json::array();
+  if (!c.discrete_unavailable.empty() || !c.discrete_plant) {
+    std::printf("  sampled-data loop: not analysed (%s)\n",
+                c.discrete_unavailable.empty() ? "no discrete model" : c.discrete_unavailable.c_str());
+  } else {
+    // Grid below the Nyquist frequency π/T (the discrete response is periodic beyond it).
+    std::vector<std::size_t> idx;
+    for (std::size_t i = 0; i < grid.size(); ++i) {
+      if (grid[i] < 0.999 * nyquist) idx.push_back(i);
+    }
+    std::vector<double> grid_d, w1_d, w2_d;
+    for (std::size_t i : idx) {
+      grid_d.push_back(grid[i]);
+      w1_d.push_back(w1[i]);
+      w2_d.push_back(w2[i]);
+    }
+    const DiscreteStateSpace plant0 = c.discrete_plant(0.0);
+    // W1 of the sampled loop: the M1 sets as discrete plants against the nominal one (this keeps
+    // what sampling folds below π/T, e.g. a plant resonance above it).
+    if (!c.discrete_perturbed.empty()) {
+      std::fill(w1_d.begin(), w1_d.end(), 0.0);
+      for (const DiscreteStateSpace& pk : c.discrete_perturbed) {
+        for (std::size_t j = 0; j < grid_d.size(); ++j) {
+          const double w = grid_d[j];
+          w1_d[j] = std::max(w1_d[j], std::abs(pk.FreqResponse(w) / plant0.FreqResponse(w) - 1.0));
+        }
+      }
+    }
+    std::printf("  sampled-data loop as implemented (T = %.4g s): %s\n", c.period_s, c.discrete_model.c_str());
+    std::printf("  %-9s | %-36s | %-51s | %s\n", "filter", "continuous: PM @ w_gc, GM, delay margin",
+                "discrete: max|z|, PM @ w_gc, GM, delay margin", "discrete M1 / M2 (min margin @ w), critical extra delay, M1 sets");
+    std::ofstream bf = OpenCsv(dir / "bode_discrete.csv");
+    bf << "omega_rad_s,f_hz";
+    for (const Variant& v : vars) {
+      bf << ",l_mag_db_" << v.label << ",l_phase_deg_" << v.label << ",gyry_mag_db_" << v.label
+         << ",acceptance_mag_db_" << v.label << ",gny_mag_db_" << v.label;
+    }
+    bf << "\n";
+    std::vector<std::vector<DiscreteLoopPoint>> dpts(vars.size());
+    auto fmt_margins = [](const LoopMargins& m) {
+      char buf[128];
+      if (!m.has_gain_crossover) {
+        std::snprintf(buf, sizeof buf, "no crossover");
+      } else {
+        std::snprintf(buf, sizeof buf, "%6.1f deg @ %-6.3g %s, DM %.3g s", m.phase_margin_deg, m.crossover_rad_s,
+                      m.has_phase_crossover ? (Fmt(m.gain_margin_db, 3) + " dB").c_str() : "GM inf", m.delay_margin_s);
+      }
+      return std::string(buf);
+    };
+    auto jm = [](const LoopMargins& m) {
+      auto num = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+      return json{{"gain_crossover_rad_s", num(m.crossover_rad_s)}, {"phase_margin_deg", num(m.phase_margin_deg)},
+                  {"delay_margin_s", num(m.delay_margin_s)}, {"phase_crossover_rad_s", num(m.phase_crossover_rad_s)},
+                  {"gain_margin_db", num(m.gain_margin_db)}};
+    };
+    for (std::size_t vi = 0; vi < vars.size(); ++vi) {
+      const Variant& v = vars[vi];
+      std::vector<Complex> l_c;
+      for (const LoopPoint& p : resp[vi].points) l_c.push_back(p.l);
+      const LoopMargins mc = ComputeMargins(grid, l_c);
+      jvars[vi]["continuous_margins"] = jm(mc);
+      DiscreteLoop dl;
+      dl.plant = plant0;
+      try {
+        dl.controller = MakeDiscreteController(c.kp, c.ki, c.period_s, v.order, v.omega_c_rad_s, c.frob_models,
+                                               c.frob_weights, c.frob_method, c.frob_prewarp_rad_s, c.frob_timing);
+      } catch (const std::invalid_argument& e) {
+        std::printf("  %-9s | %-36s | not realisable at T: %s\n", v.label.c_str(), fmt_margins(mc).c_str(), e.what());
+        jvars[vi]["discrete"] = {{"unavailable", e.what()}};
+        continue;
+      }
+      std::vector<Complex> l_d;
+      for (double w : grid_d) {
+        dpts[vi].push_back(EvaluateDiscreteLoop(dl, w));
+        l_d.push_back(dpts[vi].back().l);
+      }
+      const LoopMargins md = ComputeMargins(grid_d, l_d);
+      const DiscreteStability ds = CheckDiscreteStability(dl);
+      const RobustCheck r1 = CheckRobustStability(grid_d, w1_d, l_d);
+      const RobustCheck r2 = CheckRobustStability(grid_d, w2_d, l_d);
+      const RobustCheck r1c = CheckRobustStability(grid, w1, l_c);
+      const RobustCheck r2c = CheckRobustStability(grid, w2, l_c);
+      // Critical extra delay on the command path: first unstable point of a scan, then bisection.
+      auto stable_at = [&](double extra) {
+        DiscreteLoop x = dl;
+        x.plant = c.discrete_plant(extra);
+        return CheckDiscreteStability(x).stable;
+      };
+      std::optional<double> critical;
+      if (ds.stable) {
+        double ok = 0.0;
+        for (double t = c.delay_step_s; t <= o.delay_scan_max_s + 1e-9; t += c.delay_step_s) {
+          if (!stable_at(t)) {
+            double lo = ok, hi = t;
+            const bool integer_hops = c.name == "hppc";
+            while (!integer_hops && hi - lo > 1e-3) {
+              const double mid = 0.5 * (lo + hi);
+              (stable_at(mid) ? lo : hi) = mid;
+            }
+            critical = hi;
+            break;
+          }
+          ok = t;
+        }
+      } else {
+        critical = 0.0;
+      }
+      const std::string crit = critical ? Fmt(*critical, 3) + " s" : "> " + Fmt(o.delay_scan_max_s) + " s";
+      // Exact discrete poles of every M1 set.
+      int sets_stable = 0;
+      double sets_max_abs = 0.0;
+      for (const DiscreteStateSpace& pk : c.discrete_perturbed) {
+        DiscreteLoop x = dl;
+        x.plant = pk;
+        const DiscreteStability s = CheckDiscreteStability(x);
+        sets_stable += s.stable ? 1 : 0;
+        sets_max_abs = std::max(sets_max_abs, s.max_abs_pole);
+      }
+      const std::string sets = c.discrete_perturbed.empty()
+                                   ? std::string()
+                                   : ", M1 sets " + std::to_string(sets_stable) + "/" +
+                                         std::to_string(c.discrete_perturbed.size()) + " stable (max|z| " +
+                                         Fmt(sets_max_abs, 4) + ")";
+      char dbuf[160];
+      std::snprintf(dbuf, sizeof dbuf, "%.4f %s, %s", ds.max_abs_pole, ds.stable ? "stable" : "UNSTABLE",
+                    fmt_margins(md).c_str());
+      auto rc = [](const RobustCheck& r) {
+        return Fmt(r.min_margin_db, 3) + " dB @ " + Fmt(r.omega_at_min_rad_s, 3) + (r.pass ? " PASS" : " FAIL");
+      };
+      std::printf("  %-9s | %-36s | %-51s | %s / %s, %s%s\n", v.label.c_str(), fmt_margins(mc).c_str(), dbuf,
+                  rc(r1).c_str(), rc(r2).c_str(), crit.c_str(), sets.c_str());
+      // Where the two analyses disagree.
+      const StabilityResult st = CheckClosedLoopStability(c.loop, FrobFilterOrNone(v.order, v.omega_c_rad_s));
+      auto disagree = [&](const std::string& what) {
+        disagreements.push_back({{"filter", v.label}, {"what", what}});
+        std::printf("    DISAGREE %s: %s\n", v.label.c_str(), what.c_str());
+      };
+      if (st.stable != ds.stable) {
+        disagree(std::string("nominal stability: continuous ") + (st.stable ? "stable" : "unstable") +
+                 ", discrete " + (ds.stable ? "stable" : "unstable") + " (max|z| = " + Fmt(ds.max_abs_pole) + ")");
+      }
+      if (r1c.pass != r1.pass) {
+        disagree("M1: continuous " + Fmt(r1c.min_margin_db, 3) + " dB, discrete " + Fmt(r1.min_margin_db, 3) + " dB");
+      }
+      if (!c.discrete_perturbed.empty() && !c.perturbed_tf.empty() &&
+          jvars[vi]["m1_exact_sets_stable"].get<int>() != sets_stable) {
+        disagree("M1 exact poles: continuous " + std::to_string(jvars[vi]["m1_exact_sets_stable"].get<int>()) + "/" +
+                 std::to_string(c.perturbed_tf.size()) + " sets stable, discrete " + std::to_string(sets_stable) + "/" +
+                 std::to_string(c.discrete_perturbed.size()));
+      }
+      if (r2c.pass != r2.pass) {
+        disagree("M2: continuous " + Fmt(r2c.min_margin_db, 3) + " dB, discrete " + Fmt(r2.min_margin_db, 3) + " dB");
+      }
+      if (mc.has_gain_crossover && md.has_gain_crossover && std::abs(mc.phase_margin_deg - md.phase_margin_deg) > 10.0) {
+        disagree("phase margin: continuous " + Fmt(mc.phase_margin_deg, 3) + " deg, discrete " +
+                 Fmt(md.phase_margin_deg, 3) + " deg");
+      }
+      if (mc.has_gain_crossover && critical && mc.delay_margin_s > 0.0 &&
+          std::abs(*critical - mc.delay_margin_s) > 0.25 * mc.delay_margin_s) {
+        disagree("delay margin: continuous PM/w_gc " + Fmt(mc.delay_margin_s, 3) + " s, discrete critical extra delay " +
+                 Fmt(*critical, 3) + " s");
+      }
+      jvars[vi]["discrete"] = {{"stable", ds.stable},
+                               {"max_abs_pole", ds.max_abs_pole},
+                               {"margins", jm(md)},
+                               {"m1_min_margin_db", std::isfinite(r1.min_margin_db) ? json(r1.min_margin_db) : json("inf")},
+                               {"m1_pass", r1.pass},
+                               {"m2_min_margin_db", std::isfinite(r2.min_margin_db) ? json(r2.min_margin_db) : json("inf")},
+                               {"m2_pass", r2.pass},
+                               {"critical_extra_delay_s", critical ? json(*critical) : json(nullptr)},
+                               {"m1_sets_stable", sets_stable},
+                               {"m1_sets", c.discrete_perturbed.size()},
+                               {"delay_scan_max_s", o.delay_scan_max_s}};
+    }
+    for (std::size_t j = 0; j < grid_d.size(); ++j) {
+      bf << grid_d[j] << "," << grid_d[j] / (2.0 * std::numbers::pi);
+      for (std::size_t vi = 0; vi < vars.size(); ++vi) {
+        if (dpts[vi].empty()) {
+          bf << ",,,,,";
+          continue;
+        }
+        const DiscreteLoopPoint& p = dpts[vi][j];
+        bf << "," << Db(std::abs(p.l)) << "," << std::arg(p.l) * 180.0 / std::numbers::pi << "," << Db(std::abs(p.gyry))
+           << "," << Db(std::abs(p.acceptance)) << "," << Db(std::abs(p.gny));
+      }
+      bf << "\n";
+    }
+    if (disagreements.empty()) std::printf("    continuous and sampled-data verdicts agree for every filter\n");
+  }
   json merits = json::array();
   for (const FrobMerit& m : a1.merits) {
     merits.push_back({{"order", m.order},
@@ -466,6 +768,8 @@ json Analyse(const Case& c, const Options& o, const std::vector<double>& grid, c
             {"merits", merits}}},
           {"m1", {{"description", c.m1_description}, {"sets", c.m1_total}, {"excluded_unstable", c.m1_excluded}}},
           {"m2", {{"t1_s", o.delay_s[0]}, {"t2_s", o.delay_s[1]}}},
+          {"discrete_model", c.discrete_model},
+          {"disagreements", disagreements},
           {"variants", jvars}};
 }
 
@@ -543,6 +847,20 @@ int main(int argc, char** argv) {
   app.add_option("--tau-spread", o.tau_spread, "M1 for PV/ES: time constants in nominal x [1 - x, 1 + x] (0 < x < 1)")
       ->check(CLI::Range(0.01, 0.99))
       ->capture_default_str();
+  app.add_option("--loop-delay", o.loop_delay_s,
+                 "sampled-data analysis: delay [s] from a plant controller's command to its meter sample (default: "
+                 "the lockstep value, 3 hops of the asset period = 0.06 s with the default timing)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--hppc-dispatch", o.hppc_dispatch,
+                 "MISO HPPC loop: share d_WPP,d_SPP,d_ESS of the HPPC's PI correction each plant gets (>= 0, not all 0; "
+                 "the reserve dispatcher gives 0,0,1)")
+      ->delimiter(',')
+      ->expected(3)
+      ->capture_default_str();
+  app.add_option("--delay-scan-max", o.delay_scan_max_s,
+                 "sampled-data analysis: the critical extra command delay is searched up to this [s]")
+      ->check(CLI::Range(0.1, 100.0))
+      ->capture_default_str();
   app.add_option("--fmin", o.fmin_hz, "lowest grid frequency [Hz]")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--fmax", o.fmax_hz, "highest grid frequency [Hz]")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--points", o.points, "log-spaced grid points (20..100000)")
@@ -558,6 +876,11 @@ int main(int argc, char** argv) {
     }
     if (o.delay_s.size() != 2 || !(o.delay_s[0] >= 0.0) || !(o.delay_s[1] >= o.delay_s[0])) {
       throw std::invalid_argument("--delay needs T1,T2 with 0 <= T1 <= T2");
+    }
+    if (o.hppc_dispatch.size() != 3 || !(o.hppc_dispatch[0] >= 0.0 && o.hppc_dispatch[1] >= 0.0 &&
+                                         o.hppc_dispatch[2] >= 0.0) ||
+        !(o.hppc_dispatch[0] + o.hppc_dispatch[1] + o.hppc_dispatch[2] > 0.0)) {
+      throw std::invalid_argument("--hppc-dispatch needs three weights d_WPP,d_SPP,d_ESS >= 0, not all 0");
     }
     std::vector<std::string> loops = plant == "all" ? std::vector<std::string>{"wpp", "spp", "ess", "hppc"}
                                                     : std::vector<std::string>{plant};

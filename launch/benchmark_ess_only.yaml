@@ -1,5 +1,11 @@
 # Paper Fig. 16a on the reference plant: HPP reference 0.90 pu, reserve 0.05 pu, every frequency
 # control service (FFR, FCR, FRR) on the ESS.
+# Operating point (issue #13 item 6): the paper's text on Fig. 16a speaks of the ESS's charging
+# power, but with this plant the renewables cannot exceed P* = 90 MW: 60 MW of wind (12 m/s, not
+# derated: the ESS holds every reserve) + 24.5 MW of PV at 800 W/m2 = 84.5 MW, so the ESS
+# discharges 5.5 MW; even full sun (30 MW of PV) only brings it to 0 MW, and the paper gives no
+# sizing that would let it charge. Benchmark 2 (benchmark_wpp_ess.yaml, 0.84 pu) does charge, as
+# in the paper. FRR ramps at R_FRR / 300 s: P_FRR = 2/3 of P_FRR_set when the run ends at 600 s.
 name: benchmark_ess_only
 description: Fig. 16a - only the ESS provides FCSs (reference plant)
 seed: 1

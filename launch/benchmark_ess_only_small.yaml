@@ -1,5 +1,8 @@
 # Paper Fig. 16a on the small test plant (3 WT, 2 PV, 2 ES): reference 0.90 pu of 20 MW,
 # reserve 0.05 pu, all frequency control services on the ESS.
+# Operating point: 9 MW of wind + 4.9 MW of PV stay below P* = 18 MW, so the ESS discharges about
+# 4.1 MW (the paper's text speaks of charging; see benchmark_ess_only.yaml). FRR: 2/3 of
+# P_FRR_set at 600 s (ramp R_FRR / 300 s).
 name: benchmark_ess_only_small
 description: Fig. 16a case, small plant (tests)
 seed: 1

@@ -11,8 +11,8 @@
 # (dispatch cap) 2 -> 6.9 MW, P_FRR_set 2 -> 6.9 MW (0.02 pu).
 # Operating point (12 m/s, 800 W/m2, 25 C: 3 MW per WT, 2.45 MW per PV block): the WPP runs
 # derated by its FCR + FRR share, 240 - 13.8 = 226.2 MW, the SPP at MPP, 73.6 MW; the ESS
-# balances to p_ref, here charging about 10 MW (the reference plant discharges 3.5 MW, because
-# the 120-asset mix has relatively more wind and less storage); its upward headroom
+# balances to p_ref, here charging about 10 MW, as the paper's text has it (the reference plant,
+# at 1000 W/m2, charges 2 MW; at 800 W/m2 it would discharge 3.5 MW); its upward headroom
 # 50 + 10 = 60 MW covers the 20.7 MW it holds (FFR + its FCR cap), 41 % of the ESS rating
 # (reference: 30 %).
 name: benchmark_wpp_ess_large
