@@ -10,6 +10,9 @@ Usage:
         fig19_robust.png  (a) parameter uncertainty: |M1| of the all-lower / all-upper parameter
                           sets, the bound |W1| and |1 + 1/L| of the Algorithm 1 choice;
                           (b) delay: |M2| at T2, |W2| over [T1, T2] and |1 + 1/L| of the choice
+        sampled_vs_continuous.png  |L|, arg L and the acceptance |G_Pdy/G_pd| of the continuous
+                          and the sampled-data loop (bode_l.csv, bode_discrete.csv), no FROB and
+                          the scenario's filter
 Frequencies on the x axes in rad/s. Missing files or columns are skipped with a note on stderr.
 Exit status: 0 when at least one PNG was written, 1 when none could be, 2 on usage errors.
 Runs on Debian's python3 with python3-matplotlib (no numpy or pandas needed).
@@ -36,7 +39,7 @@ def read_csv(path):
     cols = {h: [] for h in header}
     for r in rows[1:]:
         for h, v in zip(header, r):
-            cols[h].append(float(v))
+            cols[h].append(float(v) if v != "" else float("nan"))
     return cols
 
 
@@ -110,6 +113,46 @@ def plot_robust(loop_dir, name, loop_json, chosen_tag):
     return out
 
 
+def plot_sampled(loop_dir, name, loop_json):
+    """Continuous against sampled-data loop (issue #13): |L| and arg L without FROB and with the
+    scenario's filter, and the acceptance |G_Pdy / G_pd| in dB, up to pi/T."""
+    lc = read_csv(os.path.join(loop_dir, "bode_l.csv"))
+    ld = read_csv(os.path.join(loop_dir, "bode_discrete.csv"))
+    pdy = read_csv(os.path.join(loop_dir, "bode_gpdy.csv"))
+    nyq = 3.141592653589793 / loop_json.get("period_s", 0.1)
+    fig, ax = plt.subplots(1, 3, figsize=(15, 4.6))
+    for tag, style in (("none", "C0"), ("scenario", "C3")):
+        lab = label_of(tag)
+        if f"l_mag_db_{tag}" in lc:
+            ax[0].semilogx(lc["omega_rad_s"], lc[f"l_mag_db_{tag}"], style, lw=1, label=f"{lab}, continuous")
+            ax[1].semilogx(lc["omega_rad_s"], lc[f"l_phase_deg_{tag}"], style, lw=1, label=f"{lab}, continuous")
+        if ld.get(f"l_mag_db_{tag}"):
+            ax[0].semilogx(ld["omega_rad_s"], ld[f"l_mag_db_{tag}"], style + "--", lw=1.5, label=f"{lab}, sampled")
+            ax[1].semilogx(ld["omega_rad_s"], ld[f"l_phase_deg_{tag}"], style + "--", lw=1.5, label=f"{lab}, sampled")
+        if f"gpdy_mag_db_{tag}" in pdy:
+            acc = [a - b for a, b in zip(pdy[f"gpdy_mag_db_{tag}"], pdy["gpd_mag_db"])]
+            ax[2].semilogx(pdy["omega_rad_s"], acc, style, lw=1, label=f"{lab}, continuous")
+        if ld.get(f"acceptance_mag_db_{tag}"):
+            ax[2].semilogx(ld["omega_rad_s"], ld[f"acceptance_mag_db_{tag}"], style + "--", lw=1.5,
+                           label=f"{lab}, sampled")
+    ax[0].set_title(f"{name}: |L|")
+    ax[1].set_title(f"{name}: arg L (sampled: wrapped)")
+    ax[2].set_title(f"{name}: acceptance |G_Pdy / G_pd|")
+    ax[0].set_ylabel("magnitude [dB]")
+    ax[1].set_ylabel("phase [deg]")
+    ax[2].set_ylim(-30, 10)
+    for a in ax:
+        a.axvline(nyq, color="k", lw=0.8, ls=":")
+        a.set_xlabel("omega [rad/s] (dotted: pi/T)")
+        a.grid(True, which="both", alpha=0.3)
+        a.legend(fontsize=7)
+    fig.tight_layout()
+    out = os.path.join(loop_dir, "sampled_vs_continuous.png")
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description="Plots of an hpp_analyze output folder (Figs. 14, 19).")
     ap.add_argument("out_dir")
@@ -130,7 +173,8 @@ def main():
         chosen = loop.get("algorithm1", {}).get("order", 3)
         chosen_tag = "none" if chosen == 0 else f"n{chosen}"
         for fn in (lambda: plot_bode(loop_dir, name.upper(), tags),
-                   lambda: plot_robust(loop_dir, name.upper(), loop, chosen_tag)):
+                   lambda: plot_robust(loop_dir, name.upper(), loop, chosen_tag),
+                   lambda: plot_sampled(loop_dir, name.upper(), loop)):
             try:
                 print(fn())
                 written += 1

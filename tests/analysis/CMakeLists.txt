@@ -17,5 +17,7 @@ add_test(NAME hpp_analyze.bad_delay COMMAND ${_expect_error} "--delay needs T1,T
 add_test(NAME hpp_analyze.bad_override COMMAND ${_expect_error} "omega_c_rad_s" $<TARGET_FILE:hpp_analyze> ${_scenario}
          --no-plots --out ${CMAKE_CURRENT_BINARY_DIR}/hpp_analyze_bad --set plants.wpp.frob.omega_c_rad_s=-3)
 add_test(NAME hpp_analyze.missing_scenario COMMAND ${_expect_error} "scenario: File does not exist" $<TARGET_FILE:hpp_analyze> /nonexistent.yaml)
+add_test(NAME hpp_analyze.bad_dispatch COMMAND ${_expect_error} "--hppc-dispatch needs three weights" $<TARGET_FILE:hpp_analyze>
+         ${_scenario} --no-plots --out ${CMAKE_CURRENT_BINARY_DIR}/hpp_analyze_bad --hppc-dispatch 0,0,0)
 set_tests_properties(hpp_analyze.bad_plant hpp_analyze.bad_delay hpp_analyze.bad_override hpp_analyze.missing_scenario
-                     PROPERTIES LABELS unit)
+                     hpp_analyze.bad_dispatch PROPERTIES LABELS unit)

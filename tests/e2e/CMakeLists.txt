@@ -1,6 +1,7 @@
 # End-to-end tests of hpp_launch (separate processes over DDS and in process), label "e2e".
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-foreach(case inprocess_physics strategies multiprocess_identical bad_input stress record_formats)
+foreach(case inprocess_physics strategies multiprocess_identical bad_input stress record_formats
+             benchmark_operating_point)
   add_test(NAME e2e.${case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_test.py --bin ${CMAKE_BINARY_DIR}/bin
                    --launch ${PROJECT_SOURCE_DIR}/launch --work ${CMAKE_CURRENT_BINARY_DIR}/work --case ${case})

@@ -3,7 +3,8 @@
 
   e2e_test.py --bin BUILD/bin --launch LAUNCH_DIR --work DIR --case NAME
 
-Cases: inprocess_physics, strategies, multiprocess_identical, bad_input, stress, record_formats
+Cases: inprocess_physics, strategies, multiprocess_identical, bad_input, stress, record_formats,
+benchmark_operating_point
 (a crashed node: unplanned_test.py).
 Only the Python standard library is used (no numpy), so any python3 runs it.
 """
@@ -189,6 +190,50 @@ def case_record_formats(args):
                             "--out", os.path.join(args.work, "bad_record")], capture_output=True, text=True)
         expect(p.returncode == 2 and message in p.stderr and "benchmark_wpp_ess_small.yaml (--set record" in p.stderr,
                f"{setting}: exit 2, {p.stderr.strip()}")
+
+
+def case_benchmark_operating_point(args):
+    """Issue #13 item 6, what the benchmark scenarios settle (their comments): benchmark 2 on the
+    reference plant (full sun) has the ESS charging before the event, as the paper's text on
+    Fig. 16b says, and back at that charging power at the end; P_FRR follows the 300 s ramp, so it
+    is 2/3 of P_FRR_set when the run ends at 600 s. Benchmark 1 (0.90 pu) cannot charge with this
+    plant: the ESS discharges P* minus the renewables. Closed forms from the device models:
+    WT 3 MW above 11.5 m/s; PV block 3 MW x G/1000 x (1 + 0.0035 (56.25 - T_cell)),
+    T_cell = 25 + 25 G/800 (NOCT model, 25 C)."""
+    def run(scenario, out, extra=()):
+        cmd = [os.path.join(args.bin, "hpp_launch"), os.path.join(args.launch, scenario), "--out", out, "--no-plots",
+               "--overwrite", "--inprocess"] + list(extra)
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
+        if p.returncode != 0:
+            raise AssertionError(f"{' '.join(cmd)} failed with {p.returncode}:\n{p.stdout}\n{p.stderr}")
+        return [r for r in rt.read_topic(out, "meter_sample")]
+
+    def mean(meter, plant_id, t0, t1):
+        v = [r["p_mw"] for r in meter if r["id"] == plant_id and t0 <= r["t_s"] < t1]
+        return sum(v) / len(v)
+
+    def pv_block_mw(g):
+        t_cell = 25.0 + 25.0 * g / 800.0
+        return 3.0 * g / 1000.0 * (1.0 + 0.0035 * (56.25 - t_cell))
+
+    out = os.path.join(args.work, "benchmark2")
+    meter = run("benchmark_wpp_ess.yaml", out)
+    want = 84.0 - (20 * 3.0 - 4.0) - 10 * pv_block_mw(1000.0)  # WPP derated by FCR 2 + FRR 2 MW
+    pre = mean(meter, 3, 100.0, 150.0)
+    expect(abs(want - -2.0) < 1e-9 and abs(pre - want) < 0.1,
+           f"benchmark 2: ESS charges {-pre:.3f} MW before the event (closed form {-want:.3f} MW)")
+    end = mean(meter, 3, 590.0, 600.0)
+    expect(abs(end - pre) < 0.2, f"benchmark 2: ESS back at its pre-event power at the end ({end:.3f} vs {pre:.3f} MW)")
+    hppc = [r for r in rt.read_topic(out, "plant_diagnostics") if r["id"] == 0]
+    last = hppc[-1]
+    ramp = 2.0 * (last["t_s"] - 400.0) / 300.0
+    expect(abs(last["p_frr_mw"] - ramp) < 1e-6 and abs(last["p_frr_mw"] / 2.0 - 2.0 / 3.0) < 0.002,
+           f"benchmark 2: P_FRR = {last['p_frr_mw']:.4f} MW at {last['t_s']:.1f} s = 2/3 of P_FRR_set (ramp {ramp:.4f})")
+    out = os.path.join(args.work, "benchmark1")
+    meter = run("benchmark_ess_only.yaml", out, ["--set", "duration_s=100", "--set", "events=[]"])
+    want = 90.0 - 20 * 3.0 - 10 * pv_block_mw(800.0)
+    got = mean(meter, 3, 60.0, 100.0)
+    expect(abs(got - want) < 0.1, f"benchmark 1: ESS discharges {got:.3f} MW (closed form {want:.3f} MW): it cannot charge")
 
 
 def case_stress(args):
