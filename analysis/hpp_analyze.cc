@@ -558,9 +558,12 @@ json Analyse(const Case& c, const Options& o, const std::vector<double>& grid, c
   }
   // Sampled-data loop as implemented, beside the continuous one (discrete_loop.h).
   json disagreements = json::array();
-  if (!c.discrete_unavailable.empty() || !c.discrete_plant) {
+  const bool grid_below_nyquist = grid.size() >= 2 && grid[1] < 0.999 * nyquist;
+  if (!c.discrete_unavailable.empty() || !c.discrete_plant || !grid_below_nyquist) {
     std::printf("  sampled-data loop: not analysed (%s)\n",
-                c.discrete_unavailable.empty() ? "no discrete model" : c.discrete_unavailable.c_str());
+                !c.discrete_unavailable.empty() ? c.discrete_unavailable.c_str()
+                : !c.discrete_plant             ? "no discrete model"
+                                                : "fewer than 2 grid points below pi/T");
   } else {
     // Grid below the Nyquist frequency π/T (the discrete response is periodic beyond it).
     std::vector<std::size_t> idx;

@@ -1,5 +1,6 @@
 hpp_add_gtest(analysis_test SOURCES loop_analysis_test.cc LIBS hpp_analysis GTest::gmock)
 hpp_add_gtest(discrete_loop_test SOURCES discrete_loop_test.cc LIBS hpp_analysis)
+hpp_add_gtest(wt_uncertainty_test SOURCES wt_uncertainty_test.cc LIBS hpp_analysis)
 
 # hpp_analyze end to end: the reference scenario runs (no plots) with exit status 0, writes its
 # files and reaches the expected verdicts (check_reference_run.py); bad input exits 2 with a
