@@ -180,7 +180,7 @@ Case PlantCase(const Scenario& sc, PlantId id, const Options& o, const std::vect
                                                    Fmt(tau / 3.0) + " s)")) +
                      ", PI forward Euler, FROB " + ToString(pc.frob_method) + " with v = " +
                      (pc.frob_input_timing == FrobInputTiming::kHeldAverage ? "(u[k] + u[k-1])/2" : "u[k-1]");
-  c.delay_step_s = sc.timing.asset_period.seconds();
+  c.delay_step_s = c.period_s;
   c.discrete_plant = [g = c.loop.g, t = c.period_s, tau](double extra) { return ZohWithInputDelay(g, t, tau + extra); };
   const TransferFunction lag = NominalSetpointLag(nom);
   const std::vector<Complex> gn = Sample(c.loop.g_n, grid);
