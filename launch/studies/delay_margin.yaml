@@ -10,6 +10,9 @@
 # without FROB (n = 0, the loop #2 closes) it passes for T = 0.5 s (+0.20 dB), fails from T = 1 s
 # (-0.02 dB at 3.1 rad/s; -0.31 dB at 1.5 rad/s for T = 2 s); with the scenario's FROB (n = 3) it
 # passes for T = 2 s (+4.6 dB). So the test guarantees 0.5 s where the run finds 1.5-2 s.
+# The sampled-data analysis of the ESS loop as implemented (hpp_analyze, issue #13 item 3:
+# Tustin FROB, ZOH plant, 60 ms lockstep loop delay) puts the critical extra delay at 1.85 s
+# without FROB and finds no critical delay up to 10 s with n = 3.
 #   hpp_analyze launch/benchmark_wpp_ess.yaml --plant ess --delay 0,T --orders 0,3
 #   hpp_launch launch/studies/delay_margin.yaml --out runs/delay_margin
 study:
