@@ -253,9 +253,8 @@ Case PlantCase(const Scenario& sc, PlantId id, const Options& o, const std::vect
 // Plant i's loop r_i -> y_m,i in discrete time as the HPPC sees it: the scenario's strategy and
 // FROB on the nominal plant (G = G_n), loop delay τ. Open loop: the plant itself (u = r); the
 // model-based strategy has the loop of "none" (its estimate is an input, not a feedback).
-DiscreteStateSpace PlantDiscreteClosedLoop(const Scenario& sc, PlantId id, double tau,
+DiscreteStateSpace PlantDiscreteClosedLoop(const PlantControllerParams& pc, double tau,
                                            const std::optional<TransferFunction>& actual = std::nullopt) {
-  const PlantControllerParams pc = PlantControllerParamsFor(sc, id);
   const DiscreteStateSpace plant = ZohWithInputDelay(actual.value_or(pc.nominal_model), pc.period_s, tau);
   if (pc.strategy == CompensationStrategy::kOpenLoop) return plant;
   DiscreteLoop l;
@@ -352,8 +351,12 @@ Case HppcCase(const Scenario& sc, const Options& o, const std::vector<double>& g
     c.discrete_unavailable = "the sampled-data HPPC loop needs equal HPPC and plant periods (" + Fmt(hp.period_s) +
                              " s vs " + Fmt(sc.timing.plant_period.seconds()) + " s)";
   } else {
+    std::vector<PlantControllerParams> pcs;
     std::vector<DiscreteStateSpace> loops;
-    for (std::size_t i = 0; i < kPlantCount; ++i) loops.push_back(PlantDiscreteClosedLoop(sc, static_cast<PlantId>(i), tau));
+    for (std::size_t i = 0; i < kPlantCount; ++i) {
+      pcs.push_back(PlantControllerParamsFor(sc, static_cast<PlantId>(i)));
+      loops.push_back(PlantDiscreteClosedLoop(pcs.back(), tau));
+    }
     c.discrete_model = "sum_i d_i z^-(1 + hops) T_i(z): each plant's discrete loop (scenario strategy and FROB, plant "
                        "loop delay " + Fmt(tau) + " s) one HPPC period after the HPPC's tick, " + weights +
                        "; HPPC PI forward Euler, MISO FROB " + ToString(hp.frob_method) + " on u_i[k-1]";
@@ -362,7 +365,7 @@ Case HppcCase(const Scenario& sc, const Options& o, const std::vector<double>& g
     };
     for (const auto& [id, gk] : perturbed_sets) {
       std::vector<DiscreteStateSpace> pert = loops;
-      pert[static_cast<std::size_t>(id)] = PlantDiscreteClosedLoop(sc, id, tau, gk);
+      pert[static_cast<std::size_t>(id)] = PlantDiscreteClosedLoop(pcs[static_cast<std::size_t>(id)], tau, gk);
       c.discrete_perturbed.push_back(HppcDiscretePlant(pert, d, 1));
     }
   }
@@ -709,6 +712,12 @@ json Analyse(const Case& c, const Options& o, const std::vector<double>& grid, c
         disagree("M1 exact poles: continuous " + std::to_string(jvars[vi]["m1_exact_sets_stable"].get<int>()) + "/" +
                  std::to_string(c.perturbed_tf.size()) + " sets stable, discrete " + std::to_string(sets_stable) + "/" +
                  std::to_string(c.discrete_perturbed.size()));
+      }
+      if (r1.pass && sets_stable < static_cast<int>(c.discrete_perturbed.size())) {
+        disagree("discrete M1 passes, but " + std::to_string(c.discrete_perturbed.size() - sets_stable) + " of " +
+                 std::to_string(c.discrete_perturbed.size()) +
+                 " sets give an unstable closed loop: their perturbation is not stable (for the HPPC: the plant's "
+                 "own loop), so the small-gain test does not apply to them");
       }
       if (r2c.pass != r2.pass) {
         disagree("M2: continuous " + Fmt(r2c.min_margin_db, 3) + " dB, discrete " + Fmt(r2.min_margin_db, 3) + " dB");
