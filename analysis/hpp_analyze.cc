@@ -8,7 +8,10 @@
 //   2. evaluates G_yry, G_Pdy, G_ny, L (eqs. 10-12, 20) for no FROB, the --orders and the
 //      scenario's own filter, on a log grid, and checks the nominal closed-loop poles,
 //   3. checks robust stability |W(jω)| < |1 + 1/L(jω)| for parameter uncertainty (M1) and a
-//      delay T ∈ [T1, T2] (M2), and for M1 also the exact closed-loop poles of every sampled set.
+//      delay T ∈ [T1, T2] (M2), and for M1 also the exact closed-loop poles of every sampled set,
+//   4. repeats 2-3 for the sampled-data loop as the nodes run it (discrete_loop.h: Tustin FROB,
+//      forward-Euler PI, ZOH plant with the lockstep loop delay, --loop-delay), with the margins,
+//      max|z|, the critical extra command delay, and a DISAGREE line per differing verdict.
 // Models: the loop is analysed on the nominal model (G = G_n, the paper's design assumption).
 //   WPP   G_n = C_A1·G_A,WT,red (MSC loop only, as in the nodes); M1 sets: the FULL converter
 //         model (MSC + DC link + GSC) at the δ1..δ6 grid, so W1 also covers the model reduction.
@@ -16,11 +19,15 @@
 //         stability boundary); mixed sets with δ4 >= δ5/δ6 are unstable converters and excluded.
 //   SPP   G_n = C_A1·1/(T_i s + 1);  M1: T_i ∈ T_i,nom·[1 − spread, 1 + spread].
 //   ESS   G_n = C_A1·1/(T_ord s + 1)·1/(T_i s + 1);  M1: both time constants on the same range.
-//   HPPC  G = G_n = G_yry,ESS (the PI correction of the HPPC ends on the ESS, hpp_controller.h),
-//         C = HPPC PI, FC path G_pd = G_Pdy,ESS with the ESS plant's own FROB; M1: the ESS
-//         time-constant sets propagated through the ESS plant loop; M2: delay HPPC -> plant.
+//   HPPC  MISO (eq. 20): G = G_n = Σ_i d_i G_yry,i with the dispatch weights d (--hppc-dispatch,
+//         default (0, 0, 1): the PI correction of the HPPC ends on the ESS, hpp_controller.h),
+//         C = HPPC PI (tuned on G_yry,ESS as the node does), FC path G_pd = G_Pdy,ESS with the
+//         ESS plant's own FROB; M1: each weighted plant's sets through its plant loop, one plant
+//         at a time; M2: delay HPPC -> plant. Sampled: Σ_i d_i z^-1 T_i(z), T_i the plant's
+//         discrete loop.
 // Output (--out DIR, one sub-folder per loop): bode_gyry.csv, bode_gpdy.csv, bode_gny.csv,
-// bode_l.csv, robust.csv, merits.csv; DIR/analysis.json; PNGs from analysis/plot_analysis.py.
+// bode_l.csv, robust.csv, merits.csv, bode_discrete.csv; DIR/analysis.json; PNGs from
+// analysis/plot_analysis.py.
 // Exit status: 0 done (whatever the verdicts), 2 bad input or failure.
 
 #include <algorithm>
