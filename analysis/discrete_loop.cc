@@ -37,46 +37,6 @@ DiscreteStateSpace Empty(double dt_s, double d) {
   return s;
 }
 
-// Parlett-Reinsch balancing by powers of 2: a ← D^-1 a D with the diagonal D returned, so that
-// rows and columns have comparable norms (companion realisations of plants with poles from 0.1
-// to 1e3 rad/s are badly scaled; the matrix exponential and the QR iteration lose digits there).
-Eigen::VectorXd Balance(MatrixXd& a) {
-  const Eigen::Index n = a.rows();
-  Eigen::VectorXd d = Eigen::VectorXd::Ones(n);
-  bool changed = true;
-  for (int sweep = 0; changed && sweep < 100; ++sweep) {
-    changed = false;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      double c = 0.0, r = 0.0;
-      for (Eigen::Index j = 0; j < n; ++j) {
-        if (j == i) continue;
-        c += std::abs(a(j, i));
-        r += std::abs(a(i, j));
-      }
-      if (c == 0.0 || r == 0.0) continue;
-      double f = 1.0;
-      const double total = c + r;
-      while (c < r / 2.0) {
-        c *= 2.0;
-        r /= 2.0;
-        f *= 2.0;
-      }
-      while (c >= r * 2.0) {
-        c /= 2.0;
-        r *= 2.0;
-        f /= 2.0;
-      }
-      if ((c + r) < 0.95 * total) {
-        changed = true;
-        a.row(i) /= f;
-        a.col(i) *= f;
-        d(i) *= f;
-      }
-    }
-  }
-  return d;
-}
-
 // The realisation of g in balanced coordinates (same transfer function).
 StateSpace BalancedStateSpace(const TransferFunction& g) {
   StateSpace ss = ToStateSpace(g);

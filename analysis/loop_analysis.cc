@@ -81,12 +81,10 @@ Polynomial ClosedLoopCharacteristic(const PlantLoop& loop, const TransferFunctio
   return gd * (qd * cd * hd + qn * cn * hn) + (qd - qn) * cn * gn * hd;
 }
 
-namespace {
-
-// Parlett-Reinsch balancing (diagonal similarity by powers of 2): same eigenvalues, rows and
-// columns of comparable norm, so the QR iteration loses fewer digits on badly scaled matrices.
-void Balance(Eigen::MatrixXd& a) {
+// Parlett-Reinsch balancing (loop_analysis.h).
+Eigen::VectorXd Balance(Eigen::MatrixXd& a) {
   const Eigen::Index n = a.rows();
+  Eigen::VectorXd d = Eigen::VectorXd::Ones(n);
   bool changed = true;
   for (int sweep = 0; changed && sweep < 100; ++sweep) {
     changed = false;
@@ -114,12 +112,13 @@ void Balance(Eigen::MatrixXd& a) {
         changed = true;
         a.row(i) /= f;
         a.col(i) *= f;
+        d(i) *= f;
       }
     }
   }
+  return d;
 }
 
-}  // namespace
 
 std::vector<std::complex<double>> ClosedLoopPoles(const PlantLoop& loop, const TransferFunction& q) {
   const StateSpace g = ToStateSpace(loop.g);

@@ -60,6 +60,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Dense>
+
 #include "core/lti/transfer_function.h"
 #include "core/physics/wind/wt_converter.h"
 
@@ -69,6 +71,11 @@ namespace hpp {
 // a finite number in tables and JSON (+∞ stays +∞).
 inline constexpr double kDbFloor = -400.0;
 double Db(double magnitude);
+
+// Parlett-Reinsch balancing by powers of 2: a <- D^-1 a D (same eigenvalues, rows and columns of
+// comparable norm, so the matrix exponential and the QR iteration lose fewer digits on badly
+// scaled companion realisations); returns the diagonal of D.
+Eigen::VectorXd Balance(Eigen::MatrixXd& a);
 
 struct PlantLoop {
   TransferFunction g = TransferFunction::Gain(1.0);     // G  (the plant used for eqs. 10-12, 20)
