@@ -7,7 +7,6 @@ add_library(hpp_bus STATIC
   in_process_bus.cc
   latency_histogram.cc
   lifecycle.cc
-  link_model.cc
   lockstep_gate.cc
   lockstep_runner.cc
   node_schedule.cc

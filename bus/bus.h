@@ -24,7 +24,7 @@
 
 #include "bus/bus_stats.h"
 #include "bus/input_signal.h"
-#include "bus/link_model.h"
+#include "core/link/link_model.h"
 #include "bus/reader.h"
 #include "bus/record_sink.h"
 #include "bus/writer.h"

@@ -1,6 +1,6 @@
 #pragma once
 // Receiving side of the bus: every reader input is declared with its link class; the link model
-// (bus/link_model.h) is applied here, in the receiving process (SPEC R-T4).
+// (core/link/link_model.h) is applied here, in the receiving process (SPEC R-T4).
 //
 // Visibility rule (lockstep, R-T2): a sample stamped t_p on a link with drawn delay d becomes
 // visible at  v = t_p + base_step + d  (keep_order: never before an earlier sample of the same
@@ -46,10 +46,10 @@
 #include <unordered_map>
 #include <vector>
 
-#include "bus/counter_random.h"
+#include "core/link/counter_random.h"
 #include "bus/input_signal.h"
 #include "bus/latency_histogram.h"
-#include "bus/link_model.h"
+#include "core/link/link_model.h"
 #include "bus/message_traits.h"
 #include "bus/node_schedule.h"
 #include "bus/sample_validation.h"

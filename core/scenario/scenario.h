@@ -19,7 +19,7 @@
 #include <utility>
 #include <vector>
 
-#include "bus/link_model.h"
+#include "core/link/link_model.h"
 #include "core/config/config_node.h"
 #include "core/control/asset_controller.h"
 #include "core/lti/discretize.h"

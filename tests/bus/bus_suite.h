@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "bus/bus.h"
-#include "bus/counter_random.h"
+#include "core/link/counter_random.h"
 #include "bus/lockstep_runner.h"
 #include "bus/periodic_loop.h"
 #include "idl/hpp_msgs.h"

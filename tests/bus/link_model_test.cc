@@ -1,4 +1,4 @@
-#include "bus/link_model.h"
+#include "core/link/link_model.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -8,7 +8,7 @@
 #include <fstream>
 #include <set>
 
-#include "bus/counter_random.h"
+#include "core/link/counter_random.h"
 
 namespace hpp {
 namespace {

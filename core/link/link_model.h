@@ -1,5 +1,6 @@
 #pragma once
-// Link models applied in the RECEIVING process (SPEC R-T4).
+// Link models (SPEC R-T4): pure parameters and draws, applied by the bus in the RECEIVING process
+// (bus/reader.h).
 //
 // A sample produced at sim time t_p (its stamp) on link L with sequence number s is
 //   dropped        if t_p lies in an outage window [start, end) of L, or if
@@ -9,7 +10,7 @@
 //                                d = trace value of the last row whose
 //                                    stamp <= t_p (zero-order hold; the
 //                                    first row's value before it)       (kTrace)
-// where u_loss, u_delay are counter-based draws (bus/counter_random.h) of (run seed, hash of the
+// where u_loss, u_delay are counter-based draws (core/link/counter_random.h) of (run seed, hash of the
 // link name, s, stream). With keep_order on, a sample is never visible before an earlier sample
 // of the same link: visible = max(drawn visible, last visible on the link) (see LinkOrderState).
 //

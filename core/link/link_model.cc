@@ -1,4 +1,4 @@
-#include "bus/link_model.h"
+#include "core/link/link_model.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "bus/counter_random.h"
+#include "core/link/counter_random.h"
 
 namespace hpp {
 namespace {

@@ -1,0 +1,1 @@
+target_sources(hpp_core PRIVATE link_model.cc)
