@@ -3,6 +3,8 @@
 #include <fastcdr/Cdr.h>
 #include <fastcdr/FastBuffer.h>
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <array>
 #include <cerrno>
@@ -160,6 +162,55 @@ void ShardWriter::FlusherLoop() {
   }
 }
 
+namespace {
+
+// Decodes the complete entries of data[pos, size) into `sink`, advancing `pos` past them. A
+// partial last entry is left in place (its bytes counted in r.truncated_bytes); a corrupt one
+// stops decoding with r.error set.
+void DecodeEntries(const std::string& path, char* data, std::size_t size, std::size_t& pos, RecordSink& sink,
+                   ShardReadResult& r) {
+  while (pos < size) {
+    if (size - pos < kEntryHead) {
+      r.truncated_bytes = size - pos;
+      return;
+    }
+    const auto* head = reinterpret_cast<const unsigned char*>(data + pos);
+    const auto tag = static_cast<ShardTag>(head[0]);
+    const std::size_t len = GetLe(head + 1, 4);
+    const auto wall_ns = static_cast<std::int64_t>(GetLe(head + 5, 8));
+    if (len > kMaxPayload) {
+      r.error = path + ": corrupt entry at byte " + std::to_string(pos) + " (payload length " + std::to_string(len) + ")";
+      return;
+    }
+    if (size - pos - kEntryHead < len) {
+      r.truncated_bytes = size - pos;
+      return;
+    }
+    char* payload = data + pos + kEntryHead;
+    bool decoded = false;
+    try {
+      decoded = WithTag(tag, [&]<class T>() {
+        eprosima::fastcdr::FastBuffer fb(payload, len);
+        eprosima::fastcdr::Cdr cdr(fb, eprosima::fastcdr::Cdr::LITTLE_ENDIANNESS);
+        T sample;
+        sample.deserialize(cdr);
+        sink.Record(std::type_index(typeid(T)), &sample, wall_ns);
+      });
+    } catch (const std::exception& e) {
+      r.error = path + ": corrupt entry at byte " + std::to_string(pos) + ": " + e.what();
+      return;
+    }
+    if (!decoded) {
+      r.error = path + ": unknown type tag " + std::to_string(static_cast<int>(tag)) + " at byte " + std::to_string(pos);
+      return;
+    }
+    ++r.samples;
+    pos += kEntryHead + len;
+  }
+}
+
+}  // namespace
+
 ShardReadResult ReadShard(const std::string& path, RecordSink& sink) {
   ShardReadResult r;
   std::ifstream in(path, std::ios::binary);
@@ -173,45 +224,49 @@ ShardReadResult ReadShard(const std::string& path, RecordSink& sink) {
     return r;
   }
   std::size_t pos = kMagicLen;
-  while (pos < data.size()) {
-    if (data.size() - pos < kEntryHead) {
-      r.truncated_bytes = data.size() - pos;
-      break;
-    }
-    const auto* head = reinterpret_cast<const unsigned char*>(data.data() + pos);
-    const auto tag = static_cast<ShardTag>(head[0]);
-    const std::size_t len = GetLe(head + 1, 4);
-    const auto wall_ns = static_cast<std::int64_t>(GetLe(head + 5, 8));
-    if (len > kMaxPayload) {
-      r.error = path + ": corrupt entry at byte " + std::to_string(pos) + " (payload length " + std::to_string(len) + ")";
-      break;
-    }
-    if (data.size() - pos - kEntryHead < len) {
-      r.truncated_bytes = data.size() - pos;
-      break;
-    }
-    char* payload = data.data() + pos + kEntryHead;
-    bool decoded = false;
-    try {
-      decoded = WithTag(tag, [&]<class T>() {
-        eprosima::fastcdr::FastBuffer fb(payload, len);
-        eprosima::fastcdr::Cdr cdr(fb, eprosima::fastcdr::Cdr::LITTLE_ENDIANNESS);
-        T sample;
-        sample.deserialize(cdr);
-        sink.Record(std::type_index(typeid(T)), &sample, wall_ns);
-      });
-    } catch (const std::exception& e) {
-      r.error = path + ": corrupt entry at byte " + std::to_string(pos) + ": " + e.what();
-      break;
-    }
-    if (!decoded) {
-      r.error = path + ": unknown type tag " + std::to_string(static_cast<int>(tag)) + " at byte " + std::to_string(pos);
-      break;
-    }
-    ++r.samples;
-    pos += kEntryHead + len;
-  }
+  DecodeEntries(path, data.data(), data.size(), pos, sink, r);
   return r;
+}
+
+ShardTail::ShardTail(std::string path) : path_(std::move(path)) {}
+
+ShardTail::Poll ShardTail::Read(RecordSink& sink) {
+  Poll p;
+  struct stat st {};
+  if (::stat(path_.c_str(), &st) != 0) return p;  // not there (yet, or any more)
+  const auto size = static_cast<std::uint64_t>(st.st_size);
+  if ((inode_ != 0 && st.st_ino != inode_) || size < offset_) {
+    // A new file in its place (a lockstep replay starts the shards again): read it from the start.
+    p.restarted = offset_ > 0;
+    offset_ = 0;
+    header_seen_ = false;
+    pending_.clear();
+  }
+  inode_ = st.st_ino;
+  if (size == offset_) return p;
+  std::ifstream in(path_, std::ios::binary);
+  if (!in) return p;
+  in.seekg(static_cast<std::streamoff>(offset_));
+  const std::size_t old = pending_.size();
+  pending_.resize(old + (size - offset_));
+  in.read(pending_.data() + old, static_cast<std::streamsize>(size - offset_));
+  const auto got = static_cast<std::size_t>(in.gcount());
+  pending_.resize(old + got);
+  offset_ += got;
+  std::size_t pos = 0;
+  if (!header_seen_) {
+    if (pending_.size() < kMagicLen) return p;
+    if (std::memcmp(pending_.data(), kMagic, kMagicLen) != 0) {
+      p.result.error = path_ + ": not a record shard (bad header)";
+      return p;
+    }
+    header_seen_ = true;
+    pos = kMagicLen;
+  }
+  DecodeEntries(path_, pending_.data(), pending_.size(), pos, sink, p.result);
+  pending_.erase(0, pos);  // keep a partial last entry for the next call
+  p.result.truncated_bytes = 0;  // a partial entry is normal here: its node is still writing it
+  return p;
 }
 
 namespace {

@@ -106,6 +106,28 @@ struct ShardReadResult {
 // Calls `sink.Record(type, sample, wall_ns)` for every complete entry of the shard at `path`.
 ShardReadResult ReadShard(const std::string& path, RecordSink& sink);
 
+// Reads a shard while its node is still writing it (the live view, launch/live_view.h): every
+// Read decodes the complete entries appended since the previous one and keeps a partial last
+// entry for the next call. A file replaced by a new one (another inode, or shorter than what was
+// read: a lockstep replay) is read again from its start and reported as `restarted`.
+class ShardTail {
+ public:
+  explicit ShardTail(std::string path);
+  struct Poll {
+    ShardReadResult result;
+    bool restarted = false;
+  };
+  Poll Read(RecordSink& sink);
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::uint64_t inode_ = 0;
+  std::uint64_t offset_ = 0;   // bytes of the file read so far
+  std::string pending_;        // read, not yet decoded (a partial entry)
+  bool header_seen_ = false;
+};
+
 // Highest sample stamp [ns] in the shard at `path`; nullopt if it holds no sample (or cannot be
 // read). The launcher finds from it where a node that died had got to.
 std::optional<std::int64_t> ShardHighestStamp(const std::string& path);

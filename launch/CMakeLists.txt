@@ -17,3 +17,24 @@ target_compile_definitions(hpp_study PRIVATE HPP_SOURCE_DIR="${PROJECT_SOURCE_DI
 add_executable(hpp_launch launch_main.cc)
 target_link_libraries(hpp_launch PRIVATE hpp_inprocess hpp_study hpp_supervisor hpp_dds CLI11::CLI11 hpp_warnings)
 target_compile_definitions(hpp_launch PRIVATE HPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The live view (issue #14): hpp_launch --view and hpp_view serve launch/view_page/ (embedded at
+# build time, launch/embed_view_page.cmake) and a Server-Sent Events stream with cpp-httplib.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+set(_view_page ${CMAKE_CURRENT_SOURCE_DIR}/view_page/index.html ${CMAKE_CURRENT_SOURCE_DIR}/view_page/app.js
+               ${CMAKE_CURRENT_SOURCE_DIR}/view_page/style.css)
+string(REPLACE ";" "|" _view_page_arg "${_view_page}")
+set(_view_cc ${CMAKE_CURRENT_BINARY_DIR}/view_assets.cc)
+add_custom_command(OUTPUT ${_view_cc}
+                   COMMAND ${CMAKE_COMMAND} -DOUT=${_view_cc} -DFILES=${_view_page_arg}
+                           -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_view_page.cmake
+                   DEPENDS ${_view_page} ${CMAKE_CURRENT_SOURCE_DIR}/embed_view_page.cmake
+                   COMMENT "Embedding the live view page" VERBATIM)
+add_library(hpp_live_view STATIC live_state.cc live_view.cc view_replay.cc ${_view_cc})
+target_include_directories(hpp_live_view PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hpp_live_view PUBLIC hpp_record PRIVATE PkgConfig::HTTPLIB spdlog::spdlog hpp_warnings)
+target_link_libraries(hpp_launch PRIVATE hpp_live_view)
+
+add_executable(hpp_view view_main.cc)
+target_link_libraries(hpp_view PRIVATE hpp_live_view hpp_scenario hpp_stop_signal CLI11::CLI11 spdlog::spdlog hpp_warnings)

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <map>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "asset_node/asset_node.h"
@@ -17,14 +18,33 @@
 #include "plant_node/plant_node.h"
 
 namespace hpp {
+namespace {
+
+// Hands every sample to the recorder and to a second sink (the live view).
+class TeeSink final : public RecordSink {
+ public:
+  TeeSink(RecordSink& a, RecordSink& b) : a_(a), b_(b) {}
+  void Record(std::type_index type, const void* sample, std::int64_t wall_ns) override {
+    a_.Record(type, sample, wall_ns);
+    b_.Record(type, sample, wall_ns);
+  }
+
+ private:
+  RecordSink& a_;
+  RecordSink& b_;
+};
+
+}  // namespace
 
 InProcessRunResult RunInProcess(const Scenario& sc, const std::string& out_dir,
-                                const std::function<void(double)>& progress) {
+                                const std::function<void(double)>& progress, RecordSink* tap) {
   const OperatingPoint start = InitialOperatingPoint(sc);
   const Topology topo(sc);
   InProcessBus bus(MakeBusConfig(sc));
   bus.SetRunEnd(sc.timing.duration);  // samples stamped at or after the end are rejected
   Recorder recorder(sc, bus);
+  std::optional<TeeSink> tee;
+  if (tap != nullptr) bus.SetRecordSink(&tee.emplace(recorder, *tap));  // before the nodes make their writers
 
   std::vector<std::unique_ptr<EmulatorNode>> nodes;
   const auto make = [&](std::uint32_t id) -> std::unique_ptr<EmulatorNode> {

@@ -23,7 +23,8 @@ struct InProcessRunResult {
 // Runs the scenario, writes DIR/record/*.csv and DIR/summary.json. `progress(sim_t_s)` is called
 // every 10 s of simulated time (may be empty). A stop request ends the run before the next
 // tick round; the record then holds every tick run so far (and says it is incomplete).
+// With a `tap` (the live view, launch/live_state.h), every recorded sample also goes there.
 InProcessRunResult RunInProcess(const Scenario& scenario, const std::string& out_dir,
-                                const std::function<void(double)>& progress = {});
+                                const std::function<void(double)>& progress = {}, RecordSink* tap = nullptr);
 
 }  // namespace hpp

@@ -27,6 +27,7 @@
 #include "host/topology.h"
 #include "host/record_shard.h"
 #include "launch/inprocess_run.h"
+#include "launch/live_view.h"
 #include "launch/recorder.h"
 #include "launch/node_stats.h"
 #include "launch/process_supervisor.h"
@@ -552,6 +553,13 @@ int main(int argc, char** argv) {
   std::string study_base;
   app.add_option("--base", study_base, "studies: run on this scenario instead of the study's own (e.g. the small plant)")
       ->check(CLI::ExistingFile);
+  std::string view_port;
+  CLI::Option* view_opt =
+      app.add_option("--view", view_port,
+                     "serve a live view of the run on http://127.0.0.1:PORT/ (default " +
+                         std::to_string(hpp::LiveView::kDefaultPort) + " or the next free port; 0: any free port)")
+          ->expected(0, 1)
+          ->type_name("[PORT]");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -624,6 +632,29 @@ int main(int argc, char** argv) {
     std::ofstream f(resolved);
     f << resolved_header << sc->resolved_yaml << "\n";
   }
+  // The live view (launch/live_view.h): fed by the in-process bus or by the node record shards.
+  std::optional<hpp::LiveState> view_state;
+  std::optional<hpp::LiveView> view;
+  if (view_opt->count() > 0) {
+    try {
+      int port = hpp::LiveView::kDefaultPort;
+      if (!view_port.empty()) {
+        std::size_t used = 0;
+        port = std::stoi(view_port, &used);
+        if (used != view_port.size() || port < 0 || port > 65535) throw std::invalid_argument("range");
+      }
+      view_state.emplace(*sc);
+      view.emplace(*view_state, port, true, view_port.empty());
+      std::printf("live view: %s\n", view->url().c_str());
+      std::fflush(stdout);
+    } catch (const std::invalid_argument&) {
+      std::fprintf(stderr, "hpp_launch: --view: a port 0..65535 expected, got '%s'\n", view_port.c_str());
+      return 2;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "hpp_launch: %s\n", e.what());
+      return 2;
+    }
+  }
   hpp::InstallStopSignalHandlers();
   hpp::ProgressBar progress(sc->timing.duration.seconds(), std::cerr, hpp::ProgressBar::IsTerminal(2));
   const auto t0 = std::chrono::steady_clock::now();
@@ -633,7 +664,8 @@ int main(int argc, char** argv) {
   std::string failure;
   if (inprocess) {
     try {
-      const auto r = hpp::RunInProcess(*sc, out_dir, [&](double t) { progress.Update(t, WallSeconds(t0)); });
+      const auto r = hpp::RunInProcess(*sc, out_dir, [&](double t) { progress.Update(t, WallSeconds(t0)); },
+                                       view_state ? &*view_state : nullptr);
       summary = r.summary;
       summary["processes"] = nlohmann::json::array({{{"name", "hpp_launch --inprocess"}, {"pid", ::getpid()}}});
       if (r.stopped_by_signal != 0) {
@@ -647,6 +679,7 @@ int main(int argc, char** argv) {
     }
   } else {
     const int d = domain ? *domain : static_cast<int>(1 + ::getpid() % hpp::kMaxDomainId);
+    if (view) view->TailShards(out_dir + "/record/shards");
     MultiProcessOutcome outcome = RunMultiProcess(*sc, resolved, out_dir, BinDir(argv[0]), d, discovery_mode, progress);
     std::vector<hpp::UnplannedFault> unplanned = outcome.unplanned;
     // Lockstep: an unplanned death becomes a scenario kill and the run starts again
@@ -683,6 +716,7 @@ int main(int argc, char** argv) {
         break;
       }
       spdlog::warn("replay {}: running again with a kill of '{}' at {}", replays, f.node, f.died_at->ToString());
+      if (view_state) view_state->AddMarker(f.died_at->seconds(), "unplanned: " + f.node + " died (" + f.how + "), replayed");
       outcome = RunMultiProcess(*sc, resolved, out_dir, BinDir(argv[0]), d, discovery_mode, progress);
       unplanned.insert(unplanned.end(), outcome.unplanned.begin(), outcome.unplanned.end());
     }
@@ -709,6 +743,7 @@ int main(int argc, char** argv) {
     }
     ok = outcome.ok;
     failure = outcome.failure;
+    if (view) view->EndOfRun();  // its last read of the shards, before the merge removes them
     try {
       summary = MergeRecord(*sc, out_dir);
     } catch (const std::exception& e) {
@@ -748,6 +783,7 @@ int main(int argc, char** argv) {
   }
   if (!summary.contains("complete")) summary["complete"] = false;
   hpp::WriteJson(out_dir + "/summary.json", summary);
+  if (view) view->Finish(summary);
   if (!no_plots) RunPlots(out_dir);
 
   const bool complete = summary["complete"].get<bool>();

@@ -9,7 +9,8 @@ packages=(
   build-essential cmake pkg-config clang
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libeigen3-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev zlib1g-dev
+  libgtest-dev libgmock-dev zlib1g-dev libcpp-httplib-dev
+  chromium  # libcpp-httplib-dev and chromium: the live view (issue #14) and its browser test
   python3-matplotlib python3-numpy
 )
 missing=()
