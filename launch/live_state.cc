@@ -63,7 +63,6 @@ LiveState::LiveState(const Scenario& sc, double display_dt_s)
     assets_.push_back(l);
     ++plant_asset_count_[static_cast<std::size_t>(a.plant)];
   }
-  if (!assets_.empty()) frequency_key_ = assets_.front().id;
 }
 
 void LiveState::Reset() {
@@ -119,7 +118,8 @@ void LiveState::Record(std::type_index type, const void* sample, std::int64_t /*
     (void)ns;
     (void)id;
     if constexpr (std::is_same_v<T, msg::GridFrequency>) {
-      if (id != frequency_key_) return;
+      if (!frequency_key_) frequency_key_ = id;  // the grid sends one frequency (key 0 today)
+      if (id != *frequency_key_) return;
       sim_now_ns_ = std::max(sim_now_ns_, ns);
       if (NewStep(1, id, ns)) Add(kF, ns, m.f_hz());
     } else if constexpr (std::is_same_v<T, msg::MeterSample>) {

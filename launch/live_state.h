@@ -7,7 +7,7 @@
 // It keeps, per series, one point per display step (display_dt_s of simulated time, 0.1 s by
 // default): of every (topic, key) only the first sample in each step is looked at beyond its
 // stamp, so the cost per sample is a hash lookup; the page never needs more than that.
-//   f           grid frequency (the grid's sample to the first asset)
+//   f           grid frequency (of the first key the grid frequency topic shows)
 //   hpp_p       HPP PoC power (meter 0)            hpp_ref  HPPC reference r (diagnostics 0)
 //   hpp_est     HPPC FROB estimate                 hpp_truth  sum of every asset's P_d
 //   <plant>_p   plant PoC power (meter 1..3)       <plant>_ref  plant reference r (diagnostics)
@@ -108,7 +108,7 @@ class LiveState final : public RecordSink {
   const std::int64_t dt_ns_;
   std::int64_t history_dt_ns_;
   std::vector<int> plant_asset_count_;  // per plant id 0..2
-  std::uint32_t frequency_key_ = 0;     // the asset whose grid frequency sample is the trace
+  std::optional<std::uint32_t> frequency_key_;  // the key of the grid frequency samples traced
 
   mutable std::mutex mutex_;
   std::uint64_t generation_ = 0;

@@ -17,7 +17,7 @@ const view = {
 window.hppView = view;  // for the browser test and the curious
 
 const STATUS = ["OK", "DERATED", "LIMITED", "TRIPPED", "FAULT"];
-const COLORS = { p: "#1f77b4", ref: "#d62728", est: "#2ca02c", truth: "#7f7f7f", f: "#1f4e8c" };
+const COLORS = { p: "#1f77b4", ref: "#d62728", est: "#7fd18b", truth: "#111", f: "#1f4e8c" };
 const $ = (id) => document.getElementById(id);
 const fmt = (v, d) => (v === null || v === undefined || !isFinite(v) ? "-" : Number(v).toFixed(d));
 
@@ -168,12 +168,12 @@ function setup(meta) {
     { v: th.fcr_full_hz, color: "#7a3db0", label: `FCR full ${th.fcr_full_hz.toFixed(2)} Hz`, include: false },
   ];
   addChart("c-hpp", "lg-hpp", [
-    { name: "hpp_ref", color: COLORS.ref, label: "reference", dash: [5, 3] },
     { name: "hpp_p", color: COLORS.p, label: "PoC power" },
+    { name: "hpp_ref", color: COLORS.ref, label: "reference", dash: [5, 3], width: 2 },
   ]);
   addChart("c-hppest", "lg-hppest", [
-    { name: "hpp_truth", color: COLORS.truth, label: "sum of assets' P_d (truth)", width: 3 },
-    { name: "hpp_est", color: COLORS.est, label: "FROB estimate" },
+    { name: "hpp_est", color: COLORS.est, label: "FROB estimate", width: 2 },
+    { name: "hpp_truth", color: COLORS.truth, label: "sum of assets' P_d (truth)", width: 1.2 },
   ]);
   const holder = $("plant-charts");
   for (const p of meta.plants) {
@@ -182,12 +182,12 @@ function setup(meta) {
       `<div class="chart"><h3>${up} PoC power vs reference [MW] <span class="legend" id="lg-${k}"></span></h3><canvas id="c-${k}"></canvas></div>` +
       `<div class="chart"><h3>${up} FROB estimate vs ground truth [MW] <span class="legend" id="lg-${k}est"></span></h3><canvas id="c-${k}est"></canvas></div>`);
     addChart(`c-${k}`, `lg-${k}`, [
-      { name: `${k}_ref`, color: COLORS.ref, label: "reference", dash: [5, 3] },
       { name: `${k}_p`, color: COLORS.p, label: "PoC power" },
+      { name: `${k}_ref`, color: COLORS.ref, label: "reference", dash: [5, 3], width: 2 },
     ]);
     addChart(`c-${k}est`, `lg-${k}est`, [
-      { name: `${k}_truth`, color: COLORS.truth, label: "sum of P_d (truth)", width: 3 },
-      { name: `${k}_est`, color: COLORS.est, label: "FROB estimate" },
+      { name: `${k}_est`, color: COLORS.est, label: "FROB estimate", width: 2 },
+      { name: `${k}_truth`, color: COLORS.truth, label: "sum of P_d (truth)", width: 1.2 },
     ]);
   }
   view.events = meta.events.map((e) => ({ ...e }));
@@ -289,15 +289,18 @@ function renderVerdicts(s) {
 }
 
 // Every object below `nordic` with a boolean "pass" is one check: ffr.ground_truth, fcr_d.poc, ...
+// ("applicable": false is a check that could not be made: shown as n/a with its reason).
 function walkChecks(o, path, rows, pf) {
   for (const [k, v] of Object.entries(o)) {
-    if (!v || typeof v !== "object" || Array.isArray(v)) continue;
-    const p = path ? `${path}.${k}` : k;
+    if (!v || typeof v !== "object") continue;
+    const p = Array.isArray(o) ? `${path}[${k}]` : path ? `${path}.${k}` : k;
     if (typeof v.pass === "boolean") {
-      const detail = v.note ? ` <span class="muted">${escapeHtml(v.note)}</span>` : "";
-      rows.push([`&nbsp;&nbsp;${p}`, pf(v.pass) + detail]);
-    } else if (v.error || v.reason) {
-      rows.push([`&nbsp;&nbsp;${p}`, `<span class="muted">${escapeHtml(v.error || v.reason)}</span>`]);
+      let text = v.applicable === false ? `<span class="muted">n/a</span>` : pf(v.pass);
+      if (typeof v.measured === "number") text += ` ${fmt(v.measured, 3)}${v.limit !== null && v.limit !== undefined ? ` (limit ${v.limit})` : ""} ${v.unit || ""}`;
+      if (v.note) text += ` <span class="muted">${escapeHtml(v.note)}</span>`;
+      rows.push([`&nbsp;&nbsp;${p}`, text]);
+    } else if (v.error) {
+      rows.push([`&nbsp;&nbsp;${p}`, `<span class="fail">${escapeHtml(v.error)}</span>`]);
     }
     walkChecks(v, p, rows, pf);
   }

@@ -181,6 +181,7 @@ class Browser:
 # What the test reads from the page: the readouts, the trace and the asset table.
 PAGE_STATE = """(() => {
   const v = window.hppView || {};
+  if (!document.getElementById('f-now')) return {ready: false};
   const f = (v.series || {}).f || {t: [], v: []};
   const cells = Array.from(document.querySelectorAll('#asset-tables td[data-col="p"]'));
   return {ready: !!v.meta, f_now: document.getElementById('f-now').textContent,
@@ -261,26 +262,30 @@ def live_case(args, browser, multiprocess):
         cmd += ["--inprocess"]
     log_path = os.path.join(args.work, name + ".log")
     proc, url = start_and_read_url(cmd, log_path)
-    browser.navigate(url)
-    samples = []
-    shot_taken = False
-    ended_at = None
-    deadline = time.time() + 300
-    while time.time() < deadline:
-        s = browser.evaluate(PAGE_STATE)
-        if s and s["ready"]:
-            samples.append(s)
-            if not shot_taken and s["f_points"] > 0 and proc.poll() is None:
-                os.makedirs(out, exist_ok=True)
-                browser.screenshot(os.path.join(out, "view_live.png"))
-                shot_taken = True
-            if s["finished"]:
-                break
-        if proc.poll() is not None:  # ended: the page has had its last update within a few seconds
-            ended_at = ended_at or time.time()
-            if time.time() - ended_at > 5:
-                break
-        time.sleep(0.15)
+    try:
+        browser.navigate(url)
+        samples = []
+        shot_taken = False
+        ended_at = None
+        deadline = time.time() + 300
+        while time.time() < deadline:
+            s = browser.evaluate(PAGE_STATE)
+            if s and s["ready"]:
+                samples.append(s)
+                if not shot_taken and s["f_points"] > 0 and proc.poll() is None:
+                    os.makedirs(out, exist_ok=True)
+                    browser.screenshot(os.path.join(out, "view_live.png"))
+                    shot_taken = True
+                if s["finished"]:
+                    break
+            if proc.poll() is not None:  # ended: the page has had its last update within a few seconds
+                ended_at = ended_at or time.time()
+                if time.time() - ended_at > 5:
+                    break
+            time.sleep(0.15)
+    finally:
+        if proc.poll() is None and sys.exc_info()[0] is not None:
+            proc.kill()
     rc = drain(proc, log_path, timeout=120)
     expect(rc == 0, f"hpp_launch --view exited with {rc} (see {log_path})")
     expect(samples and samples[-1]["finished"], f"the page received the end of the run ({len(samples)} samples)")
@@ -329,7 +334,7 @@ def replay_case(args, browser):
         expect(s["finished"] and "Nordic checks" in s["verdicts"], "the replay page shows the verdicts")
         summary = json.load(open(os.path.join(out, "summary.json")))
         expect(abs(s["f_min"] - summary["nadir_hz"]) < 0.01, f"replay trace minimum {s['f_min']} = nadir {summary['nadir_hz']}")
-        freq = {int(r["stamp_ns"]): float(r["f_hz"]) for r in read_rows(out, "grid_frequency") if r["id"] == "1001"}
+        freq = {int(r["stamp_ns"]): float(r["f_hz"]) for r in read_rows(out, "grid_frequency") if r["id"] == "0"}
         tables = []
         for t in (100.0, 152.0, 500.0):
             browser.evaluate(f"(() => {{ const s = document.getElementById('slider'); s.value = '{t}';"
