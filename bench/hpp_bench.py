@@ -11,6 +11,10 @@ case, the cases alternating within each repetition (lockstep, inprocess, realtim
   lockstep   every node its own process over DDS (the default mode)
   inprocess  + --inprocess (all nodes in one process, lockstep)
   realtime   + --realtime (every node its own process, paced on the wall clock)
+  <case>_view  the same + --view 0 (the live view, issue #14), with a client that reads the page's
+             stream (/api/meta, /api/state, then /api/events to the end) as a browser would; the
+             client runs in this process, so its CPU is not the run's. Compare e.g.
+             --cases lockstep,lockstep_view for the view's cost.
 Every --set is passed on as `--set key=value`.
 
 While a run goes, /proc is polled every 0.2 s for all descendants of the hpp_launch process: the
@@ -59,7 +63,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "tests", "e2e"))
 import record_tools  # noqa: E402
 
-CASES = ("lockstep", "inprocess", "realtime")
+CASES = ("lockstep", "inprocess", "realtime", "lockstep_view", "inprocess_view", "realtime_view")
 KINDS = ("asset_node", "plant_node", "hppc_node", "grid_node", "hpp_launch", "hpp_recorder", "other")
 POLL_S = 0.2
 HZ = os.sysconf("SC_CLK_TCK")
@@ -266,12 +270,43 @@ def terminate(pid, done, grace_s=15.0):
             return
 
 
+def view_client(stdout_path, done, stats):
+    """Waits for hpp_launch's 'live view: URL' line, then reads the page's data as a browser does."""
+    import urllib.request
+    url = None
+    while url is None and not done.is_set():
+        try:
+            with open(stdout_path) as f:
+                m = re.search(r"live view: (http://127\.0\.0\.1:\d+/)", f.read())
+                url = m.group(1) if m else None
+        except OSError:
+            pass
+        if url is None:
+            time.sleep(0.05)
+    if url is None:
+        stats["error"] = "no URL printed"
+        return
+    try:
+        for path in ("api/meta", "api/state"):
+            urllib.request.urlopen(url + path, timeout=30).read()
+        with urllib.request.urlopen(url + "api/events", timeout=60) as r:
+            for line in r:
+                if line.startswith(b"data: "):
+                    stats["messages"] = stats.get("messages", 0) + 1
+                    stats["bytes"] = stats.get("bytes", 0) + len(line)
+    except Exception as e:  # noqa: BLE001 - the server goes away at the end of the run
+        stats.setdefault("end", str(e))
+
+
 def run_once(hpp_launch, scenario, case, sets, out, log_prefix, timeout_s):
     cmd = [hpp_launch, scenario, "--out", out, "--no-plots", "--overwrite"]
-    if case == "inprocess":
+    base = case[:-len("_view")] if case.endswith("_view") else case
+    if base == "inprocess":
         cmd.append("--inprocess")
-    elif case == "realtime":
+    elif base == "realtime":
         cmd.append("--realtime")
+    if base != case:
+        cmd += ["--view", "0"]
     for s in sets:
         cmd += ["--set", s]
     if os.path.exists(out):
@@ -292,6 +327,9 @@ def run_once(hpp_launch, scenario, case, sets, out, log_prefix, timeout_s):
             done.set()
 
         threading.Thread(target=reaper, daemon=True).start()
+        view_stats = {}
+        if base != case:
+            threading.Thread(target=view_client, args=(stdout_path, done, view_stats), daemon=True).start()
         timed_out = False
         next_poll = t0
         while not done.is_set():
@@ -340,6 +378,7 @@ def run_once(hpp_launch, scenario, case, sets, out, log_prefix, timeout_s):
         "wait4_maxrss_mb": maxrss / 1e6,
         "cpu_by_kind_s": cpu,
         "cpu_by_kind_source": cpu_source,
+        "view_stream": view_stats if base != case else None,
         "processes_by_kind": nproc,
         "processes_seen": len(sampler.procs),
         "max_live_processes": sampler.max_live,
@@ -391,7 +430,7 @@ def report_failure(res):
 
 
 COLUMNS = [  # header, width, getter(row) -> text
-    ("case", 10), ("ok", 5), ("wall s", 8), ("RTF", 7),
+    ("case", 14), ("ok", 5), ("wall s", 8), ("RTF", 7),
     ("cpu/s", 6), ("asset", 6), ("plant", 6), ("hppc", 6), ("grid", 6), ("launch", 6), ("rec", 6), ("other", 6),
     ("deliv/tick", 10), ("RSS MB", 7), ("proc MB", 7), ("rec MB", 7), ("lost", 5), ("complete", 8),
     ("overruns", 8), ("p99 ms", 7), ("rise s (lockstep)", 18),
@@ -420,7 +459,7 @@ def case_row(case, runs, lockstep_rise):
     row["transport_p99_ms"] = med(r["transport_p99_ms"] for r in good)
     row["rise_time_s"] = med(r["rise_time_s"] for r in good)
     row["lockstep_rise_time_s"] = lockstep_rise
-    rt = case == "realtime"
+    rt = case.startswith("realtime")
     if row["deliveries_per_tick"] is None:
         deliv = "n/a"
     else:
@@ -552,8 +591,10 @@ def main():
                     runs[case].append(res)
                     this_rep[case] = res
                     rtf = f"RTF {fmt(res['rtf'], '.2f')}, " if res["ok"] else ""
+                    vs = res.get("view_stream")
+                    view = f", view stream {vs.get('messages', 0)} messages {vs.get('bytes', 0) / 1e3:.0f} kB" if vs else ""
                     print(f"  run {rep + 1}/{args.repeat} {case:<9}: {res['wall_s']:7.1f} s wall, {rtf}"
-                          f"CPU {res['cpu_total_s']:.1f} s, exit {res['exit_code']}" + ("" if res["ok"] else " FAILED"),
+                          f"CPU {res['cpu_total_s']:.1f} s, exit {res['exit_code']}{view}" + ("" if res["ok"] else " FAILED"),
                           flush=True)
                     if not res["ok"]:
                         all_ok = False

@@ -1,6 +1,7 @@
 #include "launch/live_state.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <typeindex>
@@ -51,7 +52,11 @@ const std::vector<std::string>& LiveState::SeriesNames() {
 }
 
 LiveState::LiveState(const Scenario& sc, double display_dt_s)
-    : sc_(sc), dt_ns_(SimTime::FromSeconds(display_dt_s).ns()), plant_asset_count_(3, 0) {
+    : sc_(sc),
+      dt_ns_(SimTime::FromSeconds(display_dt_s).ns()),
+      plant_asset_count_(3, 0),
+      last_step_(static_cast<std::size_t>(kTags) * kIdSlots, INT64_MIN),
+      asset_slot_(kIdSlots, -1) {
   history_dt_ns_ = std::max(dt_ns_, SimTime::FromSeconds(sc.timing.duration.seconds() / kHistoryRows).ns());
   series_.resize(SeriesNames().size());
   for (const AssetInfo& a : sc.Assets()) {
@@ -59,18 +64,24 @@ LiveState::LiveState(const Scenario& sc, double display_dt_s)
     l.id = a.id;
     l.plant = static_cast<int>(a.plant);
     l.battery = a.kind == AssetKind::kEs;
-    asset_index_[a.id] = assets_.size();
+    if (a.id < kIdSlots) asset_slot_[a.id] = static_cast<std::int32_t>(assets_.size());
     assets_.push_back(l);
     ++plant_asset_count_[static_cast<std::size_t>(a.plant)];
   }
+  last_stamp_ns_ = std::make_unique<std::atomic<std::int64_t>[]>(assets_.size());
+  for (std::size_t i = 0; i < assets_.size(); ++i) last_stamp_ns_[i] = -1;
 }
 
 void LiveState::Reset() {
   std::lock_guard lock(mutex_);
   ++generation_;
   for (auto& s : series_) s = Series{};
-  last_step_.clear();
-  for (auto& a : assets_) a = AssetLive{a.id, a.plant, a.battery, {}, -1, 0, false, {}, -1};
+  std::fill(last_step_.begin(), last_step_.end(), INT64_MIN);
+  for (std::size_t i = 0; i < assets_.size(); ++i) {
+    AssetLive& a = assets_[i];
+    a = AssetLive{a.id, a.plant, a.battery, {}, 0, false, {}, -1};
+    last_stamp_ns_[i] = -1;
+  }
   truth_.clear();
   sim_now_ns_ = 0;
   samples_ = 0;
@@ -92,11 +103,11 @@ void LiveState::SetWallSeconds(double wall_s) {
 }
 
 bool LiveState::NewStep(int tag, std::uint32_t id, std::int64_t ns) {
+  if (id >= kIdSlots) return false;  // no id of the scheme: not shown
+  std::int64_t& last = last_step_[static_cast<std::size_t>(tag) * kIdSlots + id];
   const std::int64_t step = ns / dt_ns_;
-  auto [it, fresh] = last_step_.try_emplace((static_cast<std::uint64_t>(tag) << 32) | id, step);
-  if (fresh) return true;
-  if (step == it->second) return false;
-  it->second = step;  // also a step back (a restarted node): follow it
+  if (step == last) return false;
+  last = step;  // also a step back (a restarted node): follow it
   return true;
 }
 
@@ -109,60 +120,67 @@ void LiveState::Add(std::size_t series, std::int64_t ns, double v) {
 }
 
 void LiveState::Record(std::type_index type, const void* sample, std::int64_t /*wall_ns*/) {
-  std::lock_guard lock(mutex_);
-  ++samples_;
+  samples_.fetch_add(1, std::memory_order_relaxed);
   VisitRecordedType(type, [&]<class T>() {
     const T& m = *static_cast<const T*>(sample);
     const std::int64_t ns = m.stamp_ns();
     const std::uint32_t id = m.id();
-    (void)ns;
-    (void)id;
-    if constexpr (std::is_same_v<T, msg::GridFrequency>) {
-      if (!frequency_key_) frequency_key_ = id;  // the grid sends one frequency (key 0 today)
-      if (id != *frequency_key_) return;
-      sim_now_ns_ = std::max(sim_now_ns_, ns);
-      if (NewStep(1, id, ns)) Add(kF, ns, m.f_hz());
-    } else if constexpr (std::is_same_v<T, msg::MeterSample>) {
-      if (!NewStep(2, id, ns)) return;
-      if (id == kHppId) Add(kHppP, ns, m.p_mw());
-      else if (id >= 1 && id <= 3) Add(PlantSeries(static_cast<int>(id) - 1, kPoc), ns, m.p_mw());
-    } else if constexpr (std::is_same_v<T, msg::PlantDiagnostics>) {
-      if (!NewStep(3, id, ns)) return;
-      if (id == kHppId) {
-        Add(kHppRef, ns, m.p_ref_mw());
-        Add(kHppEst, ns, m.frob_estimate_mw());
-      } else if (id >= 1 && id <= 3) {
-        Add(PlantSeries(static_cast<int>(id) - 1, kRef), ns, m.p_ref_mw());
-        Add(PlantSeries(static_cast<int>(id) - 1, kEst), ns, m.frob_estimate_mw());
+    constexpr int tag = std::is_same_v<T, msg::GridFrequency>      ? 1
+                        : std::is_same_v<T, msg::MeterSample>      ? 2
+                        : std::is_same_v<T, msg::PlantDiagnostics> ? 3
+                        : std::is_same_v<T, msg::AssetMeasurement> ? 4
+                        : std::is_same_v<T, msg::AssetDiagnostics> ? 5
+                                                                   : 0;
+    if constexpr (tag == 0) {
+      return;  // the other topics (references to assets and plants, operator commands) are not shown
+    } else {
+      const std::int32_t slot = id < kIdSlots ? asset_slot_[id] : -1;
+      if constexpr (tag == 4) {
+        if (slot < 0) return;
+        std::atomic<std::int64_t>& last = last_stamp_ns_[static_cast<std::size_t>(slot)];
+        if (ns > last.load(std::memory_order_relaxed)) last.store(ns, std::memory_order_relaxed);
       }
-    } else if constexpr (std::is_same_v<T, msg::AssetMeasurement>) {
-      const auto it = asset_index_.find(id);
-      if (it == asset_index_.end()) return;
-      AssetLive& a = assets_[it->second];
-      a.last_stamp_ns = std::max(a.last_stamp_ns, ns);
-      if (!NewStep(4, id, ns)) return;
-      a.latest = {ns, m.p_mw(), m.p_available_mw(), m.p_min_mw(), m.soc_pu(), m.p_setpoint_mw(),
-                  static_cast<int>(m.status()), m.wall_send_ns()};
-      const std::int64_t hb = ns / history_dt_ns_;
-      if (hb != a.history_bucket) {
-        if (!a.history.empty() && ns <= a.history.back().stamp_ns) {  // a replayed stretch: drop what follows
-          while (!a.history.empty() && a.history.back().stamp_ns >= ns) a.history.pop_back();
+      if constexpr (tag == 1) {
+        if (!frequency_key_) frequency_key_ = id;  // the grid sends one frequency (key 0 today)
+        if (id != *frequency_key_) return;
+      }
+      if (!NewStep(tag, id, ns)) return;
+      std::lock_guard lock(mutex_);
+      if constexpr (tag == 1) {
+        sim_now_ns_ = std::max(sim_now_ns_, ns);
+        Add(kF, ns, m.f_hz());
+      } else if constexpr (tag == 2) {
+        if (id == kHppId) Add(kHppP, ns, m.p_mw());
+        else if (id >= 1 && id <= 3) Add(PlantSeries(static_cast<int>(id) - 1, kPoc), ns, m.p_mw());
+      } else if constexpr (tag == 3) {
+        if (id == kHppId) {
+          Add(kHppRef, ns, m.p_ref_mw());
+          Add(kHppEst, ns, m.frob_estimate_mw());
+        } else if (id >= 1 && id <= 3) {
+          Add(PlantSeries(static_cast<int>(id) - 1, kRef), ns, m.p_ref_mw());
+          Add(PlantSeries(static_cast<int>(id) - 1, kEst), ns, m.frob_estimate_mw());
         }
-        a.history.push_back(a.latest);
-        a.history_bucket = hb;
+      } else if constexpr (tag == 4) {
+        AssetLive& a = assets_[static_cast<std::size_t>(slot)];
+        a.latest = {ns, m.p_mw(), m.p_available_mw(), m.p_min_mw(), m.soc_pu(), m.p_setpoint_mw(),
+                    static_cast<int>(m.status()), m.wall_send_ns()};
+        const std::int64_t hb = ns / history_dt_ns_;
+        if (hb != a.history_bucket) {
+          while (!a.history.empty() && a.history.back().stamp_ns >= ns) a.history.pop_back();  // a replayed stretch
+          a.history.push_back(a.latest);
+          a.history_bucket = hb;
+        }
+      } else if constexpr (tag == 5) {
+        if (slot < 0) return;
+        AssetLive& a = assets_[static_cast<std::size_t>(slot)];
+        a.p_d = m.p_d_mw();
+        a.malfunction = m.malfunction();
+        TruthStep& step = truth_[ns / dt_ns_];
+        step.sum[a.plant] += m.p_d_mw();
+        ++step.count[a.plant];
+        FlushTruth(false);
       }
-    } else if constexpr (std::is_same_v<T, msg::AssetDiagnostics>) {
-      const auto it = asset_index_.find(id);
-      if (it == asset_index_.end()) return;
-      if (!NewStep(5, id, ns)) return;
-      AssetLive& a = assets_[it->second];
-      a.p_d = m.p_d_mw();
-      a.malfunction = m.malfunction();
-      TruthStep& step = truth_[ns / dt_ns_];
-      step.sum[a.plant] += m.p_d_mw();
-      ++step.count[a.plant];
-      FlushTruth(false);
-    }  // the other topics (references to assets, operator commands) are not shown
+    }
   });
 }
 
@@ -246,7 +264,7 @@ nlohmann::json LiveState::AssetRows(const std::vector<const AssetRow*>& rows, do
       out.push_back({a.id, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, false, nullptr});
       continue;
     }
-    const std::int64_t last = live ? a.last_stamp_ns : r.stamp_ns;
+    const std::int64_t last = live ? last_stamp_ns_[i].load(std::memory_order_relaxed) : r.stamp_ns;
     const double age_ms = std::max(0.0, (now_s - static_cast<double>(last) * 1e-9) * 1e3);
     out.push_back({a.id, Round(r.p, 1e4), Round(r.p_avail, 1e4), Round(r.p_avail - r.p, 1e4),
                    Round(r.p - r.p_min, 1e4), a.battery ? nlohmann::json(Round(r.soc, 1e4)) : nlohmann::json(nullptr),
@@ -269,7 +287,7 @@ nlohmann::json LiveState::Delta(Cursor& c) const {
   j["t"] = now_s;
   j["wall_s"] = wall_s_;
   j["rtf"] = wall_s_ > 0 ? now_s / wall_s_ : 0.0;
-  j["samples"] = samples_;
+  j["samples"] = samples_.load();
   nlohmann::json series = nlohmann::json::object();
   const auto& names = SeriesNames();
   for (std::size_t i = 0; i < series_.size(); ++i) {
@@ -319,9 +337,6 @@ double LiveState::sim_time_s() const {
   return static_cast<double>(sim_now_ns_) * 1e-9;
 }
 
-std::uint64_t LiveState::samples_seen() const {
-  std::lock_guard lock(mutex_);
-  return samples_;
-}
+std::uint64_t LiveState::samples_seen() const { return samples_.load(); }
 
 }  // namespace hpp

@@ -17,10 +17,14 @@
 // for assets that are dead), so samples read out of order from the shards sum correctly.
 // Per asset it keeps the latest measurement (and a history for replays at a coarser step).
 //
-// Thread safety: Record and Reset may be called from one thread while the other members are
-// called from others (the HTTP server's threads); a mutex guards the state.
+// Thread safety: Record and Reset must come from one thread (the in-process scheduler, or the
+// launcher's shard tailer); the other members may be called from others (the HTTP server's
+// threads). Only the first sample of a display step takes the mutex that guards the state; the
+// others cost a table lookup (and, for asset measurements, an atomic store of the stamp).
 
+#include <atomic>
 #include <cstdint>
+#include <memory>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -87,7 +91,6 @@ class LiveState final : public RecordSink {
     int plant = 0;             // 0 WPP, 1 SPP, 2 ESS
     bool battery = false;
     AssetRow latest;
-    std::int64_t last_stamp_ns = -1;  // of its newest measurement, decimated or not
     double p_d = 0;
     bool malfunction = false;
     std::vector<AssetRow> history;    // one row per history step
@@ -113,12 +116,16 @@ class LiveState final : public RecordSink {
   mutable std::mutex mutex_;
   std::uint64_t generation_ = 0;
   std::vector<Series> series_;
-  std::unordered_map<std::uint64_t, std::int64_t> last_step_;  // (tag, id) -> display step
-  std::vector<AssetLive> assets_;                              // in id order
-  std::unordered_map<std::uint32_t, std::size_t> asset_index_;
+  // Ids below kIdSlots (every id of the scheme in scenario.h) index flat tables.
+  static constexpr std::uint32_t kIdSlots = 4096;
+  static constexpr int kTags = 6;
+  std::vector<std::int64_t> last_step_;  // [tag * kIdSlots + id]: display step of the last sample looked at
+  std::vector<std::int32_t> asset_slot_; // [id]: index in assets_, -1 for no asset
+  std::unique_ptr<std::atomic<std::int64_t>[]> last_stamp_ns_;  // per asset: its newest measurement's stamp
+  std::vector<AssetLive> assets_;        // in id order
   std::map<std::int64_t, TruthStep> truth_;                    // display step -> sums so far
   std::int64_t sim_now_ns_ = 0;
-  std::uint64_t samples_ = 0;
+  std::atomic<std::uint64_t> samples_{0};
   double wall_s_ = 0.0;
   std::vector<nlohmann::json> markers_;
   std::optional<nlohmann::json> summary_;
