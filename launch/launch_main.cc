@@ -568,11 +568,27 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   spdlog::set_pattern("[%H:%M:%S.%e] [hpp_launch] [%l] %v");
+  int view_port_num = hpp::LiveView::kDefaultPort;
+  if (!view_port.empty()) {
+    std::size_t used = 0;
+    try {
+      view_port_num = std::stoi(view_port, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != view_port.size() || view_port_num < 0 || view_port_num > 65535) {
+      std::fprintf(stderr, "hpp_launch: --view: a port 0..65535 expected, got '%s'\n", view_port.c_str());
+      return 2;
+    }
+  }
 
   // Studies and sweeps: every case is a child hpp_launch with the remaining options.
   try {
     const bool is_study = hpp::IsStudyFile(scenario_path);
     if (is_study || !sweeps.empty()) {
+      if (view_opt->count() > 0) {
+        throw std::runtime_error("--view watches one run: open a case with hpp_view RUN/cases/<case> once it is done");
+      }
       hpp::StudySpec study = is_study ? hpp::LoadStudy(scenario_path) : hpp::SweepStudy(scenario_path, sweeps);
       if (is_study) hpp::AddSweeps(study, sweeps);
       if (!study_base.empty()) study.scenario_path = study_base;
@@ -637,19 +653,10 @@ int main(int argc, char** argv) {
   std::optional<hpp::LiveView> view;
   if (view_opt->count() > 0) {
     try {
-      int port = hpp::LiveView::kDefaultPort;
-      if (!view_port.empty()) {
-        std::size_t used = 0;
-        port = std::stoi(view_port, &used);
-        if (used != view_port.size() || port < 0 || port > 65535) throw std::invalid_argument("range");
-      }
       view_state.emplace(*sc);
-      view.emplace(*view_state, port, true, view_port.empty());
+      view.emplace(*view_state, view_port_num, true, view_port.empty());
       std::printf("live view: %s\n", view->url().c_str());
       std::fflush(stdout);
-    } catch (const std::invalid_argument&) {
-      std::fprintf(stderr, "hpp_launch: --view: a port 0..65535 expected, got '%s'\n", view_port.c_str());
-      return 2;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "hpp_launch: %s\n", e.what());
       return 2;

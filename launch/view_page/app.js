@@ -208,25 +208,36 @@ function escapeHtml(s) { return String(s).replace(/[&<>"]/g, (c) => ({ "&": "&am
 
 // ---- asset table ------------------------------------------------------------------------------
 
-const ROWS_PER_TABLE = 40;
+const TABLE_WIDTH_PX = 450;  // about one asset table's width: as many side by side as fit
 const COLS = [["p", "P"], ["pa", "P avail"], ["up", "up"], ["dn", "down"], ["soc", "SOC %"], ["st", "status"],
               ["age", "age ms"], ["pd", "P_d"]];
 
+// Every asset in one list (a title row per plant), cut into as many equal tables as fit side by
+// side, so that a 120-asset plant takes about 40 rows of 15 px at 1600 px width.
 function buildAssetTables(meta) {
   const box = $("asset-tables");
   box.innerHTML = "";
-  const groups = [];
+  const items = [];
   for (const p of meta.plants) {
-    const list = meta.assets.filter((a) => a.plant === p.key);
-    for (let i = 0; i < list.length; i += ROWS_PER_TABLE) groups.push({ plant: p.key, list: list.slice(i, i + ROWS_PER_TABLE) });
+    items.push({ plant: p.key, count: meta.assets.filter((a) => a.plant === p.key).length });
+    for (const a of meta.assets) if (a.plant === p.key) items.push({ asset: a });
   }
-  for (const g of groups) {
+  const columns = Math.max(1, Math.floor((box.clientWidth || 1200) / TABLE_WIDTH_PX));
+  const perTable = Math.max(12, Math.ceil(items.length / columns));
+  for (let i = 0; i < items.length; i += perTable) {
     const t = document.createElement("table");
     t.className = "assets-t";
-    t.innerHTML = `<thead><tr><th>${g.plant.toUpperCase()}</th>${COLS.map((c) => `<th>${c[1]}</th>`).join("")}</tr></thead>`;
+    t.innerHTML = `<thead><tr><th>asset</th>${COLS.map((c) => `<th>${c[1]}</th>`).join("")}</tr></thead>`;
     const body = document.createElement("tbody");
-    for (const a of g.list) {
+    for (const it of items.slice(i, i + perTable)) {
       const tr = document.createElement("tr");
+      if (it.plant) {
+        tr.className = "plant-row";
+        tr.innerHTML = `<td colspan="${COLS.length + 1}">${it.plant.toUpperCase()} (${it.count} assets)</td>`;
+        body.appendChild(tr);
+        continue;
+      }
+      const a = it.asset;
       tr.innerHTML = `<td title="id ${a.id}, ${a.rated_mw.toFixed(2)} MW rated">${a.name}</td>` +
         COLS.map((c) => `<td id="a-${a.id}-${c[0]}" data-col="${c[0]}">-</td>`).join("");
       body.appendChild(tr);

@@ -34,3 +34,6 @@ hpp_add_gtest(run_folder_test SOURCES run_folder_test.cc unplanned_faults_test.c
 
 # The record files: gzip vs plain, per-topic decimation, the line reader (issue #14).
 hpp_add_gtest(recorder_file_test SOURCES recorder_file_test.cc LIBS hpp_record ZLIB::ZLIB GTest::gmock)
+
+# The live view's state and the shard tail that feeds it over DDS (issue #14).
+hpp_add_gtest(live_state_test SOURCES live_state_test.cc LIBS hpp_live_view GTest::gmock)
