@@ -84,6 +84,7 @@ void LiveState::Reset() {
   }
   truth_.clear();
   sim_now_ns_ = 0;
+  clock_ns_ = 0;
   samples_ = 0;
 }
 
@@ -143,6 +144,7 @@ void LiveState::Record(std::type_index type, const void* sample, std::int64_t /*
       if constexpr (tag == 1) {
         if (!frequency_key_) frequency_key_ = id;  // the grid sends one frequency (key 0 today)
         if (id != *frequency_key_) return;
+        if (ns > clock_ns_.load(std::memory_order_relaxed)) clock_ns_.store(ns, std::memory_order_relaxed);
       }
       if (!NewStep(tag, id, ns)) return;
       std::lock_guard lock(mutex_);
@@ -283,7 +285,7 @@ nlohmann::json LiveState::Delta(Cursor& c) const {
     c.generation = generation_;
     c.next.assign(series_.size(), 0);
   }
-  const double now_s = static_cast<double>(sim_now_ns_) * 1e-9;
+  const double now_s = static_cast<double>(clock_ns_.load(std::memory_order_relaxed)) * 1e-9;
   j["t"] = now_s;
   j["wall_s"] = wall_s_;
   j["rtf"] = wall_s_ > 0 ? now_s / wall_s_ : 0.0;
@@ -332,10 +334,7 @@ nlohmann::json LiveState::AssetsAt(double t_s) const {
   return j;
 }
 
-double LiveState::sim_time_s() const {
-  std::lock_guard lock(mutex_);
-  return static_cast<double>(sim_now_ns_) * 1e-9;
-}
+double LiveState::sim_time_s() const { return static_cast<double>(clock_ns_.load()) * 1e-9; }
 
 std::uint64_t LiveState::samples_seen() const { return samples_.load(); }
 

@@ -124,7 +124,8 @@ class LiveState final : public RecordSink {
   std::unique_ptr<std::atomic<std::int64_t>[]> last_stamp_ns_;  // per asset: its newest measurement's stamp
   std::vector<AssetLive> assets_;        // in id order
   std::map<std::int64_t, TruthStep> truth_;                    // display step -> sums so far
-  std::int64_t sim_now_ns_ = 0;
+  std::int64_t sim_now_ns_ = 0;              // newest display step of the frequency (guarded)
+  std::atomic<std::int64_t> clock_ns_{0};    // newest frequency sample: the page's clock
   std::atomic<std::uint64_t> samples_{0};
   double wall_s_ = 0.0;
   std::vector<nlohmann::json> markers_;

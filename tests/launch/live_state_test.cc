@@ -80,7 +80,7 @@ TEST(LiveState, KeepsTheFirstSampleOfEveryDisplayStep) {
     EXPECT_DOUBLE_EQ(t[i].get<double>(), 0.1 * static_cast<double>(i));
     EXPECT_NEAR(v[i].get<double>(), 50.0 - 0.001 * 5.0 * static_cast<double>(i), 1e-9);  // sample k = 5 i
   }
-  EXPECT_NEAR(d["t"].get<double>(), 0.9, 1e-12);  // the clock: the newest display step of the frequency
+  EXPECT_NEAR(d["t"].get<double>(), 0.98, 1e-12);  // the clock: the newest frequency sample
   EXPECT_EQ(d["samples"].get<std::uint64_t>(), 50u);
 }
 
