@@ -632,6 +632,20 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "hpp_launch: %s\n", e.what());
     return 2;
   }
+  // The live view (launch/live_view.h): fed by the in-process bus or by the node record shards.
+  std::optional<hpp::LiveState> view_state;
+  std::optional<hpp::LiveView> view;
+  if (view_opt->count() > 0) {
+    try {
+      view_state.emplace(*sc);
+      view.emplace(*view_state, view_port_num, true, view_port.empty());
+      std::printf("live view: %s\n", view->url().c_str());
+      std::fflush(stdout);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "hpp_launch: %s\n", e.what());
+      return 2;
+    }
+  }
   if (out_dir.empty()) out_dir = DefaultOutDir(sc->name);
   std::optional<hpp::RunFolder> folder;  // locked for the whole run
   try {
@@ -647,20 +661,6 @@ int main(int argc, char** argv) {
   {
     std::ofstream f(resolved);
     f << resolved_header << sc->resolved_yaml << "\n";
-  }
-  // The live view (launch/live_view.h): fed by the in-process bus or by the node record shards.
-  std::optional<hpp::LiveState> view_state;
-  std::optional<hpp::LiveView> view;
-  if (view_opt->count() > 0) {
-    try {
-      view_state.emplace(*sc);
-      view.emplace(*view_state, view_port_num, true, view_port.empty());
-      std::printf("live view: %s\n", view->url().c_str());
-      std::fflush(stdout);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "hpp_launch: %s\n", e.what());
-      return 2;
-    }
   }
   hpp::InstallStopSignalHandlers();
   hpp::ProgressBar progress(sc->timing.duration.seconds(), std::cerr, hpp::ProgressBar::IsTerminal(2));

@@ -1,6 +1,7 @@
 #include "launch/live_view.h"
 
 #include <httplib.h>
+#include <sys/socket.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -24,6 +25,13 @@ struct LiveView::Tails {
 LiveView::LiveView(LiveState& state, int port, bool live, bool try_following_ports)
     : state_(state), live_(live), server_(std::make_unique<httplib::Server>()), tails_(std::make_unique<Tails>()) {
   httplib::Server& s = *server_;
+  // httplib's default sets SO_REUSEPORT, with which a second server binds a port already in use
+  // (and the kernel shares the connections between the two): SO_REUSEADDR only, so a busy port
+  // is refused.
+  s.set_socket_options([](socket_t sock) {
+    int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
   for (const ViewAsset& a : ViewAssets()) {
     std::string path = "/";
     if (a.name != "index.html") path.append(a.name);
