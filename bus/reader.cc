@@ -120,6 +120,13 @@ std::uint64_t ReaderBase::skipped_count() const {
 
 SampleCheck ReaderBase::AdmitLocked(std::uint32_t key, std::int64_t stamp_ns, std::uint64_t seq, SampleCheck content,
                                     bool stamp_is_tick_time) {
+  if (!expected_.empty() &&
+      std::none_of(expected_.begin(), expected_.end(), [key](const auto& e) { return e.first == key; })) {
+    ++arrived_;  // a key nobody of this run produces on this input: never delivered, no progress
+    const SampleCheck unexpected{RejectReason::kUnexpectedKey, "id", static_cast<double>(key)};
+    NoteRejectedLocked(key, stamp_ns, seq, unexpected);
+    return unexpected;
+  }
   if (stamp_is_tick_time && context_.mode == TimeMode::kLockstep) {
     const std::int64_t end = context_.run_end_ns == nullptr ? std::numeric_limits<std::int64_t>::max()
                                                             : context_.run_end_ns->load(std::memory_order_relaxed);
@@ -163,12 +170,13 @@ void ReaderBase::NoteRejectedLocked(std::uint32_t key, std::int64_t stamp_ns, st
   const std::int64_t now = SteadyNowNs();
   if (now - last_reject_summary_ns_ >= kRejectSummaryIntervalNs) {
     spdlog::warn("bus: '{}' ({}): {} samples rejected so far ({} since the last report; non-finite {}, out of range {}, "
-                 "past run end {}, replayed {}); last: key {} {} = {}",
+                 "past run end {}, replayed {}, unexpected key {}); last: key {} {} = {}",
                  topic_, link_class_, total, total - rejects_at_last_summary_,
                  rejected_[static_cast<int>(RejectReason::kNonFinite)],
                  rejected_[static_cast<int>(RejectReason::kOutOfRange)],
                  rejected_[static_cast<int>(RejectReason::kStampPastEnd)],
-                 rejected_[static_cast<int>(RejectReason::kStampNotIncreasing)], key, check.field, check.value);
+                 rejected_[static_cast<int>(RejectReason::kStampNotIncreasing)],
+                 rejected_[static_cast<int>(RejectReason::kUnexpectedKey)], key, check.field, check.value);
     last_reject_summary_ns_ = now;
     rejects_at_last_summary_ = total;
   }

@@ -21,7 +21,10 @@
 //     stamp proves the producer finished that tick, so FirstMissing does not wait for a sample
 //     that will never come again (no deadlock, no grace timeout for a bad value);
 //   * bad stamp (lockstep: >= run end, or not after the key's previous stamp): discarded and NOT
-//     progress (a replayed or future stamp proves nothing about the producer's current tick).
+//     progress (a replayed or future stamp proves nothing about the producer's current tick);
+//   * a key that none of the expected producers (ExpectProducer) has, in both modes: discarded,
+//     NOT progress (a participant from outside the run; a reader without expected producers
+//     takes every key).
 // Rejections are counted per reason (rejected_count) and logged: the first few of each reader one
 // by one, then a summary at most every 10 s of wall time. TakeArrivedRaw (recorder, lifecycle)
 // still returns rejected samples: the record is the ground truth of what was sent.

@@ -68,6 +68,7 @@ const char* ToString(RejectReason reason) {
     case RejectReason::kOutOfRange: return "out of range";
     case RejectReason::kStampPastEnd: return "stamp at or past the run end";
     case RejectReason::kStampNotIncreasing: return "stamp not after the previous one (replay/duplicate)";
+    case RejectReason::kUnexpectedKey: return "a key no expected producer has";
   }
   return "?";
 }

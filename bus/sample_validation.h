@@ -49,8 +49,9 @@ enum class RejectReason : std::uint8_t {
   kOutOfRange,          // finite but outside its plausible range (or a bad enum value)
   kStampPastEnd,        // lockstep: stamp >= run end
   kStampNotIncreasing,  // lockstep: stamp <= the key's previous stamp (replay / duplicate)
+  kUnexpectedKey,       // a key none of the reader's expected producers has (a stranger's sample)
 };
-inline constexpr int kRejectReasonCount = 5;
+inline constexpr int kRejectReasonCount = 6;
 const char* ToString(RejectReason reason);
 
 // Outcome of a check: ok(), or the reason, the field (static string) and its value.

@@ -2,6 +2,7 @@
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
@@ -146,6 +147,21 @@ const std::unordered_map<std::type_index, ListenerFactory>& ListenerTable() {
   return table;
 }
 
+// The builtin plugins of Fast DDS 2.x, configured by participant properties with file:// URIs (an absolute path gives file:///...).
+void AddSecurityProperties(const DdsSecurityFiles& f, fdds::DomainParticipantQos& pqos) {
+  auto uri = [](const std::string& path) { return "file://" + std::filesystem::absolute(path).string(); };
+  auto& props = pqos.properties().properties();
+  props.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", uri(f.identity_ca));
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(f.identity_certificate));
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", uri(f.private_key));
+  props.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", uri(f.permissions_ca));
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", uri(f.governance));
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", uri(f.permissions));
+  props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
 }  // namespace
 
 void DdsBusOptions::Validate() const {
@@ -154,6 +170,14 @@ void DdsBusOptions::Validate() const {
                                 ", got " + std::to_string(domain_id));
   }
   if (participant_name.empty()) throw std::invalid_argument("DdsBusOptions: participant_name must not be empty");
+  if (security.enabled()) {
+    for (const std::string* f : {&security.identity_ca, &security.identity_certificate, &security.private_key,
+                                 &security.permissions_ca, &security.governance, &security.permissions}) {
+      if (!std::filesystem::is_regular_file(*f)) {
+        throw std::invalid_argument("DdsBusOptions: security file missing: '" + *f + "'");
+      }
+    }
+  }
 }
 
 std::string FindQosProfilesFile() {
@@ -237,9 +261,13 @@ DdsBus::DdsBus(BusConfig config, DdsBusOptions options) : Bus(std::move(config))
   }
   pqos.name(options.participant_name);
   if (options.participant_id >= 0) pqos.wire_protocol().participant_id = options.participant_id;
+  if (options.security.enabled()) AddSecurityProperties(options.security, pqos);
   impl_->participant = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain_id), pqos);
   if (impl_->participant == nullptr) {
-    throw std::runtime_error("DdsBus: cannot create participant on domain " + std::to_string(options.domain_id));
+    throw std::runtime_error("DdsBus: cannot create participant on domain " + std::to_string(options.domain_id) +
+                             (options.security.enabled() ? " with the identity " + options.security.identity_certificate +
+                                                               " (certificate, key, governance or permissions refused)"
+                                                         : std::string()));
   }
   fdds::PublisherQos pub_qos = fdds::PUBLISHER_QOS_DEFAULT;
   fdds::SubscriberQos sub_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
@@ -281,7 +309,10 @@ std::unique_ptr<RawWriter> DdsBus::CreateRawWriter(const EndpointSpec& spec) {
   }
   qos.reliable_writer_qos().disable_heartbeat_piggyback = impl_->options.disable_heartbeat_piggyback;
   fdds::DataWriter* w = impl_->publisher->create_datawriter(topic, qos);
-  if (w == nullptr) throw std::runtime_error("DdsBus: cannot create writer on '" + spec.topic + "' (" + profile + ")");
+  if (w == nullptr) {
+    throw std::runtime_error("DdsBus: cannot create writer on '" + spec.topic + "' (" + profile + ")" +
+                             (impl_->options.security.enabled() ? ": not granted by the permissions?" : ""));
+  }
   impl_->writers.push_back({w, spec.options.min_matched, spec.topic});
   return std::make_unique<DdsRawWriter>(w, spec.topic);
 }
@@ -299,7 +330,10 @@ void DdsBus::AttachReader(const EndpointSpec& spec, std::shared_ptr<ReaderBase> 
   // with 10 filtered readers of one KEEP_ALL writer (measured with bus_bench --plants 10).
   auto listener = ListenerTable().at(spec.type)(std::move(reader));
   fdds::DataReader* r = impl_->subscriber->create_datareader(topic, qos, listener.get());
-  if (r == nullptr) throw std::runtime_error("DdsBus: cannot create reader on '" + spec.topic + "' (" + profile + ")");
+  if (r == nullptr) {
+    throw std::runtime_error("DdsBus: cannot create reader on '" + spec.topic + "' (" + profile + ")" +
+                             (impl_->options.security.enabled() ? ": not granted by the permissions?" : ""));
+  }
   impl_->readers.push_back({r, spec.options.min_matched, spec.topic, std::move(listener)});
 }
 

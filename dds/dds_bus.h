@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "bus/bus.h"
+#include "dds/security_files.h"
 
 namespace hpp {
 
@@ -29,6 +30,11 @@ struct DdsBusOptions {
   // restarted node takes one nobody else uses, so it never inherits the ports of the process
   // it replaces (reusing them stalled the transport for about 20 s in our runs).
   int participant_id = -1;
+  // DDS Security (dds/security_files.h): with an identity, the participant authenticates with
+  // it, and its endpoints are subject to the signed governance and permissions; a writer or
+  // reader the permissions do not grant cannot be created (the constructor of the endpoint
+  // throws). Empty: no security.
+  DdsSecurityFiles security;
 
   void Validate() const;
 };

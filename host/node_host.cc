@@ -289,6 +289,9 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
                                                    "(the launcher's progress bar)");
   app.add_option("--stats-out", stats_out, "write the run statistics (ticks, overruns, bus counters, latencies) "
                                           "as JSON to this file at the end");
+  std::string keystore, identity;
+  app.add_option("--secure", keystore, "DDS Security: keystore made by hpp_security init (dds/security_files.h)");
+  app.add_option("--identity", identity, "with --secure: this node's identity in the keystore (its node name)");
   if (spec.add_options) spec.add_options(app);
   try {
     app.parse(argc, argv);
@@ -318,6 +321,8 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
     opts.participant_name = spec.executable;
     if (!partition.empty()) opts.partitions.push_back(partition);
     opts.participant_id = participant_id;
+    if (keystore.empty() != identity.empty()) throw std::invalid_argument("--secure and --identity go together");
+    if (!keystore.empty()) opts.security = KeystoreIdentity(keystore, identity);
     bus = std::make_unique<DdsBus>(MakeBusConfig(*sc), opts);
     if (!record_shard.empty()) {
       shard = std::make_unique<ShardWriter>(record_shard, progress_file);

@@ -15,5 +15,6 @@ target_link_libraries(hpp_study PUBLIC hpp_record hpp_supervisor PRIVATE hpp_war
 target_compile_definitions(hpp_study PRIVATE HPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(hpp_launch launch_main.cc)
-target_link_libraries(hpp_launch PRIVATE hpp_inprocess hpp_study hpp_supervisor hpp_dds CLI11::CLI11 hpp_warnings)
+target_link_libraries(hpp_launch PRIVATE hpp_inprocess hpp_study hpp_supervisor hpp_dds hpp_security CLI11::CLI11
+                      hpp_warnings)
 target_compile_definitions(hpp_launch PRIVATE HPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -36,6 +36,7 @@
 #include "launch/shm_cleanup.h"
 #include "launch/study_runner.h"
 #include "launch/unplanned_faults.h"
+#include "security/keystore.h"
 
 namespace fs = std::filesystem;
 
@@ -206,7 +207,8 @@ constexpr std::size_t kDiscoveryServerAbove = 20;
 
 MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& scenario_file,
                                     const std::string& out_dir, const std::string& bin_dir, int domain,
-                                    const std::string& discovery_mode, hpp::ProgressBar& progress) {
+                                    const std::string& discovery_mode, const std::string& keystore,
+                                    hpp::ProgressBar& progress) {
   using namespace std::chrono_literals;
   MultiProcessOutcome outcome;
   const std::string partition = "hpp-run-" + std::to_string(::getpid());
@@ -233,7 +235,12 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
   for (const auto& a : sc.Assets()) {
     specs.push_back(spec(a.name, "asset_node", {"--id", std::to_string(a.id), "--kind", hpp::ToString(a.kind)}));
   }
-  const bool use_server = discovery_mode == "on" || (discovery_mode == "auto" && specs.size() > kDiscoveryServerAbove);
+  // A secured run uses simple discovery: the discovery server would need an identity of its own.
+  const bool use_server = keystore.empty() && (discovery_mode == "on" ||
+                                               (discovery_mode == "auto" && specs.size() > kDiscoveryServerAbove));
+  if (!keystore.empty()) {
+    for (auto& s : specs) s.argv.insert(s.argv.end(), {"--secure", keystore, "--identity", s.name});
+  }
   if (use_server) {
     // One server on loopback; every node becomes its client (Fast DDS reads ROS_DISCOVERY_SERVER).
     const std::string address = "127.0.0.1:" + std::to_string(11811 + 10 * domain);
@@ -539,6 +546,11 @@ int main(int argc, char** argv) {
                  "DDS discovery through a Fast DDS discovery server on loopback: on, off, or auto (on above 20 "
                  "node processes)")
       ->check(CLI::IsMember({"auto", "on", "off"}));
+  std::string keystore;
+  app.add_option("--secure", keystore,
+                 "DDS Security: run every node with its identity from this keystore (made by hpp_security init "
+                 "for the scenario); simple discovery, no discovery server")
+      ->check(CLI::ExistingDirectory);
   std::vector<std::string> sweeps;
   int jobs = 1;
   bool resume = false;
@@ -575,6 +587,7 @@ int main(int argc, char** argv) {
       if (inprocess) o.case_args.push_back("--inprocess");
       if (realtime) o.case_args.push_back("--realtime");
       if (speed) o.case_args.insert(o.case_args.end(), {"--speed", std::to_string(*speed)});
+      if (!keystore.empty()) o.case_args.insert(o.case_args.end(), {"--secure", fs::absolute(keystore).string()});
       o.jobs = jobs;
       o.resume = resume;
       o.no_plots = no_plots;
@@ -604,6 +617,12 @@ int main(int argc, char** argv) {
       }
     }
     if (domain) hpp::ResolveDomainId(domain);
+    if (!keystore.empty()) {
+      if (inprocess) throw hpp::ConfigError("--secure secures DDS processes: drop --inprocess");
+      if (discovery_mode == "on") throw hpp::ConfigError("--secure runs with simple discovery: drop --discovery-server on");
+      keystore = fs::absolute(keystore).string();
+      hpp::CheckKeystore(keystore, hpp::TopicGrants(*sc));
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hpp_launch: %s\n", e.what());
     return 2;
@@ -647,7 +666,7 @@ int main(int argc, char** argv) {
     }
   } else {
     const int d = domain ? *domain : static_cast<int>(1 + ::getpid() % hpp::kMaxDomainId);
-    MultiProcessOutcome outcome = RunMultiProcess(*sc, resolved, out_dir, BinDir(argv[0]), d, discovery_mode, progress);
+    MultiProcessOutcome outcome = RunMultiProcess(*sc, resolved, out_dir, BinDir(argv[0]), d, discovery_mode, keystore, progress);
     std::vector<hpp::UnplannedFault> unplanned = outcome.unplanned;
     // Lockstep: an unplanned death becomes a scenario kill and the run starts again
     // (launch/unplanned_faults.h); the attempts' logs are kept under attempts/<n>/.
@@ -683,7 +702,7 @@ int main(int argc, char** argv) {
         break;
       }
       spdlog::warn("replay {}: running again with a kill of '{}' at {}", replays, f.node, f.died_at->ToString());
-      outcome = RunMultiProcess(*sc, resolved, out_dir, BinDir(argv[0]), d, discovery_mode, progress);
+      outcome = RunMultiProcess(*sc, resolved, out_dir, BinDir(argv[0]), d, discovery_mode, keystore, progress);
       unplanned.insert(unplanned.end(), outcome.unplanned.begin(), outcome.unplanned.end());
     }
     if (outcome.replay && outcome.ok) {
@@ -724,6 +743,7 @@ int main(int argc, char** argv) {
     summary["lockstep_replays"] = replays;
     summary["stopped_after_end"] = outcome.stopped_after_end;
     summary["domain_id"] = d;
+    summary["secure"] = !keystore.empty();
     hpp::AddToSummary(summary, hpp::MergeNodeStatsFiles(outcome.stats_files));
     // Killed processes leave their shared-memory files behind: remove every zombie now.
     const hpp::ShmCleanupResult shm =

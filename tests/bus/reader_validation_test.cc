@@ -88,6 +88,26 @@ TEST(ReaderValidation, StampsPastTheRunEndAndReplaysAreRejectedWithoutProgress) 
   EXPECT_EQ(dut->Take(SimTime::FromWholeSeconds(1)).size(), 1u);
 }
 
+TEST(ReaderValidation, KeysOfNoExpectedProducerAreRejectedWithoutProgressInBothModes) {
+  for (const TimeMode mode : {TimeMode::kLockstep, TimeMode::kRealTime}) {
+    BusConfig config = LockstepConfig();
+    config.mode = mode;
+    InProcessBus bus(config);
+    auto w = bus.CreateWriter<msg::GridFrequency>(kTopicGridFrequency);
+    auto dut = bus.CreateReader<msg::GridFrequency>(kTopicGridFrequency, "grid->asset");
+    dut->ExpectProducer(1, Every10Ms());
+    WriteF(w, 1, 50.0, kZeroTime);
+    WriteF(w, 7, 49.0, SimTime::FromMilliseconds(10));  // a stranger's key
+    WriteF(w, 7, 49.0, SimTime::FromMilliseconds(20));
+    EXPECT_EQ(dut->rejected_count(RejectReason::kUnexpectedKey), 2u);
+    EXPECT_EQ(dut->rejected_count(), 2u);
+    EXPECT_FALSE(dut->HighestStamp(7).has_value()) << "no progress of an unknown producer";
+    const auto& items = dut->Take(SimTime::FromWholeSeconds(1));
+    ASSERT_EQ(items.size(), 1u);
+    EXPECT_EQ(items[0].sample.id(), 1u);
+  }
+}
+
 TEST(ReaderValidation, StampRulesApplyInLockstepOnlyAndNotToLifecycle) {
   BusConfig rt = LockstepConfig();
   rt.mode = TimeMode::kRealTime;

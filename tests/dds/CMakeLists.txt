@@ -17,3 +17,7 @@ hpp_add_gtest(dds_bus_suite_test SOURCES dds_bus_suite_test.cc LIBS hpp_dds GTes
 
 # Input checks of received samples over DDS (issue #7).
 hpp_add_gtest(dds_validation_test SOURCES dds_validation_test.cc LIBS hpp_dds GTest::gmock)
+
+# A participant from outside a run, with or without a DDS Security identity (issue #15).
+add_executable(dds_outsider dds_outsider_main.cc)
+target_link_libraries(dds_outsider PRIVATE hpp_dds hpp_host CLI11::CLI11 spdlog::spdlog hpp_warnings)

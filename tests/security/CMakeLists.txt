@@ -1,0 +1,3 @@
+# DDS Security (issue #15): the grants of the permissions documents.
+hpp_add_gtest(access_rules_test SOURCES access_rules_test.cc LIBS hpp_security GTest::gmock)
+target_compile_definitions(access_rules_test PRIVATE HPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
