@@ -205,6 +205,12 @@ constexpr int kMaxReplays = 4;
 // simple discovery (no extra process, no UDP port).
 constexpr std::size_t kDiscoveryServerAbove = 20;
 
+// Gap between node starts in a secured run. Started all at once (or 300 ms apart), the 13
+// secured processes of the small plant on this loaded 2-core machine left one pair of
+// participants unmatched for good in 6 of 8 runs (Fast DDS 2.9.1: a reader never matched
+// within the 60 s discovery wait); 1 s apart, every run matched (see the README).
+constexpr std::chrono::milliseconds kSecureStartGap{1000};
+
 MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& scenario_file,
                                     const std::string& out_dir, const std::string& bin_dir, int domain,
                                     const std::string& discovery_mode, const std::string& keystore,
@@ -298,7 +304,12 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
   std::set<std::string> dead_unplanned;             // real time: died, the run goes on
   std::optional<std::chrono::steady_clock::time_point> grid_done;  // the grid wrote its statistics
   std::map<std::string, std::chrono::steady_clock::time_point> ended_after_end;  // SIGTERMed by the end watchdog
-  for (const auto& s : specs) sup.Start(s);
+  for (const auto& s : specs) {
+    sup.Start(s);
+    // Secured: one node after the other, so that the authentication handshakes of a new
+    // participant do not all run at once (see kSecureStartGap).
+    if (!keystore.empty()) std::this_thread::sleep_for(kSecureStartGap);
+  }
   std::size_t finished = 0;
   double sim_t = 0.0;
   const auto t0 = std::chrono::steady_clock::now();

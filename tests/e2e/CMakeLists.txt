@@ -45,10 +45,10 @@ set_tests_properties(e2e.unplanned_lockstep_crash e2e.unplanned_lockstep_restart
                      e2e.unplanned_sigint_launcher PROPERTIES RUN_SERIAL TRUE)
 # DDS Security (issue #15): keystore, outside participants against a secured run, and the
 # secured lockstep record against the plain one.
-foreach(case keystore outsider identical)
+foreach(case keystore outsider foreign identical)
   add_test(NAME e2e.security_${case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/security_test.py --bin ${CMAKE_BINARY_DIR}/bin
                    --launch ${PROJECT_SOURCE_DIR}/launch --work ${CMAKE_CURRENT_BINARY_DIR}/work --case ${case})
   set_tests_properties(e2e.security_${case} PROPERTIES LABELS e2e TIMEOUT 900)
 endforeach()
-set_tests_properties(e2e.security_outsider e2e.security_identical PROPERTIES RUN_SERIAL TRUE)
+set_tests_properties(e2e.security_outsider e2e.security_foreign e2e.security_identical PROPERTIES RUN_SERIAL TRUE)

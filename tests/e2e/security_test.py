@@ -10,6 +10,9 @@ Cases:
              reference (only the ESS plant may); the monitor identity reads. The same run
              without --secure is the control: there the stranger reads and its forged
              samples are delivered to es01 (so the checks above can fail).
+  foreign    without --secure (issue #15: nothing from outside may hang a run): a stranger forges
+             es01's references during a lockstep run, with NaN values, a key nobody produces and
+             stamps past the run end; the run completes on time and the rejections are counted
   identical  the lockstep record of the small plant with --secure equals the unsecured one
              (wall_ columns aside)
 Only the Python standard library is used.
@@ -135,6 +138,28 @@ def case_outsider(args):
     written, received = es01_references(out)
     expect(received > written + 50,
            f"control: without --secure the forged references reach es01 (plant wrote {written}, es01 received {received})")
+
+
+def case_foreign(args):
+    stranger = subprocess.Popen([os.path.join(args.bin, "dds_outsider"), "--domain", "203", "--partition", "hpp-run-*",
+                                 "--listen-s", "60", "--forge-asset-reference", "3001", "--forge-p-mw", "-1.0", "--junk"],
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(1.0)
+    out = os.path.join(args.work, "foreign")
+    t0 = time.monotonic()
+    p = launch(args, out, ["--set", "duration_s=60", "--domain", "203"], timeout=300)
+    wall = time.monotonic() - t0
+    rep = report(stranger)
+    s = rt.summary(out)
+    expect(rep["written"] > 0, f"the stranger wrote {rep['written']} samples")
+    expect(p.returncode == 0 and s["complete"], f"the run completes despite the stranger ({p.returncode}: {p.stderr.strip()[-300:]})")
+    expect(wall < 120, f"and on time: {wall:.1f} s wall for 60 s of lockstep (a clean run takes about 10 s here)")
+    rejected = s["rejected_samples"].get("hpp/asset_reference/3001", 0)
+    expect(rejected > 0, f"the stranger's NaN, unknown-key and past-the-end samples are rejected and counted ({rejected})")
+    with open(os.path.join(out, "logs", "es01.log")) as f:
+        log = f.read()
+    expect("a key no expected producer has" in log, "and logged by es01 (the unknown key at least; NaN and stale stamps "
+           "are rejected as non-finite or as replays, whichever check comes first)")
 
 
 def case_identical(args):
