@@ -86,7 +86,8 @@ int main(int argc, char** argv) {
   listen.operator()<hpp::msg::PlantMeasurement>(hpp::kTopicPlantMeasurement);
   listen.operator()<hpp::msg::MeterSample>(hpp::MeterSampleTopic(hpp::kHppId));
   listen.operator()<hpp::msg::AssetMeasurement>(hpp::AssetMeasurementTopic(hpp::PlantId::kEss));
-  listen.operator()<hpp::msg::AssetReference>(hpp::AssetReferenceTopic(3001));
+  // (Not the topic it forges: its own reader would count its own samples.)
+  if (!forge_id) listen.operator()<hpp::msg::AssetReference>(hpp::AssetReferenceTopic(3001));
 
   std::optional<hpp::Writer<hpp::msg::AssetReference>> forged;
   std::string writer_state = "none";
@@ -130,7 +131,7 @@ int main(int argc, char** argv) {
     std::printf("%s\"%s\": %llu", first ? "" : ", ", topic.c_str(), static_cast<unsigned long long>(r->arrived_count()));
     first = false;
   }
-  std::printf("}, \"readers_refused\": %zu, \"written\": %llu}\n", 6 - readers.size(),
+  std::printf("}, \"readers_refused\": %zu, \"written\": %llu}\n", (forge_id ? 5 : 6) - readers.size(),
               static_cast<unsigned long long>(written));
   std::fflush(stdout);
   return 0;

@@ -93,10 +93,11 @@ def report(proc):
     return json.loads(lines[-1])
 
 
-def es01_references(run):
-    """(samples the plant wrote for es01, samples es01's process received on its reference topic)."""
-    written = sum(1 for r in rt.read_topic(run, "asset_reference") if r["id"] == 3001)
-    received = rt.summary(run)["deliveries"]["by_topic"].get("hpp/asset_reference/3001", 0)
+def asset_references(run):
+    """(asset references the plants wrote, asset references the asset processes received): each
+    is read by its one asset, so without strangers the two are equal."""
+    written = len(rt.read_topic(run, "asset_reference"))
+    received = rt.summary(run)["deliveries"]["by_topic"].get("hpp/asset_reference", 0)
     return written, received
 
 
@@ -110,7 +111,8 @@ def secured_or_plain_run(args, name, domain, secure_args, ks):
         strangers["monitor"] = outsider(args, domain, listen, ["--secure", ks, "--identity", "monitor"])
     time.sleep(1.0)
     out = os.path.join(args.work, name)
-    p = launch(args, out, ["--realtime", "--set", "duration_s=20", "--domain", str(domain)] + secure_args)
+    p = launch(args, out, ["--realtime", "--set", "duration_s=20", "--set", "events=[{at_s: 5, kind: load_step, pu: 0.05}]",
+                        "--domain", str(domain)] + secure_args)
     return out, p, {k: report(v) for k, v in strangers.items()}
 
 
@@ -121,9 +123,9 @@ def case_outsider(args):
     anon = rep["anonymous"]
     expect(anon["participant"] and sum(anon["received"].values()) == 0,
            f"(a) a participant without a certificate receives nothing: {anon}")
-    written, received = es01_references(out)
-    expect(written > 100 and received <= written,
-           f"(a) no forged reference reached es01 (plant wrote {written}, es01 received {received})")
+    written, received = asset_references(out)
+    expect(written > 1000 and received <= written,
+           f"(a) no forged reference reached es01 (the plants wrote {written}, the assets received {received})")
     es01 = rep["es01"]
     expect(es01["participant"] and es01["writer"] == "refused",
            f"(b) es01's valid identity may not create a writer of es01's reference: {es01}")
@@ -135,9 +137,10 @@ def case_outsider(args):
     anon = rep["anonymous"]
     expect(anon["received"].get("hpp/grid_frequency", 0) > 100,
            f"control: without --secure the stranger reads the grid frequency: {anon['received']}")
-    written, received = es01_references(out)
+    written, received = asset_references(out)
     expect(received > written + 50,
-           f"control: without --secure the forged references reach es01 (plant wrote {written}, es01 received {received})")
+           f"control: without --secure the forged references reach es01 (the plants wrote {written}, the assets "
+           f"received {received})")
 
 
 def case_foreign(args):
@@ -164,7 +167,7 @@ def case_foreign(args):
 
 def case_identical(args):
     ks = init_keystore(args)
-    extra = ["--set", "duration_s=60", "--set", "events=[{at_s: 20, kind: load_step, pu: 0.05}]"]
+    extra = ["--set", "duration_s=40", "--set", "events=[{at_s: 10, kind: load_step, pu: 0.05}]"]
     runs = []
     for name, more in (("plain", []), ("secure", ["--secure", ks])):
         out = os.path.join(args.work, name)
