@@ -150,14 +150,16 @@ def case_foreign(args):
     time.sleep(1.0)
     out = os.path.join(args.work, "foreign")
     t0 = time.monotonic()
-    p = launch(args, out, ["--set", "duration_s=60", "--domain", "203"], timeout=300)
+    p = launch(args, out, ["--set", "duration_s=60", "--set", "events=[{at_s: 10, kind: load_step, pu: 0.05}]",
+                           "--domain", "203"], timeout=300)
     wall = time.monotonic() - t0
     rep = report(stranger)
+    expect(os.path.isfile(os.path.join(out, "summary.json")), f"the run wrote its summary ({p.stderr.strip()[-300:]})")
     s = rt.summary(out)
     expect(rep["written"] > 0, f"the stranger wrote {rep['written']} samples")
     expect(p.returncode == 0 and s["complete"], f"the run completes despite the stranger ({p.returncode}: {p.stderr.strip()[-300:]})")
     expect(wall < 120, f"and on time: {wall:.1f} s wall for 60 s of lockstep (a clean run takes about 10 s here)")
-    rejected = s["rejected_samples"].get("hpp/asset_reference/3001", 0)
+    rejected = s["rejected_samples"].get("hpp/asset_reference", 0)
     expect(rejected > 0, f"the stranger's NaN, unknown-key and past-the-end samples are rejected and counted ({rejected})")
     with open(os.path.join(out, "logs", "es01.log")) as f:
         log = f.read()
