@@ -8,7 +8,8 @@ and secured, alternated, and prints per run: wall time, CPU-s of all node proces
 system, from summary.json cpu_s_by_kind), loop overruns, and per link class the one-way latency
 p50/p99 (delivery: transport + the wait for the receiver's next tick) and the transport latency
 p50/p99 (until the transport handed the sample to the receiving process), in ms. Writes
-WORK/security_bench.json. Only the Python standard library is used.
+WORK/security_bench.json. A secured run starts its nodes 1 s apart (hpp_launch), so its wall
+time includes about 1 s per node more start-up. Only the Python standard library is used.
 """
 import argparse
 import json
@@ -28,6 +29,9 @@ def main():
     ap.add_argument("--repeat", type=int, default=1, help="runs per case, alternated (default 1)")
     ap.add_argument("--build", default=os.path.join(HERE, "..", "build"))
     ap.add_argument("--work", help="folder for keystore and runs (default a new /tmp/hpp_secbench_*)")
+    ap.add_argument("--set", action="append", metavar="KEY=VALUE",
+                    help="passed on to hpp_launch (default: events=[{at_s: 10, kind: load_step, pu: 0.05}], a load "
+                         "step inside the short run)")
     args = ap.parse_args()
     if args.duration <= 0 or args.repeat < 1:
         ap.error("--duration must be > 0 and --repeat >= 1")
@@ -48,9 +52,15 @@ def main():
             out = os.path.join(work, f"{case}{i}")
             cmd = [os.path.join(bin_dir, "hpp_launch"), args.scenario, "--realtime", "--set",
                    f"duration_s={args.duration}", "--out", out, "--overwrite", "--no-plots"] + extra
+            for kv in args.set or ["events=[{at_s: 10, kind: load_step, pu: 0.05}]"]:
+                cmd += ["--set", kv]
             t0 = time.monotonic()
             p = subprocess.run(cmd, capture_output=True, text=True)
             wall = time.monotonic() - t0
+            if not os.path.isfile(os.path.join(out, "summary.json")):
+                print(f"security_bench: {case} run wrote no summary (exit {p.returncode}): {p.stderr[-500:]}",
+                      file=sys.stderr)
+                return 3
             with open(os.path.join(out, "summary.json")) as f:
                 s = json.load(f)
             results.append({"case": case, "exit": p.returncode, "wall_s": wall, "cpu_s": sum(s["cpu_s_by_kind"].values()),
