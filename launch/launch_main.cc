@@ -308,7 +308,10 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
     sup.Start(s);
     // Secured: one node after the other, so that the authentication handshakes of a new
     // participant do not all run at once (see kSecureStartGap).
-    if (!keystore.empty()) std::this_thread::sleep_for(kSecureStartGap);
+    // A stop request (Ctrl-C) ends the gaps: the rest start at once and are stopped with the others.
+    for (auto waited = 0ms; !keystore.empty() && waited < kSecureStartGap && !hpp::StopRequested(); waited += 50ms) {
+      std::this_thread::sleep_for(50ms);
+    }
   }
   std::size_t finished = 0;
   double sim_t = 0.0;
