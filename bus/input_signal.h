@@ -16,13 +16,41 @@
 #include <cstdint>
 #include <limits>
 #include <mutex>
+#include <shared_mutex>
 
 namespace hpp {
 
 class InputSignal {
  public:
+  // Arrival-driven lockstep (RunLockstepOnArrival, bus/lockstep_runner.h): while a driver is
+  // attached, the Notify that reaches the count the driver armed calls OnArrivals() on the
+  // notifying thread (a DDS listener), so the node ticks there instead of waking its own thread:
+  // one thread wake-up per tick instead of two. OnArrivals must not block.
+  class Driver {
+   public:
+    virtual ~Driver() = default;
+    virtual void OnArrivals() = 0;
+  };
+  void AttachDriver(Driver* driver) {
+    std::unique_lock lock(driver_mutex_);
+    drive_at_.store(kNobody);
+    driver_.store(driver);
+  }
+  // After Detach returns, no call of the driver is in flight and none follows.
+  void DetachDriver() {
+    std::unique_lock lock(driver_mutex_);
+    driver_.store(nullptr);
+    drive_at_.store(kNobody);
+  }
+  // The driver is called at the first Notify that brings count() to >= target.
+  void ArmDriver(std::uint64_t target) { drive_at_.store(target); }
+
   void Notify() {
     const std::uint64_t now = count_.fetch_add(1) + 1;
+    if (now >= drive_at_.load() && driver_.load() != nullptr) {
+      std::shared_lock lock(driver_mutex_);
+      if (Driver* d = driver_.load()) d->OnArrivals();
+    }
     if (now < wake_at_.load()) return;  // nobody waits for this count
     {
       std::lock_guard lock(mutex_);
@@ -54,6 +82,9 @@ class InputSignal {
   std::atomic<std::uint64_t> count_{0};
   std::atomic<std::uint64_t> wake_at_{kNobody};
   int waiters_ = 0;  // guarded by mutex_
+  std::shared_mutex driver_mutex_;  // shared: a call of the driver in flight
+  std::atomic<Driver*> driver_{nullptr};
+  std::atomic<std::uint64_t> drive_at_{kNobody};
 };
 
 }  // namespace hpp

@@ -29,6 +29,8 @@ class LockstepGate {
   std::optional<MissingInput> WaitForInputs(SimTime t);
 
   std::uint64_t blocking_waits() const { return blocking_waits_; }
+  void CountBlockingWait() { ++blocking_waits_; }
+  InputSignal& signal() { return signal_; }
   std::chrono::milliseconds grace() const { return grace_; }
 
  private:

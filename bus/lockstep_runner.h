@@ -38,6 +38,15 @@ struct LockstepRunResult {
 // stop is requested (checked before every tick and while the gate waits).
 LockstepRunResult RunLockstep(LockstepNode& node, LockstepGate& gate, SimTime end, SimTime from = kZeroTime);
 
+// The same ticks and results as RunLockstep, but a tick runs on the thread that delivers its last
+// missing input (a DDS listener thread; the gate's InputSignal calls back, see InputSignal::Driver)
+// instead of waking the caller's thread, which only watches: it returns when the run segment is
+// done, a stop is requested (within 0.25 s), or no tick was possible for the gate's grace (the
+// missing input logged as by WaitForInputs). Over DDS this halves the thread wake-ups of a node
+// per tick. Node::Tick must therefore not depend on the calling thread. An exception thrown by
+// Tick stops the ticks and is rethrown here.
+LockstepRunResult RunLockstepOnArrival(LockstepNode& node, LockstepGate& gate, SimTime end, SimTime from = kZeroTime);
+
 class InProcessScheduler {
  public:
   explicit InProcessScheduler(SimTime base_step);

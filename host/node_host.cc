@@ -18,6 +18,7 @@
 #include "dds/dds_bus.h"
 #include "dds/domain_id.h"
 #include "host/record_shard.h"
+#include "host/rt_priority.h"
 #include "host/topology.h"
 
 namespace hpp {
@@ -152,7 +153,7 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
     }
     for (const auto& other : topo.rejoins) {
       if (other.node_id == node.id() || other.restart_at < from || other.restart_at >= stop) continue;
-      LockstepRunResult part = RunLockstep(ticked, gate, other.restart_at, at);
+      LockstepRunResult part = RunLockstepOnArrival(ticked, gate, other.restart_at, at);
       result.ticks += part.ticks;
       result.failure = part.failure;
       result.stopped = part.stopped;
@@ -172,7 +173,7 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
       spdlog::info("{}: '{}' rejoined (restart at {})", node.name(), other.node_name, other.restart_at.ToString());
     }
     if (!result.failure && !result.stopped) {
-      LockstepRunResult part = RunLockstep(ticked, gate, stop, at);
+      LockstepRunResult part = RunLockstepOnArrival(ticked, gate, stop, at);
       result.ticks += part.ticks;
       result.failure = part.failure;
       result.stopped = part.stopped;
@@ -292,11 +293,21 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
   std::string keystore, identity;
   app.add_option("--secure", keystore, "DDS Security: keystore made by hpp_security init (dds/security_files.h)");
   app.add_option("--identity", identity, "with --secure: this node's identity in the keystore (its node name)");
+  int rt_priority = 0;
+  app.add_option("--rt-priority", rt_priority, "run this process SCHED_FIFO at this priority (1..98; 0: the default "
+                                               "scheduler); set before any thread starts, so DDS threads inherit it")
+      ->check(CLI::Range(0, kMaxRtPriority));
   if (spec.add_options) spec.add_options(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (rt_priority > 0) {
+    if (const std::string err = SetRealTimePriority(rt_priority); !err.empty()) {
+      std::fprintf(stderr, "%s: --rt-priority %d: %s\n", spec.executable.c_str(), rt_priority, err.c_str());
+      return 2;
+    }
   }
   // SIGTERM (the launcher's stop, or the launcher's death via PR_SET_PDEATHSIG), SIGINT and
   // SIGHUP end the run at the next tick with the shard flushed and the statistics written.
@@ -306,6 +317,7 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   spdlog::set_level(spdlog::level::from_str(log_level));
   spdlog::set_pattern("[%H:%M:%S.%e] [" + spec.executable + "] [%l] %v");
+  if (rt_priority > 0) spdlog::info("scheduling: SCHED_FIFO priority {}", rt_priority);
 
   std::optional<Scenario> sc;
   std::unique_ptr<ShardWriter> shard;  // outlives the bus and the node's writers

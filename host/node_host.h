@@ -34,4 +34,5 @@ struct NodeMainSpec {
 
 int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec);
 
+
 }  // namespace hpp

@@ -38,6 +38,7 @@
 #include "launch/study_runner.h"
 #include "launch/unplanned_faults.h"
 #include "security/keystore.h"
+#include "host/rt_priority.h"
 
 namespace fs = std::filesystem;
 
@@ -215,7 +216,7 @@ constexpr std::chrono::milliseconds kSecureStartGap{1000};
 MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& scenario_file,
                                     const std::string& out_dir, const std::string& bin_dir, int domain,
                                     const std::string& discovery_mode, const std::string& keystore,
-                                    hpp::ProgressBar& progress) {
+                                    int rt_priority, hpp::ProgressBar& progress) {
   using namespace std::chrono_literals;
   MultiProcessOutcome outcome;
   const std::string partition = "hpp-run-" + std::to_string(::getpid());
@@ -247,6 +248,9 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
                                                (discovery_mode == "auto" && specs.size() > kDiscoveryServerAbove));
   if (!keystore.empty()) {
     for (auto& s : specs) s.argv.insert(s.argv.end(), {"--secure", keystore, "--identity", s.name});
+  }
+  if (rt_priority > 0) {
+    for (auto& s : specs) s.argv.insert(s.argv.end(), {"--rt-priority", std::to_string(rt_priority)});
   }
   if (use_server) {
     // One server on loopback; every node becomes its client (Fast DDS reads ROS_DISCOVERY_SERVER).
@@ -566,6 +570,11 @@ int main(int argc, char** argv) {
                  "DDS Security: run every node with its identity from this keystore (made by hpp_security init "
                  "for the scenario); simple discovery, no discovery server")
       ->check(CLI::ExistingDirectory);
+  int rt_priority = 0;
+  app.add_option("--rt-priority", rt_priority,
+                 "run every node process SCHED_FIFO at this priority (1..98; needs root or CAP_SYS_NICE): ticks "
+                 "and DDS threads then preempt other work on a busy machine; 0 (default): normal scheduling")
+      ->check(CLI::Range(0, hpp::kMaxRtPriority));
   std::vector<std::string> sweeps;
   int jobs = 1;
   bool resume = false;
@@ -624,6 +633,7 @@ int main(int argc, char** argv) {
       o.launch_exe = BinDir(argv[0]) + "/hpp_launch";
       if (inprocess) o.case_args.push_back("--inprocess");
       if (realtime) o.case_args.push_back("--realtime");
+      if (rt_priority > 0) o.case_args.insert(o.case_args.end(), {"--rt-priority", std::to_string(rt_priority)});
       if (speed) o.case_args.insert(o.case_args.end(), {"--speed", std::to_string(*speed)});
       if (!keystore.empty()) o.case_args.insert(o.case_args.end(), {"--secure", fs::absolute(keystore).string()});
       o.jobs = jobs;
@@ -655,6 +665,12 @@ int main(int argc, char** argv) {
       }
     }
     if (domain) hpp::ResolveDomainId(domain);
+    if (rt_priority > 0) {
+      if (inprocess) throw hpp::ConfigError("--rt-priority applies to node processes: drop --inprocess");
+      if (const std::string err = hpp::CheckRealTimePriority(rt_priority); !err.empty()) {
+        throw hpp::ConfigError("--rt-priority " + std::to_string(rt_priority) + ": " + err);
+      }
+    }
     if (!keystore.empty()) {
       if (inprocess) throw hpp::ConfigError("--secure secures DDS processes: drop --inprocess");
       if (discovery_mode == "on") throw hpp::ConfigError("--secure runs with simple discovery: drop --discovery-server on");
@@ -720,7 +736,7 @@ int main(int argc, char** argv) {
   } else {
     const int d = domain ? *domain : static_cast<int>(1 + ::getpid() % hpp::kMaxDomainId);
     if (view) view->TailShards(out_dir + "/record/shards");
-    MultiProcessOutcome outcome = RunMultiProcess(*sc, resolved, out_dir, BinDir(argv[0]), d, discovery_mode, keystore, progress);
+    MultiProcessOutcome outcome = RunMultiProcess(*sc, resolved, out_dir, BinDir(argv[0]), d, discovery_mode, keystore, rt_priority, progress);
     std::vector<hpp::UnplannedFault> unplanned = outcome.unplanned;
     // Lockstep: an unplanned death becomes a scenario kill and the run starts again
     // (launch/unplanned_faults.h); the attempts' logs are kept under attempts/<n>/.
@@ -757,7 +773,7 @@ int main(int argc, char** argv) {
       }
       spdlog::warn("replay {}: running again with a kill of '{}' at {}", replays, f.node, f.died_at->ToString());
       if (view_state) view_state->AddMarker(f.died_at->seconds(), "unplanned: " + f.node + " died (" + f.how + "), replayed");
-      outcome = RunMultiProcess(*sc, resolved, out_dir, BinDir(argv[0]), d, discovery_mode, keystore, progress);
+      outcome = RunMultiProcess(*sc, resolved, out_dir, BinDir(argv[0]), d, discovery_mode, keystore, rt_priority, progress);
       unplanned.insert(unplanned.end(), outcome.unplanned.begin(), outcome.unplanned.end());
     }
     if (outcome.replay && outcome.ok) {
@@ -800,6 +816,7 @@ int main(int argc, char** argv) {
     summary["stopped_after_end"] = outcome.stopped_after_end;
     summary["domain_id"] = d;
     summary["secure"] = !keystore.empty();
+    summary["rt_priority"] = rt_priority;
     hpp::AddToSummary(summary, hpp::MergeNodeStatsFiles(outcome.stats_files));
     // Killed processes leave their shared-memory files behind: remove every zombie now.
     const hpp::ShmCleanupResult shm =

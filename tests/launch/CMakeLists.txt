@@ -37,3 +37,6 @@ hpp_add_gtest(recorder_file_test SOURCES recorder_file_test.cc LIBS hpp_record Z
 
 # The live view's state and the shard tail that feeds it over DDS (issue #14).
 hpp_add_gtest(live_state_test SOURCES live_state_test.cc LIBS hpp_live_view GTest::gmock)
+
+# --rt-priority: SCHED_FIFO for the node processes (issue #11, real time on a busy machine).
+hpp_add_gtest(rt_priority_test SOURCES rt_priority_test.cc LIBS hpp_host GTest::gmock)
