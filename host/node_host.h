@@ -34,5 +34,4 @@ struct NodeMainSpec {
 
 int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec);
 
-
 }  // namespace hpp
