@@ -34,6 +34,15 @@
         <type>SHM</type>
         <segment_size>2097152</segment_size>
         <port_queue_capacity>4096</port_queue_capacity>
+        <!-- A process that opens a shared-memory port checks that its listener answers, and after
+             this long without an answer takes the port for dead and creates it anew, cutting off
+             the process still listening on the old one. The default of 1 s is shorter than the
+             stalls of a starved process on a loaded 2-core machine: in one fresh-clone run of the
+             main job (load average 40-90) the ESS plant stopped receiving the grid's meter
+             samples at 337.46 s for good while the grid went on, and the run failed after the
+             20 s lockstep grace. 20 s (the grace) instead: only a listener that is gone for as
+             long as a lockstep run tolerates is replaced. -->
+        <healthy_check_timeout_ms>20000</healthy_check_timeout_ms>
       </transport_descriptor>
       <transport_descriptor>
         <transport_id>hpp_udp</transport_id>

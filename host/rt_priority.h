@@ -9,6 +9,9 @@
 namespace hpp {
 
 inline constexpr int kMaxRtPriority = 98;
+// hpp_launch --rt-priority auto in real time: above every normal process, below the kernel's
+// threaded interrupt handlers (priority 50), which must still run.
+inline constexpr int kRealTimeAutoPriority = 20;
 
 // Switches the calling thread, and every thread it starts afterwards, to SCHED_FIFO at
 // `priority` (1..kMaxRtPriority). Returns "" on success, else the reason (EPERM: not root, no

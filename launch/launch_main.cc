@@ -570,11 +570,12 @@ int main(int argc, char** argv) {
                  "DDS Security: run every node with its identity from this keystore (made by hpp_security init "
                  "for the scenario); simple discovery, no discovery server")
       ->check(CLI::ExistingDirectory);
-  int rt_priority = 0;
-  app.add_option("--rt-priority", rt_priority,
-                 "run every node process SCHED_FIFO at this priority (1..98; needs root or CAP_SYS_NICE): ticks "
-                 "and DDS threads then preempt other work on a busy machine; 0 (default): normal scheduling")
-      ->check(CLI::Range(0, hpp::kMaxRtPriority));
+  std::string rt_priority_arg = "auto";
+  app.add_option("--rt-priority", rt_priority_arg,
+                 "run every node process SCHED_FIFO at this priority (1..98; needs root or CAP_SYS_NICE), so that "
+                 "ticks and DDS threads preempt other work on a busy machine; 0: normal scheduling; auto (default): "
+                 "20 in real time when allowed (else normal, with a warning), normal in lockstep")
+      ->check(CLI::IsMember({"auto"}) | CLI::Range(0, hpp::kMaxRtPriority));
   std::vector<std::string> sweeps;
   int jobs = 1;
   bool resume = false;
@@ -633,7 +634,7 @@ int main(int argc, char** argv) {
       o.launch_exe = BinDir(argv[0]) + "/hpp_launch";
       if (inprocess) o.case_args.push_back("--inprocess");
       if (realtime) o.case_args.push_back("--realtime");
-      if (rt_priority > 0) o.case_args.insert(o.case_args.end(), {"--rt-priority", std::to_string(rt_priority)});
+      if (rt_priority_arg != "auto") o.case_args.insert(o.case_args.end(), {"--rt-priority", rt_priority_arg});
       if (speed) o.case_args.insert(o.case_args.end(), {"--speed", std::to_string(*speed)});
       if (!keystore.empty()) o.case_args.insert(o.case_args.end(), {"--secure", fs::absolute(keystore).string()});
       o.jobs = jobs;
@@ -653,6 +654,8 @@ int main(int argc, char** argv) {
   if (realtime) overrides.push_back("time.mode=realtime");
   if (speed) overrides.push_back("time.speed=" + std::to_string(*speed));
   std::optional<hpp::Scenario> sc;
+  int rt_priority = 0;           // resolved --rt-priority
+  std::string rt_priority_note;  // why auto stayed on the normal scheduler
   try {
     sc.emplace(hpp::LoadScenario(scenario_path, overrides));
     if (inprocess && sc->timing.mode == hpp::TimeModeSpec::kRealTime) {
@@ -665,10 +668,20 @@ int main(int argc, char** argv) {
       }
     }
     if (domain) hpp::ResolveDomainId(domain);
-    if (rt_priority > 0) {
-      if (inprocess) throw hpp::ConfigError("--rt-priority applies to node processes: drop --inprocess");
-      if (const std::string err = hpp::CheckRealTimePriority(rt_priority); !err.empty()) {
-        throw hpp::ConfigError("--rt-priority " + std::to_string(rt_priority) + ": " + err);
+    if (rt_priority_arg == "auto") {
+      if (!inprocess && sc->timing.mode == hpp::TimeModeSpec::kRealTime) {
+        if (const std::string err = hpp::CheckRealTimePriority(hpp::kRealTimeAutoPriority); err.empty()) {
+          rt_priority = hpp::kRealTimeAutoPriority;
+        } else {
+          rt_priority_note = "real time on the normal scheduler: " + err;
+          spdlog::warn("--rt-priority auto: {}", rt_priority_note);
+        }
+      }
+    } else {
+      rt_priority = std::stoi(rt_priority_arg);
+      if (rt_priority > 0 && inprocess) throw hpp::ConfigError("--rt-priority applies to node processes: drop --inprocess");
+      if (const std::string err = rt_priority > 0 ? hpp::CheckRealTimePriority(rt_priority) : ""; !err.empty()) {
+        throw hpp::ConfigError("--rt-priority " + rt_priority_arg + ": " + err);
       }
     }
     if (!keystore.empty()) {
@@ -817,6 +830,7 @@ int main(int argc, char** argv) {
     summary["domain_id"] = d;
     summary["secure"] = !keystore.empty();
     summary["rt_priority"] = rt_priority;
+    if (!rt_priority_note.empty()) summary["rt_priority_note"] = rt_priority_note;
     hpp::AddToSummary(summary, hpp::MergeNodeStatsFiles(outcome.stats_files));
     // Killed processes leave their shared-memory files behind: remove every zombie now.
     const hpp::ShmCleanupResult shm =

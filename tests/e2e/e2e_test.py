@@ -124,6 +124,12 @@ def case_bad_input(args):
     p = subprocess.run([exe, os.path.join(args.launch, "benchmark_wpp_ess_small.yaml"), "--inprocess", "--no-plots",
                         "--set", "grid.inertia_h_s=-4", "--overwrite", "--out", os.path.join(args.work, "b2")], capture_output=True, text=True)
     expect(p.returncode == 2 and "grid.inertia_h_s" in p.stderr and "> 0" in p.stderr, f"out-of-range refused: {p.stderr.strip()}")
+    small = os.path.join(args.launch, "benchmark_wpp_ess_small.yaml")
+    for prio, extra, message in (("99", [], "not in range 0 to 98"), ("abc", [], "not in range 0 to 98"),
+                                 ("5", ["--inprocess"], "--rt-priority applies to node processes")):
+        p = subprocess.run([exe, small, "--rt-priority", prio, "--no-plots", "--overwrite", "--out",
+                            os.path.join(args.work, "b4")] + extra, capture_output=True, text=True)
+        expect(p.returncode == 2 and message in p.stderr, f"--rt-priority {prio} {extra} refused: {p.stderr.strip()}")
 
 
 def case_record_formats(args):
