@@ -16,6 +16,8 @@
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -195,6 +197,42 @@ std::string FindQosProfilesFile() {
                            dir + ")");
 }
 
+namespace {
+
+// Keeps the profile's user transports of the kinds `t` asks for (a default descriptor for a kind
+// the profile lacks); the builtin transports stay off.
+void SelectTransports(DdsTransport t, fdds::DomainParticipantQos& pqos) {
+  using eprosima::fastdds::rtps::SharedMemTransportDescriptor;
+  using eprosima::fastdds::rtps::UDPv4TransportDescriptor;
+  const bool shm = t == DdsTransport::kShm || t == DdsTransport::kBoth;
+  const bool udp = t == DdsTransport::kUdp || t == DdsTransport::kBoth;
+  auto& list = pqos.transport().user_transports;
+  std::vector<std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface>> kept;
+  bool have_shm = false, have_udp = false;
+  for (const auto& d : list) {
+    if (shm && std::dynamic_pointer_cast<SharedMemTransportDescriptor>(d)) {
+      kept.push_back(d);
+      have_shm = true;
+    } else if (udp && std::dynamic_pointer_cast<UDPv4TransportDescriptor>(d)) {
+      kept.push_back(d);
+      have_udp = true;
+    }
+  }
+  if (shm && !have_shm) kept.push_back(std::make_shared<SharedMemTransportDescriptor>());
+  if (udp && !have_udp) kept.push_back(std::make_shared<UDPv4TransportDescriptor>());
+  list = kept;
+  pqos.transport().use_builtin_transports = false;
+}
+
+}  // namespace
+
+DdsTransport ParseDdsTransport(const std::string& name) {
+  if (name == "shm") return DdsTransport::kShm;
+  if (name == "udp") return DdsTransport::kUdp;
+  if (name == "both") return DdsTransport::kBoth;
+  throw std::invalid_argument("transport: shm, udp or both expected, got '" + name + "'");
+}
+
 struct DdsBus::Impl {
   DdsBusOptions options;
   std::string qos_file;
@@ -262,6 +300,7 @@ DdsBus::DdsBus(BusConfig config, DdsBusOptions options) : Bus(std::move(config))
   pqos.name(options.participant_name);
   if (options.participant_id >= 0) pqos.wire_protocol().participant_id = options.participant_id;
   if (options.security.enabled()) AddSecurityProperties(options.security, pqos);
+  if (options.transport != DdsTransport::kProfile) SelectTransports(options.transport, pqos);
   impl_->participant = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain_id), pqos);
   if (impl_->participant == nullptr) {
     throw std::runtime_error("DdsBus: cannot create participant on domain " + std::to_string(options.domain_id) +

@@ -20,6 +20,16 @@
 
 namespace hpp {
 
+// Which transports a participant uses (issue #15). kProfile: those of the XML profile (shared
+// memory and UDPv4: shared memory between processes of one host, UDP to other hosts). kShm:
+// shared memory only (one host; discovery over shared memory too). kUdp: UDPv4 only (across
+// hosts, or to measure UDP on one host). kBoth: shared memory and UDPv4, like the profile. The
+// descriptors keep the profile's settings (segment size, queue capacity).
+enum class DdsTransport { kProfile, kShm, kUdp, kBoth };
+
+// "shm", "udp", "both" (throws std::invalid_argument naming them for anything else).
+DdsTransport ParseDdsTransport(const std::string& name);
+
 struct DdsBusOptions {
   int domain_id = 0;                    // 0..232, see dds/domain_id.h
   std::string participant_name = "hpp_node";
@@ -35,6 +45,7 @@ struct DdsBusOptions {
   // reader the permissions do not grant cannot be created (the constructor of the endpoint
   // throws). Empty: no security.
   DdsSecurityFiles security;
+  DdsTransport transport = DdsTransport::kProfile;
 
   void Validate() const;
 };

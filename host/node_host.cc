@@ -291,6 +291,9 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
                                           "as JSON to this file at the end");
   std::string keystore, identity;
   app.add_option("--secure", keystore, "DDS Security: keystore made by hpp_security init (dds/security_files.h)");
+  std::string transport;
+  app.add_option("--transport", transport, "DDS transports: shm, udp or both (default: the QoS profile's, both)")
+      ->check(CLI::IsMember({"shm", "udp", "both"}));
   app.add_option("--identity", identity, "with --secure: this node's identity in the keystore (its node name)");
   if (spec.add_options) spec.add_options(app);
   try {
@@ -323,6 +326,7 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
     opts.participant_id = participant_id;
     if (keystore.empty() != identity.empty()) throw std::invalid_argument("--secure and --identity go together");
     if (!keystore.empty()) opts.security = KeystoreIdentity(keystore, identity);
+    if (!transport.empty()) opts.transport = ParseDdsTransport(transport);
     bus = std::make_unique<DdsBus>(MakeBusConfig(*sc), opts);
     if (!record_shard.empty()) {
       shard = std::make_unique<ShardWriter>(record_shard, progress_file);

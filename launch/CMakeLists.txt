@@ -2,7 +2,7 @@
 # scenario files of the product (*.yaml in this folder and in studies/).
 include(${CMAKE_CURRENT_SOURCE_DIR}/supervisor.cmake)
 
-add_library(hpp_record STATIC node_stats.cc record_file.cc recorder.cc run_summary.cc)
+add_library(hpp_record STATIC node_stats.cc record_file.cc recorder.cc record_merge.cc run_summary.cc)
 target_include_directories(hpp_record PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hpp_record PUBLIC hpp_host nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB hpp_warnings)
 
@@ -14,9 +14,16 @@ add_library(hpp_study STATIC run_folder.cc study.cc study_runner.cc unplanned_fa
 target_link_libraries(hpp_study PUBLIC hpp_record hpp_supervisor PRIVATE hpp_warnings)
 target_compile_definitions(hpp_study PRIVATE HPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# Split runs over hosts (issue #15): node selection, run id, and hpp_merge for the record.
+add_library(hpp_split STATIC node_selection.cc)
+target_include_directories(hpp_split PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hpp_split PUBLIC hpp_host PRIVATE hpp_warnings)
+add_executable(hpp_merge merge_main.cc)
+target_link_libraries(hpp_merge PRIVATE hpp_split hpp_record CLI11::CLI11 spdlog::spdlog hpp_warnings)
+
 add_executable(hpp_launch launch_main.cc)
-target_link_libraries(hpp_launch PRIVATE hpp_inprocess hpp_study hpp_supervisor hpp_dds hpp_security CLI11::CLI11
-                      hpp_warnings)
+target_link_libraries(hpp_launch PRIVATE hpp_inprocess hpp_study hpp_supervisor hpp_dds hpp_security hpp_split
+                      CLI11::CLI11 hpp_warnings)
 target_compile_definitions(hpp_launch PRIVATE HPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The live view (issue #14): hpp_launch --view and hpp_view serve launch/view_page/ (embedded at

@@ -29,7 +29,9 @@
 #include "launch/inprocess_run.h"
 #include "launch/live_view.h"
 #include "launch/recorder.h"
+#include "launch/node_selection.h"
 #include "launch/node_stats.h"
+#include "launch/record_merge.h"
 #include "launch/process_supervisor.h"
 #include "launch/progress.h"
 #include "launch/run_folder.h"
@@ -86,41 +88,6 @@ std::string LastErrorLine(const std::string& log_path) {
   }
   if (found.size() > 300) found = found.substr(0, 300) + "...";
   return found;
-}
-
-// Merges the record shards of every node process (host/record_shard.h) into the record and
-// computes summary.json's metrics. Runs after the nodes ended, also after a failure or a stop:
-// the record then holds every sample flushed up to that point and says what misses.
-nlohmann::json MergeRecord(const hpp::Scenario& sc, const std::string& out_dir) {
-  const fs::path shard_dir = fs::path(out_dir) / "record" / "shards";
-  hpp::Recorder rec(sc);
-  nlohmann::json shards = nlohmann::json::array();
-  std::vector<fs::path> files;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(shard_dir, ec)) {
-    if (e.path().extension() == ".shard") files.push_back(e.path());
-  }
-  std::sort(files.begin(), files.end());
-  bool shard_trouble = false;
-  for (const auto& f : files) {
-    const hpp::ShardReadResult r = hpp::ReadShard(f.string(), rec);
-    nlohmann::json j = {{"file", f.filename().string()}, {"samples", r.samples}, {"truncated_bytes", r.truncated_bytes}};
-    if (!r.error.empty()) j["error"] = r.error;
-    if (!r.error.empty() || r.truncated_bytes > 0) {
-      shard_trouble = true;
-      spdlog::warn("record shard {}: {} samples{}{}", f.string(), r.samples,
-                   r.truncated_bytes ? ", truncated last entry (" + std::to_string(r.truncated_bytes) + " bytes)" : "",
-                   r.error.empty() ? "" : ", " + r.error);
-    }
-    shards.push_back(j);
-  }
-  const hpp::RecordManifest manifest = rec.Write(out_dir);
-  nlohmann::json summary = hpp::SummarizeRecord(sc, rec, manifest);
-  summary["record_shards"] = shards;
-  if (!shard_trouble && manifest.complete) fs::remove_all(shard_dir, ec);  // the CSVs hold it all now
-  spdlog::info("record: {} samples from {} shard(s), complete: {}, lost: {}", rec.total_samples(), files.size(),
-               manifest.complete, manifest.lost_samples);
-  return summary;
 }
 
 // Highest stamp the grid has sent (its --progress-file), in seconds; `last` if unreadable.
@@ -215,10 +182,11 @@ constexpr std::chrono::milliseconds kSecureStartGap{1000};
 MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& scenario_file,
                                     const std::string& out_dir, const std::string& bin_dir, int domain,
                                     const std::string& discovery_mode, const std::string& keystore,
-                                    hpp::ProgressBar& progress) {
+                                    const hpp::LaunchPlacement& placement, hpp::ProgressBar& progress) {
   using namespace std::chrono_literals;
   MultiProcessOutcome outcome;
-  const std::string partition = "hpp-run-" + std::to_string(::getpid());
+  const std::string partition =
+      placement.partition.empty() ? "hpp-run-" + std::to_string(::getpid()) : placement.partition;
   const std::string logs = out_dir + "/logs";
   fs::create_directories(logs);
   auto spec = [&](const std::string& name, const std::string& exe, std::vector<std::string> extra) {
@@ -226,6 +194,7 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
     s.name = name;
     s.argv = {bin_dir + "/" + exe, "--scenario", scenario_file, "--domain", std::to_string(domain), "--partition",
               partition};
+    if (placement.transport != "both") s.argv.insert(s.argv.end(), {"--transport", placement.transport});
     s.argv.insert(s.argv.end(), extra.begin(), extra.end());
     s.log_path = logs + "/" + name + ".log";
     return s;
@@ -242,9 +211,26 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
   for (const auto& a : sc.Assets()) {
     specs.push_back(spec(a.name, "asset_node", {"--id", std::to_string(a.id), "--kind", hpp::ToString(a.kind)}));
   }
+  // A split run (--nodes) starts only its own nodes; without the grid, the run's time comes from
+  // the progress files of its own nodes (launch/node_selection.h).
+  std::vector<std::string> local_progress;
+  if (placement.split) {
+    std::erase_if(specs, [&](const hpp::ProcessSpec& s) { return !placement.Runs(s.name); });
+    if (!placement.Runs("grid")) {
+      for (auto& s : specs) {
+        local_progress.push_back(logs + "/" + s.name + ".progress");
+        s.argv.insert(s.argv.end(), {"--progress-file", local_progress.back()});
+      }
+    }
+  }
   // A secured run uses simple discovery: the discovery server would need an identity of its own.
-  const bool use_server = keystore.empty() && (discovery_mode == "on" ||
-                                               (discovery_mode == "auto" && specs.size() > kDiscoveryServerAbove));
+  // A split run uses a server only when given its address (one on loopback serves one host).
+  const bool use_server = keystore.empty() && !placement.split &&
+                          (discovery_mode == "on" || (discovery_mode == "auto" && specs.size() > kDiscoveryServerAbove));
+  if (!placement.discovery_address.empty()) {
+    spdlog::info("discovery server at {} (started elsewhere)", placement.discovery_address);
+    for (auto& s : specs) s.env.emplace_back("ROS_DISCOVERY_SERVER", placement.discovery_address);
+  }
   if (!keystore.empty()) {
     for (auto& s : specs) s.argv.insert(s.argv.end(), {"--secure", keystore, "--identity", s.name});
   }
@@ -278,12 +264,14 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
     bool done = false;
   };
   std::vector<PendingFault> faults;
-  for (const auto& f : sc.process_faults) faults.push_back({f, false});
+  for (const auto& f : sc.process_faults) {
+    if (placement.Runs(process_name.at(f.node_id))) faults.push_back({f, false});  // split: our own nodes only
+  }
   std::map<std::string, std::chrono::steady_clock::time_point> reaped_kill;  // name -> when its kill was reaped
   std::map<std::string, std::chrono::steady_clock::time_point> kill_due;     // name -> when its kill time came
   const bool lockstep = sc.timing.mode == hpp::TimeModeSpec::kLockstep;
   std::size_t expected_exits = specs.size();
-  for (const auto& f : sc.process_faults) expected_exits += f.kind == hpp::ProcessFault::Kind::kRestart ? 1 : 0;
+  for (const auto& pf : faults) expected_exits += pf.fault.kind == hpp::ProcessFault::Kind::kRestart ? 1 : 0;
 
   for (const auto& f : sc.process_faults) {
     if (f.kind != hpp::ProcessFault::Kind::kKill) continue;
@@ -489,6 +477,11 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
     }
     // End watchdog: nobody may keep the run from ending (kEndGrace).
     if (!grid_done && fs::exists(logs + "/grid.stats.json")) grid_done = std::chrono::steady_clock::now();
+    if (!grid_done && !local_progress.empty()) {  // split, without the grid: the first own node that ended
+      for (const auto& s : specs) {
+        if (fs::exists(logs + "/" + s.name + ".stats.json")) grid_done = std::chrono::steady_clock::now();
+      }
+    }
     // A peer that died never acknowledges: with one, the others need not wait long.
     const auto end_grace = dead_unplanned.empty() ? kEndGrace : kEndGraceAfterDeath;
     if (grid_done && std::chrono::steady_clock::now() - *grid_done > end_grace) {
@@ -508,6 +501,7 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
       }
     }
     sim_t = ReadProgress(progress_file, sim_t);
+    for (const auto& f : local_progress) sim_t = ReadProgress(f, sim_t);
     progress.Update(sim_t, WallSeconds(t0));
     std::this_thread::sleep_for(100ms);
   }
@@ -558,9 +552,23 @@ int main(int argc, char** argv) {
                "replace the earlier run or study in --out (without it such a folder is refused)");
   std::string discovery_mode = "auto";
   app.add_option("--discovery-server", discovery_mode,
-                 "DDS discovery through a Fast DDS discovery server on loopback: on, off, or auto (on above 20 "
-                 "node processes)")
-      ->check(CLI::IsMember({"auto", "on", "off"}));
+                 "DDS discovery through a Fast DDS discovery server: on (started by the launcher on loopback), off, "
+                 "auto (on above 20 node processes, off in a split run), or IPV4:PORT of a server started elsewhere "
+                 "(fast-discovery-server -i 0 -l IPV4 -p PORT)")
+      ->type_name("on|off|auto|IPV4:PORT");
+  std::string run_id, node_selection, transport = "both";
+  app.add_option("--run-id", run_id,
+                 "join the run named ID: its DDS domain (FNV-1a of ID mod 233, unless --domain) and partition "
+                 "(hpp-run-ID) come from the ID, so launchers on several hosts with the same scenario and ID form "
+                 "one run");
+  app.add_option("--nodes", node_selection,
+                 "with --run-id: start only these nodes, comma separated names or globs (grid, hppc, WPP, SPP, ESS, "
+                 "wt01, ...; e.g. 'grid,hppc' here, 'wpp,wt*' on another host)")
+      ->type_name("SELECTION");
+  app.add_option("--transport", transport,
+                 "DDS transports of the nodes: shm (shared memory only, one host), udp (UDPv4 only), both "
+                 "(shared memory between processes of a host, UDP to other hosts; the default)")
+      ->check(CLI::IsMember({"shm", "udp", "both"}));
   std::string keystore;
   app.add_option("--secure", keystore,
                  "DDS Security: run every node with its identity from this keystore (made by hpp_security init "
@@ -612,6 +620,9 @@ int main(int argc, char** argv) {
   try {
     const bool is_study = hpp::IsStudyFile(scenario_path);
     if (is_study || !sweeps.empty()) {
+      if (!run_id.empty() || !node_selection.empty()) {
+        throw std::runtime_error("--run-id and --nodes name one run: not with a study or a sweep");
+      }
       if (view_opt->count() > 0) {
         throw std::runtime_error("--view watches one run: open a case with hpp_view RUN/cases/<case> once it is done");
       }
@@ -643,6 +654,7 @@ int main(int argc, char** argv) {
   if (realtime) overrides.push_back("time.mode=realtime");
   if (speed) overrides.push_back("time.speed=" + std::to_string(*speed));
   std::optional<hpp::Scenario> sc;
+  hpp::LaunchPlacement placement;  // split runs: launch/node_selection.h
   try {
     sc.emplace(hpp::LoadScenario(scenario_path, overrides));
     if (inprocess && sc->timing.mode == hpp::TimeModeSpec::kRealTime) {
@@ -661,6 +673,42 @@ int main(int argc, char** argv) {
       keystore = fs::absolute(keystore).string();
       hpp::CheckKeystore(keystore, hpp::TopicGrants(*sc));
     }
+    hpp::CheckDiscoveryServerArg(discovery_mode);
+    if (inprocess && (!run_id.empty() || !node_selection.empty() || transport != "both" || hpp::IsDiscoveryAddress(discovery_mode))) {
+      throw hpp::ConfigError("--inprocess runs every node in this process: --run-id, --nodes, --transport and a "
+                             "discovery server address are for DDS runs");
+    }
+    if (!node_selection.empty() && run_id.empty()) {
+      throw hpp::ConfigError("--nodes needs --run-id ID: the launchers of a split run find each other by the run id");
+    }
+    if (!node_selection.empty()) {
+      if (view_opt->count() > 0) throw hpp::ConfigError("--view needs every node's record shard: not with --nodes");
+      if (discovery_mode == "on") {
+        throw hpp::ConfigError("--nodes with --discovery-server on: a server on this host's loopback serves no other "
+                               "host; give IPV4:PORT of a server every host reaches, or off");
+      }
+    }
+    if (transport == "shm" && (discovery_mode == "on" || hpp::IsDiscoveryAddress(discovery_mode))) {
+      throw hpp::ConfigError("--transport shm: the discovery server speaks UDP; use --transport both or udp with it");
+    }
+    if (transport == "shm" && !node_selection.empty()) {
+      throw hpp::ConfigError("--transport shm with --nodes: shared memory does not cross hosts; use udp or both");
+    }
+    if (!run_id.empty()) {
+      const hpp::RunIdentity id = hpp::DeriveRunIdentity(run_id, domain);
+      domain = id.domain_id;
+      placement.partition = id.partition;
+    }
+    if (!node_selection.empty()) {
+      const std::vector<std::string> all = hpp::LauncherNodeNames(*sc);
+      placement.local = hpp::SelectNodes(node_selection, all);
+      placement.split = placement.local.size() < all.size();
+      for (const auto& n : all) {
+        if (std::find(placement.local.begin(), placement.local.end(), n) == placement.local.end()) placement.remote.push_back(n);
+      }
+    }
+    placement.transport = transport;
+    if (hpp::IsDiscoveryAddress(discovery_mode)) placement.discovery_address = discovery_mode;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hpp_launch: %s\n", e.what());
     return 2;
@@ -720,13 +768,20 @@ int main(int argc, char** argv) {
   } else {
     const int d = domain ? *domain : static_cast<int>(1 + ::getpid() % hpp::kMaxDomainId);
     if (view) view->TailShards(out_dir + "/record/shards");
-    MultiProcessOutcome outcome = RunMultiProcess(*sc, resolved, out_dir, BinDir(argv[0]), d, discovery_mode, keystore, progress);
+    MultiProcessOutcome outcome = RunMultiProcess(*sc, resolved, out_dir, BinDir(argv[0]), d, discovery_mode, keystore, placement, progress);
     std::vector<hpp::UnplannedFault> unplanned = outcome.unplanned;
     // Lockstep: an unplanned death becomes a scenario kill and the run starts again
     // (launch/unplanned_faults.h); the attempts' logs are kept under attempts/<n>/.
     int replays = 0;
     std::string replay_notes;
     std::map<std::string, int> restarts_of;  // supervision.restart: on_crash, per node
+    // A split run cannot replay: the other hosts' launchers would not start again.
+    if (outcome.replay && placement.split) {
+      outcome.ok = false;
+      outcome.failure = "unplanned fault of '" + outcome.unplanned.back().node +
+                        "' in a split run (--nodes): a lockstep replay needs every node under one launcher";
+      outcome.replay = false;
+    }
     while (outcome.replay && replays < kMaxReplays && !hpp::StopRequested()) {
       ++replays;
       const hpp::UnplannedFault f = outcome.unplanned.back();
@@ -757,7 +812,7 @@ int main(int argc, char** argv) {
       }
       spdlog::warn("replay {}: running again with a kill of '{}' at {}", replays, f.node, f.died_at->ToString());
       if (view_state) view_state->AddMarker(f.died_at->seconds(), "unplanned: " + f.node + " died (" + f.how + "), replayed");
-      outcome = RunMultiProcess(*sc, resolved, out_dir, BinDir(argv[0]), d, discovery_mode, keystore, progress);
+      outcome = RunMultiProcess(*sc, resolved, out_dir, BinDir(argv[0]), d, discovery_mode, keystore, placement, progress);
       unplanned.insert(unplanned.end(), outcome.unplanned.begin(), outcome.unplanned.end());
     }
     if (outcome.replay && outcome.ok) {
@@ -785,7 +840,14 @@ int main(int argc, char** argv) {
     failure = outcome.failure;
     if (view) view->EndOfRun();  // its last read of the shards, before the merge removes them
     try {
-      summary = MergeRecord(*sc, out_dir);
+      if (placement.split && !placement.Runs("grid")) {
+        // The record is merged where the grid runs (hpp_merge): this host keeps its shards.
+        summary = nlohmann::json::object();
+      } else {
+        const std::vector<std::string> elsewhere = hpp::NodesWithoutShard(placement.remote, {out_dir + "/record/shards"});
+        summary = hpp::MergeRecordShards(*sc, out_dir);
+        if (placement.split) summary["shards_elsewhere"] = elsewhere;
+      }
     } catch (const std::exception& e) {
       summary = nlohmann::json::object();
       summary["record_error"] = e.what();
@@ -799,6 +861,12 @@ int main(int argc, char** argv) {
     summary["lockstep_replays"] = replays;
     summary["stopped_after_end"] = outcome.stopped_after_end;
     summary["domain_id"] = d;
+    summary["transport"] = placement.transport;
+    if (!run_id.empty()) {
+      summary["run_id"] = run_id;
+      summary["partition"] = placement.partition;
+    }
+    if (placement.split) summary["split"] = {{"nodes_here", placement.local}, {"nodes_elsewhere", placement.remote}};
     summary["secure"] = !keystore.empty();
     hpp::AddToSummary(summary, hpp::MergeNodeStatsFiles(outcome.stats_files));
     // Killed processes leave their shared-memory files behind: remove every zombie now.
@@ -825,7 +893,7 @@ int main(int argc, char** argv) {
   if (!summary.contains("complete")) summary["complete"] = false;
   hpp::WriteJson(out_dir + "/summary.json", summary);
   if (view) view->Finish(summary);
-  if (!no_plots) RunPlots(out_dir);
+  if (!no_plots && !placement.split) RunPlots(out_dir);  // split: hpp_merge has the whole record
 
   const bool complete = summary["complete"].get<bool>();
   std::printf("run folder: %s\n", out_dir.c_str());
@@ -841,7 +909,15 @@ int main(int argc, char** argv) {
                  hpp::StopRequested() ? "stopped" : "failed", failure.c_str());
     return hpp::StopRequested() ? 128 + hpp::StopSignal() : 3;
   }
-  if (!complete) {
+  if (placement.split) {
+    // This launcher answers for its own nodes; the record is complete only once hpp_merge has
+    // the shards of every host.
+    std::fprintf(stderr,
+                 "hpp_launch: split run '%s': %zu node(s) here, %zu elsewhere; the record is merged on the grid's "
+                 "host: copy the other hosts' run folders there and run hpp_merge %s OTHER_RUN_DIR...\n",
+                 run_id.c_str(), placement.local.size(), placement.remote.size(),
+                 placement.Runs("grid") ? out_dir.c_str() : "GRID_RUN_DIR");
+  } else if (!complete) {
     std::fprintf(stderr, "hpp_launch: the record is incomplete (see summary.json 'record')\n");
     return 4;
   }

@@ -37,3 +37,6 @@ hpp_add_gtest(recorder_file_test SOURCES recorder_file_test.cc LIBS hpp_record Z
 
 # The live view's state and the shard tail that feeds it over DDS (issue #14).
 hpp_add_gtest(live_state_test SOURCES live_state_test.cc LIBS hpp_live_view GTest::gmock)
+
+# Split runs over hosts (issue #15): node selection, run id -> domain and partition.
+hpp_add_gtest(node_selection_test SOURCES node_selection_test.cc LIBS hpp_split GTest::gmock)
