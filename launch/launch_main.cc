@@ -561,7 +561,7 @@ int main(int argc, char** argv) {
                  "join the run named ID: its DDS domain (FNV-1a of ID mod 233, unless --domain) and partition "
                  "(hpp-run-ID) come from the ID, so launchers on several hosts with the same scenario and ID form "
                  "one run");
-  app.add_option("--nodes", node_selection,
+  CLI::Option* nodes_opt = app.add_option("--nodes", node_selection,
                  "with --run-id: start only these nodes, comma separated names or globs (grid, hppc, WPP, SPP, ESS, "
                  "wt01, ...; e.g. 'grid,hppc' here, 'wpp,wt*' on another host)")
       ->type_name("SELECTION");
@@ -620,7 +620,7 @@ int main(int argc, char** argv) {
   try {
     const bool is_study = hpp::IsStudyFile(scenario_path);
     if (is_study || !sweeps.empty()) {
-      if (!run_id.empty() || !node_selection.empty()) {
+      if (!run_id.empty() || nodes_opt->count() > 0) {
         throw std::runtime_error("--run-id and --nodes name one run: not with a study or a sweep");
       }
       if (view_opt->count() > 0) {
@@ -674,14 +674,15 @@ int main(int argc, char** argv) {
       hpp::CheckKeystore(keystore, hpp::TopicGrants(*sc));
     }
     hpp::CheckDiscoveryServerArg(discovery_mode);
-    if (inprocess && (!run_id.empty() || !node_selection.empty() || transport != "both" || hpp::IsDiscoveryAddress(discovery_mode))) {
+    const bool nodes_given = nodes_opt->count() > 0;
+    if (inprocess && (!run_id.empty() || nodes_given || transport != "both" || hpp::IsDiscoveryAddress(discovery_mode))) {
       throw hpp::ConfigError("--inprocess runs every node in this process: --run-id, --nodes, --transport and a "
                              "discovery server address are for DDS runs");
     }
-    if (!node_selection.empty() && run_id.empty()) {
+    if (nodes_given && run_id.empty()) {
       throw hpp::ConfigError("--nodes needs --run-id ID: the launchers of a split run find each other by the run id");
     }
-    if (!node_selection.empty()) {
+    if (nodes_given) {
       if (view_opt->count() > 0) throw hpp::ConfigError("--view needs every node's record shard: not with --nodes");
       if (discovery_mode == "on") {
         throw hpp::ConfigError("--nodes with --discovery-server on: a server on this host's loopback serves no other "
@@ -691,7 +692,7 @@ int main(int argc, char** argv) {
     if (transport == "shm" && (discovery_mode == "on" || hpp::IsDiscoveryAddress(discovery_mode))) {
       throw hpp::ConfigError("--transport shm: the discovery server speaks UDP; use --transport both or udp with it");
     }
-    if (transport == "shm" && !node_selection.empty()) {
+    if (transport == "shm" && nodes_given) {
       throw hpp::ConfigError("--transport shm with --nodes: shared memory does not cross hosts; use udp or both");
     }
     if (!run_id.empty()) {
@@ -699,7 +700,7 @@ int main(int argc, char** argv) {
       domain = id.domain_id;
       placement.partition = id.partition;
     }
-    if (!node_selection.empty()) {
+    if (nodes_given) {
       const std::vector<std::string> all = hpp::LauncherNodeNames(*sc);
       placement.local = hpp::SelectNodes(node_selection, all);
       placement.split = placement.local.size() < all.size();
