@@ -76,9 +76,26 @@ int main(int argc, char** argv) {
     for (auto it = old.begin(); it != old.end(); ++it) {
       if (!summary.contains(it.key())) summary[it.key()] = it.value();
     }
+    // What the other launchers did with their own nodes (processes, kills, restarts, faults).
+    for (const auto& o : others) {
+      std::ifstream in(o + "/summary.json");
+      if (!in) {
+        spdlog::warn("{}/summary.json missing: that launcher's processes and faults are not listed", o);
+        continue;
+      }
+      const nlohmann::json theirs = nlohmann::json::parse(in);
+      for (const char* key : {"processes", "process_faults_executed", "shutdown_aborts", "unplanned_faults",
+                              "stopped_after_end"}) {
+        if (!theirs.contains(key) || !theirs[key].is_array()) continue;
+        if (!summary.contains(key) || !summary[key].is_array()) summary[key] = nlohmann::json::array();
+        for (const auto& e : theirs[key]) summary[key].push_back(e);
+      }
+      if (theirs.contains("failure")) summary["failure_elsewhere"][o] = theirs["failure"];
+    }
     summary["shards_elsewhere"] = missing;
     summary["merged_from"] = others;
-    if (old.contains("failure")) summary["complete"] = false;  // the grid host's launcher failed
+    // A launcher that failed (its own nodes) makes the run fail, whatever the shards hold.
+    if (old.contains("failure") || summary.contains("failure_elsewhere")) summary["complete"] = false;
     hpp::WriteJson(run_dir + "/summary.json", summary);
     const bool complete = summary.value("complete", false);
     std::printf("hpp_merge: %s: record %s (%zu folder(s), nodes without a shard: %zu)\n", run_dir.c_str(),

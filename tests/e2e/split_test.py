@@ -125,8 +125,10 @@ def case_transport(args):
         expect(diffs == [], f"{transport}: record equal to the in-process one ({diffs[:3]})")
 
 
-def split_run(args, pair, name, domain, extra=(), events=()):
-    """Launchers in both namespaces, one run id; returns (run folder a, run folder b)."""
+def split_run(args, pair, name, domain, extra=(), events=(), realtime=False):
+    """Launchers in both namespaces, one run id; returns (run folder a, run folder b). In real
+    time a launcher may end with 4 when samples never reached a consumer (UDP on a loaded
+    machine): the record of what was sent is still complete, and the count is printed."""
     outs = {s: os.path.join(args.work, f"{name}_{s}") for s in "ab"}
     sel = {"a": HOST_A, "b": HOST_B}
     procs = {}
@@ -144,8 +146,13 @@ def split_run(args, pair, name, domain, extra=(), events=()):
                 p.kill()
             raise AssertionError(f"{name}: launcher {s} did not end within 600 s")
     for s in "ab":
-        expect(procs[s].returncode == 0, f"{name}: launcher in namespace {s} exit 0 (got {procs[s].returncode}; "
-                                         f"{logs[s][-600:] if procs[s].returncode else 'ok'})")
+        rc = procs[s].returncode
+        missed_only = realtime and rc == 4 and "never reached a consumer" in logs[s] and "incomplete" not in logs[s]
+        if missed_only:
+            print(f"note: {name}: launcher {s}: {rt.summary(outs[s])['missed_in_transport']['total']} sample(s) "
+                  f"missed in transport (real time, load average {os.getloadavg()[0]:.1f})")
+        expect(rc == 0 or missed_only, f"{name}: launcher in namespace {s} exit 0 (or 4 for samples missed in real time; got {rc}; "
+                                       f"{logs[s][-600:] if rc and not missed_only else 'ok'})")
         expect("split run" in logs[s], f"{name}: launcher {s} says where the record is merged")
         rx = pair.rx_bytes(s) - rx0[s]
         expect(rx > 1_000_000, f"{name}: namespace {s} received {rx / 1e6:.1f} MB over the veth pair")
@@ -157,7 +164,8 @@ def merge(args, a, b):
     expect(s["split"]["nodes_here"][0] == "grid" and len(s["shards_elsewhere"]) == 7,
            f"before the merge the grid's summary lists the 7 nodes whose shards are elsewhere ({s['shards_elsewhere']})")
     expect(not s["complete"], "before the merge the grid host's record is not complete")
-    p = run([os.path.join(args.bin, "hpp_merge"), a, b])
+    p = subprocess.run([os.path.join(args.bin, "hpp_merge"), a, b], capture_output=True, text=True, timeout=300)
+    expect(p.returncode == 0, f"hpp_merge exit 0 (got {p.returncode}: {p.stderr[-400:]})")
     print(p.stdout.strip())
     s = rt.summary(a)
     expect(s["complete"] and s["lost_samples"] == 0 and s["shards_elsewhere"] == [],
@@ -212,7 +220,7 @@ def case_netns_realtime(args):
             time.sleep(1)
             a, b = split_run(args, pair, "realtime", 227,
                              extra=["--realtime", "--set", "duration_s=30", "--discovery-server",
-                                    f"{netns_tools.ADDRESSES['a']}:{port}"])
+                                    f"{netns_tools.ADDRESSES['a']}:{port}"], realtime=True)
         finally:
             server.terminate()
             server.communicate(timeout=20)
