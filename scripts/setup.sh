@@ -11,6 +11,7 @@ packages=(
   libeigen3-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev zlib1g-dev libcpp-httplib-dev
   openssl
+  iproute2  # ip netns, veth and ss: the two-namespace split-run tests (issue #15)
   chromium  # libcpp-httplib-dev and chromium: the live view (issue #14) and its browser test
   python3-matplotlib python3-numpy
 )

@@ -62,3 +62,15 @@ foreach(case keystore outsider foreign identical)
   set_tests_properties(e2e.security_${case} PROPERTIES LABELS e2e TIMEOUT 900)
 endforeach()
 set_tests_properties(e2e.security_outsider e2e.security_foreign e2e.security_identical PROPERTIES RUN_SERIAL TRUE)
+# A run split over hosts (issue #15): refused combinations, --transport udp/shm, and two network
+# namespaces joined by a veth pair (UDP only; lockstep record = in process, a restart on the
+# host without the grid, real time with a discovery server given by address). The namespace
+# cases need root and exit 77 (skipped) with a message where namespaces cannot be made.
+foreach(case bad_input transport netns_lockstep netns_restart netns_realtime)
+  add_test(NAME e2e.split_${case}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/split_test.py --bin ${CMAKE_BINARY_DIR}/bin
+                   --launch ${PROJECT_SOURCE_DIR}/launch --work ${CMAKE_CURRENT_BINARY_DIR}/work --case ${case})
+  set_tests_properties(e2e.split_${case} PROPERTIES LABELS e2e TIMEOUT 900 SKIP_RETURN_CODE 77)
+endforeach()
+set_tests_properties(e2e.split_transport e2e.split_netns_lockstep e2e.split_netns_restart e2e.split_netns_realtime
+                     PROPERTIES RUN_SERIAL TRUE)
