@@ -692,6 +692,9 @@ int main(int argc, char** argv) {
     if (transport == "shm" && (discovery_mode == "on" || hpp::IsDiscoveryAddress(discovery_mode))) {
       throw hpp::ConfigError("--transport shm: the discovery server speaks UDP; use --transport both or udp with it");
     }
+    if (!keystore.empty() && hpp::IsDiscoveryAddress(discovery_mode)) {
+      throw hpp::ConfigError("--secure runs with simple discovery: drop --discovery-server " + discovery_mode);
+    }
     if (transport == "shm" && nodes_given) {
       throw hpp::ConfigError("--transport shm with --nodes: shared memory does not cross hosts; use udp or both");
     }
