@@ -50,7 +50,7 @@ def split(bin_dir, scenario, work, duration, domain):
                                                           "--transport", "udp", "--domain", str(domain)])),
                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) for s in "ab"}
         rcs = [procs[s].wait() for s in "ab"]
-    m = subprocess.run([os.path.join(bin_dir, "hpp_merge"), outs["a"], outs["b"]], capture_output=True, text=True)
+    m = subprocess.run([os.path.join(bin_dir, "hpp_merge"), "--no-plots", outs["a"], outs["b"]], capture_output=True, text=True)
     return outs["a"], max(rcs + [m.returncode])
 
 

@@ -20,6 +20,7 @@ target_include_directories(hpp_split PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hpp_split PUBLIC hpp_host PRIVATE hpp_warnings)
 add_executable(hpp_merge merge_main.cc)
 target_link_libraries(hpp_merge PRIVATE hpp_split hpp_record CLI11::CLI11 spdlog::spdlog hpp_warnings)
+target_compile_definitions(hpp_merge PRIVATE HPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(hpp_launch launch_main.cc)
 target_link_libraries(hpp_launch PRIVATE hpp_inprocess hpp_study hpp_supervisor hpp_dds hpp_security hpp_split

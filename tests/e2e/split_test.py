@@ -164,7 +164,7 @@ def merge(args, a, b):
     expect(s["split"]["nodes_here"][0] == "grid" and len(s["shards_elsewhere"]) == 7,
            f"before the merge the grid's summary lists the 7 nodes whose shards are elsewhere ({s['shards_elsewhere']})")
     expect(not s["complete"], "before the merge the grid host's record is not complete")
-    p = subprocess.run([os.path.join(args.bin, "hpp_merge"), a, b], capture_output=True, text=True, timeout=300)
+    p = subprocess.run([os.path.join(args.bin, "hpp_merge"), "--no-plots", a, b], capture_output=True, text=True, timeout=300)
     expect(p.returncode == 0, f"hpp_merge exit 0 (got {p.returncode}: {p.stderr[-400:]})")
     print(p.stdout.strip())
     s = rt.summary(a)
