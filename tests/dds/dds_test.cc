@@ -120,6 +120,47 @@ TEST(QosProfiles, ADeadlineMissIsCountedForAStaleInputInRealTimeMode) {
   EXPECT_EQ(r->arrived_count(), 1u);
 }
 
+// --transport (issue #15): participants with only shared memory and only UDP have no transport
+// in common and never discover each other; two UDP-only participants do, and samples flow.
+TEST(Transports, OnlyParticipantsWithACommonTransportMatch) {
+  EXPECT_EQ(ParseDdsTransport("shm"), DdsTransport::kShm);
+  EXPECT_EQ(ParseDdsTransport("udp"), DdsTransport::kUdp);
+  EXPECT_EQ(ParseDdsTransport("both"), DdsTransport::kBoth);
+  EXPECT_THAT([] { ParseDdsTransport("tcp"); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("shm, udp or both")));
+  DdsBusOptions opt;
+  opt.domain_id = 155;
+  opt.partitions.push_back(UniquePartition("transports"));
+  BusConfig config;
+  config.mode = TimeMode::kRealTime;
+  EndpointOptions o;
+  o.qos_profile = "hpp_measurement";
+  o.min_matched = 1;
+  opt.transport = DdsTransport::kUdp;
+  opt.participant_name = "udp_writer";
+  DdsBus writer_bus(config, opt);
+  auto w = writer_bus.CreateWriter<msg::AssetMeasurement>(kTopicAssetMeasurement, o);
+  {
+    opt.transport = DdsTransport::kShm;
+    opt.participant_name = "shm_reader";
+    DdsBus shm_bus(config, opt);
+    auto r = shm_bus.CreateReader<msg::AssetMeasurement>(kTopicAssetMeasurement, "asset->plant", o);
+    EXPECT_FALSE(shm_bus.WaitForMatched(3s)) << "a shared-memory-only reader must not reach a UDP-only writer";
+  }
+  opt.transport = DdsTransport::kUdp;
+  opt.participant_name = "udp_reader";
+  DdsBus udp_bus(config, opt);
+  auto r = udp_bus.CreateReader<msg::AssetMeasurement>(kTopicAssetMeasurement, "asset->plant", o);
+  ASSERT_TRUE(udp_bus.WaitForMatched(10s));
+  ASSERT_TRUE(writer_bus.WaitForMatched(10s));
+  msg::AssetMeasurement m;
+  m.id(3);
+  w.Write(m, kZeroTime);
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  while (r->arrived_count() == 0 && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(5ms);
+  EXPECT_EQ(r->arrived_count(), 1u);
+}
+
 TEST(KeyFilter, AFilteredReaderOverDdsDeliversOnlyItsKeys) {
   DdsBusOptions opt;
   opt.domain_id = 154;
