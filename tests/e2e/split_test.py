@@ -184,9 +184,8 @@ def with_pair(f):
 
 
 def case_netns_lockstep(args):
-    ref = reference(args)
-
     def body(pair):
+        ref = reference(args)
         a, b = split_run(args, pair, "lockstep", 225)
         merge(args, a, b)
         diffs = rt.compare_records(a, ref)
@@ -196,9 +195,8 @@ def case_netns_lockstep(args):
 
 def case_netns_restart(args):
     events = ("{at_s: 12, kind: kill, node: wt02}", "{at_s: 25, kind: restart, node: wt02}")
-    ref = reference(args, events)
-
     def body(pair):
+        ref = reference(args, events)
         a, b = split_run(args, pair, "restart", 226, events=events)
         sb = rt.summary(b)
         kinds = [(f["kind"], f["node"]) for f in sb["process_faults_executed"]]
