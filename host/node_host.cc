@@ -292,6 +292,9 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
                                           "as JSON to this file at the end");
   std::string keystore, identity;
   app.add_option("--secure", keystore, "DDS Security: keystore made by hpp_security init (dds/security_files.h)");
+  std::string transport;
+  app.add_option("--transport", transport, "DDS transports: shm, udp or both (default: the QoS profile's, both)")
+      ->check(CLI::IsMember({"shm", "udp", "both"}));
   app.add_option("--identity", identity, "with --secure: this node's identity in the keystore (its node name)");
   int rt_priority = 0;
   app.add_option("--rt-priority", rt_priority, "run this process SCHED_FIFO at this priority (1..98; 0: the default "
@@ -335,6 +338,7 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
     opts.participant_id = participant_id;
     if (keystore.empty() != identity.empty()) throw std::invalid_argument("--secure and --identity go together");
     if (!keystore.empty()) opts.security = KeystoreIdentity(keystore, identity);
+    if (!transport.empty()) opts.transport = ParseDdsTransport(transport);
     bus = std::make_unique<DdsBus>(MakeBusConfig(*sc), opts);
     if (!record_shard.empty()) {
       shard = std::make_unique<ShardWriter>(record_shard, progress_file);

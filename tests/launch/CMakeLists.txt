@@ -40,3 +40,5 @@ hpp_add_gtest(live_state_test SOURCES live_state_test.cc LIBS hpp_live_view GTes
 
 # --rt-priority: SCHED_FIFO for the node processes (issue #11, real time on a busy machine).
 hpp_add_gtest(rt_priority_test SOURCES rt_priority_test.cc LIBS hpp_host GTest::gmock)
+# Split runs over hosts (issue #15): node selection, run id -> domain and partition.
+hpp_add_gtest(node_selection_test SOURCES node_selection_test.cc LIBS hpp_split GTest::gmock)
