@@ -53,7 +53,17 @@
              PDP.cpp check_remote_participant_liveliness. Nodes leave DDS explicitly (a
              participant deletion announces itself), and the launcher sees dead processes
              through waitpid, so liveliness by lease is not needed on one host. -->
+        <!-- Unicast ports for up to 250 participants on one host. Each participant listens on
+             two unicast ports (metatraffic, user data) derived from its participant id; every
+             process counts ids from 0, so the k-th participant of a host finds its ports by
+             trying k taken ones ("mutation"), 100 times by default. With the 120-asset plant's
+             126 processes (nodes + discovery server) the last 26 to start found no free port
+             (measured: no unicast UDP socket, no SHM port) and could not be reached: the grid
+             saw 96 of its 120 frequency readers after the 124 s wait, with or without the
+             discovery server. Participants beyond 120 in a domain use ports of the next
+             domain's range (250 ports per domain); a port in use is skipped either way. -->
         <builtin>
+          <mutation_tries>500</mutation_tries>
           <discovery_config>
             <leaseDuration><sec>DURATION_INFINITY</sec></leaseDuration>
             <leaseAnnouncement><sec>5</sec><nanosec>0</nanosec></leaseAnnouncement>
