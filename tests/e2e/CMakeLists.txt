@@ -1,7 +1,7 @@
 # End-to-end tests of hpp_launch (separate processes over DDS and in process), label "e2e".
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 foreach(case inprocess_physics strategies multiprocess_identical bad_input stress record_formats plant_inputs
-             benchmark_operating_point)
+             benchmark_operating_point large_plant)
   add_test(NAME e2e.${case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_test.py --bin ${CMAKE_BINARY_DIR}/bin
                    --launch ${PROJECT_SOURCE_DIR}/launch --work ${CMAKE_CURRENT_BINARY_DIR}/work --case ${case})
@@ -10,6 +10,8 @@ endforeach()
 # The multi-process cases each start 13 processes; running them side by side on 2 cores only
 # slows both down.
 set_tests_properties(e2e.multiprocess_identical e2e.stress PROPERTIES RUN_SERIAL TRUE)
+# The 120-asset plant over DDS: 126 processes, 2-4 min on 2 cores (README "Performance").
+set_tests_properties(e2e.large_plant PROPERTIES RUN_SERIAL TRUE TIMEOUT 1800 LABELS "e2e;long")
 # The paper's studies on the small plant, in process (issue #6).
 foreach(case delay_comparison robust_params robust_delay robust_malfunction delay_margin sweep_cli bad_study)
   add_test(NAME e2e.study_${case}

@@ -4,7 +4,7 @@
   e2e_test.py --bin BUILD/bin --launch LAUNCH_DIR --work DIR --case NAME
 
 Cases: inprocess_physics, strategies, multiprocess_identical, bad_input, stress, record_formats,
-benchmark_operating_point
+benchmark_operating_point, large_plant (the 120-asset plant, label long)
 (a crashed node: unplanned_test.py).
 Only the Python standard library is used (no numpy), so any python3 runs it.
 """
@@ -24,8 +24,8 @@ from record_tools import expect  # noqa: E402
 EVENT_ONLY = "events=[{at_s: 150, kind: load_step, pu: 0.05}]"
 
 
-def launch(args, out, extra=(), check=True, timeout=900):
-    cmd = [os.path.join(args.bin, "hpp_launch"), os.path.join(args.launch, "benchmark_wpp_ess_small.yaml"),
+def launch(args, out, extra=(), check=True, timeout=900, scenario="benchmark_wpp_ess_small.yaml"):
+    cmd = [os.path.join(args.bin, "hpp_launch"), os.path.join(args.launch, scenario),
            "--out", out, "--no-plots", "--overwrite"] + list(extra)
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
     if check and proc.returncode != 0:
@@ -286,6 +286,30 @@ def case_plant_inputs(args):
             expect(newest == every, f"{label}: a random delay sends every tick ({newest} == {every})")
         else:
             expect(abs(newest * 5 - every) <= 5 * 13, f"{label}: the plants receive a fifth ({newest} * 5 ~ {every})")
+
+
+def case_large_plant(args):
+    """The 120-asset plant over DDS (125 node processes and the discovery server on one host):
+    every process finds its unicast ports and discovery completes, the run ends with 0 lost and
+    no abort, and its record equals the in-process one. Before mutation_tries was raised
+    (dds/qos_profiles.xml) the last ~26 processes to start had no port and the grid gave up
+    after its 124 s discovery wait. Domain 177 (its participants beyond 120 use ports of 178's
+    range, which no test uses either)."""
+    extra = ["--set", "duration_s=20", "--set", "events=[{at_s: 5, kind: load_step, pu: 0.05}]"]
+    large = "benchmark_wpp_ess_large.yaml"
+    out = os.path.join(args.work, "large_mp")
+    p = launch(args, out, extra + ["--domain", "177"], check=False, timeout=1500, scenario=large)
+    s = rt.summary(out)
+    expect(p.returncode == 0, f"120-asset plant over DDS exits 0 (got {p.returncode}): {p.stderr.strip()[-500:]}")
+    nodes = [r for r in s["processes"] if r["name"] != "discovery"]  # the server is stopped with SIGTERM
+    expect(len(nodes) == 125, f"125 node processes ran ({len(nodes)})")
+    expect(s["complete"] and s["lost_samples"] == 0, f"record complete, 0 lost (lost {s.get('lost_samples')})")
+    expect(s.get("shutdown_aborts") == [], f"no process aborted at shutdown ({s.get('shutdown_aborts')})")
+    bad = [r for r in nodes if r["signal"] != 0 or r["exit_code"] != 0]
+    expect(bad == [], f"every process exited 0 without a signal ({bad})")
+    ip = os.path.join(args.work, "large_ip")
+    launch(args, ip, extra + ["--inprocess"], scenario=large)
+    expect(rt.compare_records(out, ip) == [], "120-asset record over DDS identical to the in-process one (wall_ aside)")
 
 
 if __name__ == "__main__":
