@@ -86,7 +86,7 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
   // and discovery, measured on 2 cores): the matching wait grows with the plant. 2 s per node:
   // the 120-asset plant's 125 processes started in 46 to 115 s on the 2 cores shared with other
   // users' builds (load average 25-110), and the first node started waits longest; 1 s per node
-  // (124 s) ran out in 1 of 5 such runs. The wait only ends early on success.
+  // (124 s) ran out in 1 of 6 such runs. The wait only ends early on success.
   const milliseconds discovery_wait(std::max<std::int64_t>(60'000, 2'000 * static_cast<std::int64_t>(topo.node_ids.size())));
   if (rejoin && OthersDeadAt(topo, node.id(), rejoin->restart_at)) {
     // Peers dead right now never match: wait a bounded time for the rest; the rejoin
