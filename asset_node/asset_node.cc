@@ -99,8 +99,8 @@ void AssetNode::ApplyFaults(SimTime t) {
   bool trip = false;
   for (const auto& f : faults_) {
     if (!f.ActiveAt(t)) continue;
-    malfunction = malfunction || f.kind == FaultKind::kFcMalfunction;
-    trip = trip || f.kind == FaultKind::kAssetTrip;
+    malfunction = malfunction || f.kind() == FaultKind::kFcMalfunction;
+    trip = trip || f.kind() == FaultKind::kAssetTrip;
   }
   if (malfunction != controller_.fc().settings().malfunction) {
     AssetFcSettings s = controller_.fc().settings();

@@ -76,10 +76,10 @@ void GridNode::Tick(SimTime t) {
     bool frozen = false;
     for (const auto& fault : m.faults) {
       if (!fault.ActiveAt(t)) continue;
-      frozen = frozen || fault.kind == FaultKind::kMeterFreeze;
-      if (fault.kind == FaultKind::kMeterBias) {
-        p_mw += fault.p_bias_mw;
-        f_hz += fault.f_bias_hz;
+      frozen = frozen || fault.kind() == FaultKind::kMeterFreeze;
+      if (const auto* bias = fault.As<MeterBiasFault>()) {
+        p_mw += bias->p_bias_mw;
+        f_hz += bias->f_bias_hz;
       }
     }
     if (frozen && m.published) {

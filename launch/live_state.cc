@@ -239,8 +239,9 @@ nlohmann::json LiveState::Meta() const {
   nlohmann::json events = nlohmann::json::array();
   for (const EventSpec& e : sc_.events) events.push_back({{"t", e.at.seconds()}, {"text", EventText(e)}});
   for (const FaultSpec& f : sc_.faults) {
-    std::string text = ToString(f.kind);
-    if (!f.asset_ids.empty()) text += " (" + std::to_string(f.asset_ids.size()) + " asset" + (f.asset_ids.size() > 1 ? "s)" : ")");
+    std::string text = ToString(f.kind());
+    const auto& ids = f.asset_ids();
+    if (!ids.empty()) text += " (" + std::to_string(ids.size()) + " asset" + (ids.size() > 1 ? "s)" : ")");
     nlohmann::json e = {{"t", f.at.seconds()}, {"text", text}};
     if (f.until) e["until"] = f.until->seconds();
     events.push_back(e);

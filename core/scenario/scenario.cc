@@ -540,8 +540,34 @@ const char* ToString(FaultKind k) {
   return "?";
 }
 
+const std::vector<std::uint32_t>& FaultSpec::asset_ids() const {
+  static const std::vector<std::uint32_t> kNone;
+  return std::visit(
+      [](const auto& f) -> const std::vector<std::uint32_t>& {
+        if constexpr (requires { f.asset_ids; }) {
+          return f.asset_ids;
+        } else {
+          return kNone;
+        }
+      },
+      action);
+}
+
+std::optional<std::uint32_t> FaultSpec::meter_id() const {
+  return std::visit(
+      [](const auto& f) -> std::optional<std::uint32_t> {
+        if constexpr (requires { f.meter_id; }) {
+          return f.meter_id;
+        } else {
+          return std::nullopt;
+        }
+      },
+      action);
+}
+
 bool FaultSpec::Concerns(std::uint32_t asset_id) const {
-  return std::binary_search(asset_ids.begin(), asset_ids.end(), asset_id);
+  const auto& ids = asset_ids();
+  return std::binary_search(ids.begin(), ids.end(), asset_id);
 }
 
 std::vector<std::pair<double, double>> DropSeries(const std::vector<std::pair<double, double>>& series,
@@ -563,10 +589,10 @@ AssetGroupSpec Scenario::AssetSpecOf(std::uint32_t asset_id) const {
   AssetGroupSpec spec = plant(PlantOfAsset(asset_id)).assets;
   for (const auto& f : faults) {
     if (!f.Concerns(asset_id)) continue;
-    if (f.kind == FaultKind::kWindDrop) {
-      spec.wind_speed_m_s = DropSeries(spec.wind_speed_m_s, f.at.seconds(), f.to_value, f.ramp_s);
-    } else if (f.kind == FaultKind::kIrradianceDrop) {
-      spec.irradiance_w_m2 = DropSeries(spec.irradiance_w_m2, f.at.seconds(), f.to_value, f.ramp_s);
+    if (const auto* w = f.As<WindDropFault>()) {
+      spec.wind_speed_m_s = DropSeries(spec.wind_speed_m_s, f.at.seconds(), w->to_m_s, w->ramp_s);
+    } else if (const auto* r = f.As<IrradianceDropFault>()) {
+      spec.irradiance_w_m2 = DropSeries(spec.irradiance_w_m2, f.at.seconds(), r->to_w_m2, r->ramp_s);
     }
   }
   return spec;
@@ -575,7 +601,7 @@ AssetGroupSpec Scenario::AssetSpecOf(std::uint32_t asset_id) const {
 std::vector<FaultSpec> Scenario::FaultsOfAsset(std::uint32_t asset_id) const {
   std::vector<FaultSpec> out;
   for (const auto& f : faults) {
-    if ((f.kind == FaultKind::kFcMalfunction || f.kind == FaultKind::kAssetTrip) && f.Concerns(asset_id)) out.push_back(f);
+    if ((f.As<FcMalfunctionFault>() || f.As<AssetTripFault>()) && f.Concerns(asset_id)) out.push_back(f);
   }
   return out;
 }
@@ -583,21 +609,18 @@ std::vector<FaultSpec> Scenario::FaultsOfAsset(std::uint32_t asset_id) const {
 std::vector<FaultSpec> Scenario::FaultsOfMeter(std::uint32_t meter_id) const {
   std::vector<FaultSpec> out;
   for (const auto& f : faults) {
-    if ((f.kind == FaultKind::kMeterFreeze || f.kind == FaultKind::kMeterBias) && f.meter_id == meter_id) out.push_back(f);
+    if (f.meter_id() == meter_id) out.push_back(f);
   }
   return out;
 }
 
 namespace {
 
-Scenario ReadScenario(ConfigNode& root, const std::string& source) {
-  Scenario sc;
-  sc.source_path = source;
-  sc.name = root.String("name");
-  root.String("description", "");
-  sc.seed = static_cast<std::uint64_t>(root.Integer("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
+// ---- Sections -----------------------------------------------------------------------------
+// One reader per top-level section, called by ReadScenario in this order (later sections use
+// what earlier ones set: periods, f_n, ratings, the composition).
 
-  // Time.
+void ReadTimeSection(const ConfigNode& root, Scenario& sc) {
   if (const auto t = root.OptionalChild("time")) {
     auto& tm = sc.timing;
     tm.mode = t->Choice("mode", "lockstep", {"lockstep", "realtime"}) == "lockstep" ? TimeModeSpec::kLockstep
@@ -620,56 +643,62 @@ Scenario ReadScenario(ConfigNode& root, const std::string& source) {
                           : TimingSpec::PlantInputs::kEveryTick;
   }
   sc.timing.duration = ReadPeriod(root, "duration_s", sc.timing.duration, sc.timing.base_step);
+}
 
-  // Supervision of unplanned deaths (the launcher).
-  if (const auto v = root.OptionalChild("supervision")) {
-    auto& sv = sc.supervision;
-    sv.restart = v->Choice("restart", "never", {"never", "on_crash"}) == "on_crash" ? SupervisionSpec::Restart::kOnCrash
-                                                                                   : SupervisionSpec::Restart::kNever;
-    sv.restart_delay_s = v->Number("restart_delay_s", sv.restart_delay_s, Range::Positive());
-    sv.max_restarts = static_cast<int>(v->Integer("max_restarts", sv.max_restarts, 1, 100));
-    if (sv.restart == SupervisionSpec::Restart::kOnCrash && sc.timing.mode == TimeModeSpec::kRealTime) {
-      v->Fail("restart", "on_crash restarts run in lockstep mode only (time.mode is realtime)");
-    }
+// Supervision of unplanned deaths (the launcher).
+void ReadSupervisionSection(const ConfigNode& root, Scenario& sc) {
+  const auto v = root.OptionalChild("supervision");
+  if (!v) return;
+  auto& sv = sc.supervision;
+  sv.restart = v->Choice("restart", "never", {"never", "on_crash"}) == "on_crash" ? SupervisionSpec::Restart::kOnCrash
+                                                                                 : SupervisionSpec::Restart::kNever;
+  sv.restart_delay_s = v->Number("restart_delay_s", sv.restart_delay_s, Range::Positive());
+  sv.max_restarts = static_cast<int>(v->Integer("max_restarts", sv.max_restarts, 1, 100));
+  if (sv.restart == SupervisionSpec::Restart::kOnCrash && sc.timing.mode == TimeModeSpec::kRealTime) {
+    v->Fail("restart", "on_crash restarts run in lockstep mode only (time.mode is realtime)");
   }
+}
 
-  // Grid.
-  if (const auto g = root.OptionalChild("grid")) {
-    auto& ps = sc.grid.power_system;
-    ps.base_mw = g->Number("base_mw", ps.base_mw, Range::Positive());
-    ps.f_nominal_hz = g->Number("f_nominal_hz", ps.f_nominal_hz, Range::Positive());
-    ps.inertia_h_s = g->Number("inertia_h_s", ps.inertia_h_s, Range::Positive());
-    ps.damping_d_pu = g->Number("damping_d_pu", ps.damping_d_pu, Range::NonNegative());
-    ps.steam_share = g->Number("steam_share", ps.steam_share, Range::Closed(0, 1));
-    ps.steam_droop_r_pu = g->Number("steam_droop_r_pu", ps.steam_droop_r_pu, Range::Positive());
-    ps.hydro_share = g->Number("hydro_share", ps.hydro_share, Range::Closed(0, 1));
-    ps.hydro_droop_r_pu = g->Number("hydro_droop_r_pu", ps.hydro_droop_r_pu, Range::Positive());
-    ps.agc_gain_ki = g->Number("agc_gain_ki", ps.agc_gain_ki, Range::NonNegative());
-    ValidateAt(*g, ps);
-    if (const auto m = g->OptionalChild("meter")) {
-      sc.grid.meter.noise_sigma_fraction = m->Number("noise_sigma_fraction", sc.grid.meter.noise_sigma_fraction, Range::Closed(0, 0.1));
-      sc.grid.meter.noise_bandwidth_hz = m->Number("noise_bandwidth_hz", sc.grid.meter.noise_bandwidth_hz, Range::Positive());
-    }
-    sc.grid.pll.pll_time_constant_s = g->Number("pll_time_constant_s", sc.grid.pll.pll_time_constant_s, Range::Positive());
+void ReadGridSection(const ConfigNode& root, Scenario& sc) {
+  const auto g = root.OptionalChild("grid");
+  if (!g) return;
+  auto& ps = sc.grid.power_system;
+  ps.base_mw = g->Number("base_mw", ps.base_mw, Range::Positive());
+  ps.f_nominal_hz = g->Number("f_nominal_hz", ps.f_nominal_hz, Range::Positive());
+  ps.inertia_h_s = g->Number("inertia_h_s", ps.inertia_h_s, Range::Positive());
+  ps.damping_d_pu = g->Number("damping_d_pu", ps.damping_d_pu, Range::NonNegative());
+  ps.steam_share = g->Number("steam_share", ps.steam_share, Range::Closed(0, 1));
+  ps.steam_droop_r_pu = g->Number("steam_droop_r_pu", ps.steam_droop_r_pu, Range::Positive());
+  ps.hydro_share = g->Number("hydro_share", ps.hydro_share, Range::Closed(0, 1));
+  ps.hydro_droop_r_pu = g->Number("hydro_droop_r_pu", ps.hydro_droop_r_pu, Range::Positive());
+  ps.agc_gain_ki = g->Number("agc_gain_ki", ps.agc_gain_ki, Range::NonNegative());
+  ValidateAt(*g, ps);
+  if (const auto m = g->OptionalChild("meter")) {
+    sc.grid.meter.noise_sigma_fraction = m->Number("noise_sigma_fraction", sc.grid.meter.noise_sigma_fraction, Range::Closed(0, 0.1));
+    sc.grid.meter.noise_bandwidth_hz = m->Number("noise_bandwidth_hz", sc.grid.meter.noise_bandwidth_hz, Range::Positive());
   }
+  sc.grid.pll.pll_time_constant_s = g->Number("pll_time_constant_s", sc.grid.pll.pll_time_constant_s, Range::Positive());
+}
+
+// FC settings (needs the grid's f_n).
+void ReadFcSection(const ConfigNode& root, Scenario& sc) {
+  const auto f = root.OptionalChild("fc");
+  if (!f) return;
   const double f_n = sc.grid.power_system.f_nominal_hz;
-
-  // FC settings.
-  if (const auto f = root.OptionalChild("fc")) {
-    auto& fc = sc.fc;
-    fc.ffr_deadband_hz = f->Number("ffr_deadband_hz", fc.ffr_deadband_hz, Range::HalfOpen(0.0, f_n));
-    fc.fcr_deadband_hz = f->Number("fcr_deadband_hz", fc.fcr_deadband_hz, Range::HalfOpen(0.0, f_n));
-    fc.fcr_full_activation_hz = f->Number("fcr_full_activation_hz", fc.fcr_full_activation_hz, {0.0, f_n, true, true});
-    if (!(fc.fcr_full_activation_hz < f_n - fc.fcr_deadband_hz)) {
-      f->Fail("fcr_full_activation_hz", "must lie below f_n - fcr_deadband_hz = " + std::to_string(f_n - fc.fcr_deadband_hz));
-    }
-    fc.ffr_rise_s = f->Number("ffr_rise_s", fc.ffr_rise_s, Range::NonNegative());
-    fc.ffr_duration_s = f->Number("ffr_duration_s", fc.ffr_duration_s, Range::NonNegative());
-    fc.ffr_fall_s = f->Number("ffr_fall_s", fc.ffr_fall_s, Range::NonNegative());
-    fc.ffr_rearm_s = f->Number("ffr_rearm_s", fc.ffr_rearm_s, Range::NonNegative());
+  auto& fc = sc.fc;
+  fc.ffr_deadband_hz = f->Number("ffr_deadband_hz", fc.ffr_deadband_hz, Range::HalfOpen(0.0, f_n));
+  fc.fcr_deadband_hz = f->Number("fcr_deadband_hz", fc.fcr_deadband_hz, Range::HalfOpen(0.0, f_n));
+  fc.fcr_full_activation_hz = f->Number("fcr_full_activation_hz", fc.fcr_full_activation_hz, {0.0, f_n, true, true});
+  if (!(fc.fcr_full_activation_hz < f_n - fc.fcr_deadband_hz)) {
+    f->Fail("fcr_full_activation_hz", "must lie below f_n - fcr_deadband_hz = " + std::to_string(f_n - fc.fcr_deadband_hz));
   }
+  fc.ffr_rise_s = f->Number("ffr_rise_s", fc.ffr_rise_s, Range::NonNegative());
+  fc.ffr_duration_s = f->Number("ffr_duration_s", fc.ffr_duration_s, Range::NonNegative());
+  fc.ffr_fall_s = f->Number("ffr_fall_s", fc.ffr_fall_s, Range::NonNegative());
+  fc.ffr_rearm_s = f->Number("ffr_rearm_s", fc.ffr_rearm_s, Range::NonNegative());
+}
 
-  // HPP.
+void ReadHppSection(const ConfigNode& root, Scenario& sc) {
   const auto h = root.Child("hpp");
   auto& hpp = sc.hpp;
   hpp.rating_mw = h.Number("rating_mw", hpp.rating_mw, Range::Positive());
@@ -695,14 +724,16 @@ Scenario ReadScenario(ConfigNode& root, const std::string& source) {
     }
     ValidateAt(*d, hpp.dispatch);
   }
+}
 
-  // Plants.
+// Plants (needs the HPP's strategy as the default of each plant's).
+void ReadPlantsSection(const ConfigNode& root, Scenario& sc) {
   const auto plants = root.Child("plants");
   const std::array<const char*, kPlantCount> plant_keys = {"wpp", "spp", "ess"};
   int total_assets = 0;
   for (std::size_t i = 0; i < kPlantCount; ++i) {
     PlantSpec& ps = sc.plants[i];
-    ps.strategy = hpp.strategy;
+    ps.strategy = sc.hpp.strategy;
     const auto n = plants.OptionalChild(plant_keys[i]);
     const auto id = static_cast<PlantId>(i);
     if (!n) continue;
@@ -726,115 +757,155 @@ Scenario ReadScenario(ConfigNode& root, const std::string& source) {
     }
   }
   if (total_assets == 0) plants.Fail("", "the HPP has no assets (give plants.wpp/spp/ess.count)");
+}
 
-  // Links.
+// Links; returns the configured models by name (link faults start from them).
+std::map<std::string, LinkModelParams> ReadLinksSection(const ConfigNode& root, Scenario& sc) {
   std::map<std::string, LinkModelParams> configured_links;
-  if (const auto l = root.OptionalChild("links")) {
-    for (const auto& key : l->Keys()) {
-      const auto colon = key.find(':');
-      const std::string cls = key.substr(0, colon);
-      bool known = false;
-      for (const char* c : kLinkClasses) known = known || cls == c;
-      if (!known) l->Fail(key, "unknown link class '" + cls + "'");
-      try {
-        configured_links[key] = ReadLinkModel(l->Child(key));
-        sc.links.Set(key, configured_links[key]);
-      } catch (const std::invalid_argument& e) {
-        l->Fail(key, e.what());
-      }
+  const auto l = root.OptionalChild("links");
+  if (!l) return configured_links;
+  for (const auto& key : l->Keys()) {
+    const auto colon = key.find(':');
+    const std::string cls = key.substr(0, colon);
+    bool known = false;
+    for (const char* c : kLinkClasses) known = known || cls == c;
+    if (!known) l->Fail(key, "unknown link class '" + cls + "'");
+    try {
+      configured_links[key] = ReadLinkModel(l->Child(key));
+      sc.links.Set(key, configured_links[key]);
+    } catch (const std::invalid_argument& e) {
+      l->Fail(key, e.what());
     }
   }
+  return configured_links;
+}
 
-  // Events.
-  const std::vector<std::string> kinds = {
-      "load_step", "agc_on", "agc_off", "frr_set", "unit_trip",                            // grid
-      "fc_malfunction", "asset_trip", "meter_freeze", "meter_bias", "wind_drop", "irradiance_drop",  // nodes
-      "link_outage", "link_loss", "link_delay",                                            // links
-      "kill", "restart"};                                                                  // launcher
-  const std::vector<std::string> all_plants = {"wpp", "spp", "ess", "all"};
+// ---- Events -------------------------------------------------------------------------------
+// Every entry of `events:` has at_s and kind; its kind's reader (kEventReaders) reads the rest
+// and files the event where it is executed: grid events, node faults, link faults (written into
+// the link table after all events) and process faults (checked per node after all events).
+
+struct EventContext {
+  Scenario& sc;
   std::vector<LinkFault> link_faults;
   std::vector<std::pair<ProcessFault, ConfigNode>> process_faults;
-  const auto event_nodes = root.Sequence("events");
-  for (std::size_t index = 0; index < event_nodes.size(); ++index) {
-    const ConfigNode& e = event_nodes[index];
-    EventSpec ev;
-    const double at_s = e.Number("at_s", TimeRange());
-    ev.at = SimTime::FromSeconds(at_s);
-    if (ev.at >= sc.timing.duration) e.Fail("at_s", "event lies at or after the end of the run (duration_s)");
-    const std::string kind = e.Choice("kind", kinds);
-    FaultSpec fault;
-    fault.at = ev.at;
-    bool is_fault = true;
-    if (kind == "fc_malfunction" || kind == "asset_trip") {
-      fault.kind = kind == "fc_malfunction" ? FaultKind::kFcMalfunction : FaultKind::kAssetTrip;
-      fault.asset_ids = ReadAssetTargets(e, sc, index, all_plants, std::nullopt);
-      fault.until = ReadUntil(e, ev.at, false);
-    } else if (kind == "meter_freeze" || kind == "meter_bias") {
-      fault.kind = kind == "meter_freeze" ? FaultKind::kMeterFreeze : FaultKind::kMeterBias;
-      fault.meter_id = ReadMeter(e, sc);
-      if (fault.kind == FaultKind::kMeterBias) {
-        fault.p_bias_mw = e.Number("p_mw", Range::Closed(-10.0 * hpp.rating_mw, 10.0 * hpp.rating_mw));
-        fault.f_bias_hz = e.Number("f_hz", 0.0, Range::Closed(-f_n, f_n));
-      }
-      fault.until = ReadUntil(e, ev.at, false);
-    } else if (kind == "wind_drop") {
-      fault.kind = FaultKind::kWindDrop;
-      fault.asset_ids = ReadAssetTargets(e, sc, index, {"wpp"}, AssetKind::kWt);
-      fault.to_value = e.Number("to_m_s", Range::NonNegative());
-      fault.ramp_s = e.Number("ramp_s", 0.0, TimeRange());
-    } else if (kind == "irradiance_drop") {
-      fault.kind = FaultKind::kIrradianceDrop;
-      fault.asset_ids = ReadAssetTargets(e, sc, index, {"spp"}, AssetKind::kPv);
-      fault.to_value = e.Number("to_w_m2", Range::Closed(0.0, 1500.0));
-      fault.ramp_s = e.Number("ramp_s", 0.0, TimeRange());
-    } else {
-      is_fault = false;
-    }
-    if (is_fault) {
-      sc.faults.push_back(fault);
-      continue;
-    }
-    if (kind == "link_outage" || kind == "link_loss" || kind == "link_delay") {
-      LinkFault f = ReadLinkFault(e, kind, ev.at, index);
-      for (const auto& other : link_faults) {
-        if (Overlap(f, other)) {
-          e.Fail("at_s", kind + " on '" + f.link + "' overlaps the " + other.kind + " on '" + other.link +
-                             "' of events[" + std::to_string(other.event_index) +
-                             "]; overlapping faults on one link are not supported");
-        }
-      }
-      link_faults.push_back(std::move(f));
-      continue;
-    }
-    if (kind == "kill" || kind == "restart") {
-      ProcessFault pf;
-      pf.at = ev.at;
-      pf.kind = kind == "kill" ? ProcessFault::Kind::kKill : ProcessFault::Kind::kRestart;
-      pf.node_name = e.String("node");
-      pf.node_id = ProcessNodeId(e, sc, pf.node_name);
-      process_faults.emplace_back(pf, e);
-      continue;
-    }
-    if (kind == "load_step") {
-      ev.kind = EventKind::kLoadStep;
-      ev.value = e.Number("pu", Range::Closed(-1.0, 1.0));
-    } else if (kind == "agc_on") {
-      ev.kind = EventKind::kAgcOn;
-    } else if (kind == "agc_off") {
-      ev.kind = EventKind::kAgcOff;
-    } else if (kind == "frr_set") {
-      ev.kind = EventKind::kFrrSet;
-      ev.value = e.Number("p_mw", Range::Closed(-hpp.rating_mw, hpp.rating_mw));
-    } else {
-      ev.kind = EventKind::kUnitTrip;
-      ev.unit = e.Choice("unit", {"steam", "hydro"}) == "steam" ? GovernedUnit::kSteam : GovernedUnit::kHydro;
-      ev.value = e.Number("fraction", 1.0, {0.0, 1.0, true, false});
-    }
-    sc.events.push_back(ev);
-  }
-  ApplyLinkFaults(link_faults, configured_links, sc.links);
+};
+// One event: the node, its kind's name, at_s, its index in `events:`.
+struct EventIn {
+  const ConfigNode& e;
+  const std::string& kind;
+  SimTime at;
+  std::size_t index;
+};
+using EventReader = void (*)(const EventIn& in, EventContext& cx);
 
-  // Kill/restart: per node, alternate kill, restart, kill ... in time order.
+void AddGridEvent(const EventIn& in, EventContext& cx, EventKind kind, double value = 0.0,
+                  GovernedUnit unit = GovernedUnit::kSteam) {
+  cx.sc.events.push_back({in.at, kind, value, unit});
+}
+
+void ReadLoadStep(const EventIn& in, EventContext& cx) {
+  AddGridEvent(in, cx, EventKind::kLoadStep, in.e.Number("pu", Range::Closed(-1.0, 1.0)));
+}
+void ReadAgcOn(const EventIn& in, EventContext& cx) { AddGridEvent(in, cx, EventKind::kAgcOn); }
+void ReadAgcOff(const EventIn& in, EventContext& cx) { AddGridEvent(in, cx, EventKind::kAgcOff); }
+void ReadFrrSet(const EventIn& in, EventContext& cx) {
+  const double rating = cx.sc.hpp.rating_mw;
+  AddGridEvent(in, cx, EventKind::kFrrSet, in.e.Number("p_mw", Range::Closed(-rating, rating)));
+}
+void ReadUnitTrip(const EventIn& in, EventContext& cx) {
+  const GovernedUnit unit = in.e.Choice("unit", {"steam", "hydro"}) == "steam" ? GovernedUnit::kSteam : GovernedUnit::kHydro;
+  AddGridEvent(in, cx, EventKind::kUnitTrip, in.e.Number("fraction", 1.0, {0.0, 1.0, true, false}), unit);
+}
+
+const std::vector<std::string> kAllPlantChoices = {"wpp", "spp", "ess", "all"};
+
+// fc_malfunction, asset_trip: targets, then until_s.
+template <class Fault>
+void ReadAssetFault(const EventIn& in, EventContext& cx) {
+  Fault f;
+  f.asset_ids = ReadAssetTargets(in.e, cx.sc, in.index, kAllPlantChoices, std::nullopt);
+  const auto until = ReadUntil(in.e, in.at, false);
+  cx.sc.faults.push_back({in.at, until, std::move(f)});
+}
+void ReadMeterFreeze(const EventIn& in, EventContext& cx) {
+  MeterFreezeFault f{ReadMeter(in.e, cx.sc)};
+  const auto until = ReadUntil(in.e, in.at, false);
+  cx.sc.faults.push_back({in.at, until, f});
+}
+void ReadMeterBias(const EventIn& in, EventContext& cx) {
+  MeterBiasFault f;
+  f.meter_id = ReadMeter(in.e, cx.sc);
+  const double rating = cx.sc.hpp.rating_mw;
+  const double f_n = cx.sc.grid.power_system.f_nominal_hz;
+  f.p_bias_mw = in.e.Number("p_mw", Range::Closed(-10.0 * rating, 10.0 * rating));
+  f.f_bias_hz = in.e.Number("f_hz", 0.0, Range::Closed(-f_n, f_n));
+  const auto until = ReadUntil(in.e, in.at, false);
+  cx.sc.faults.push_back({in.at, until, f});
+}
+void ReadWindDrop(const EventIn& in, EventContext& cx) {
+  WindDropFault f;
+  f.asset_ids = ReadAssetTargets(in.e, cx.sc, in.index, {"wpp"}, AssetKind::kWt);
+  f.to_m_s = in.e.Number("to_m_s", Range::NonNegative());
+  f.ramp_s = in.e.Number("ramp_s", 0.0, TimeRange());
+  cx.sc.faults.push_back({in.at, std::nullopt, std::move(f)});
+}
+void ReadIrradianceDrop(const EventIn& in, EventContext& cx) {
+  IrradianceDropFault f;
+  f.asset_ids = ReadAssetTargets(in.e, cx.sc, in.index, {"spp"}, AssetKind::kPv);
+  f.to_w_m2 = in.e.Number("to_w_m2", Range::Closed(0.0, 1500.0));
+  f.ramp_s = in.e.Number("ramp_s", 0.0, TimeRange());
+  cx.sc.faults.push_back({in.at, std::nullopt, std::move(f)});
+}
+
+// link_outage, link_loss, link_delay.
+void ReadLinkEvent(const EventIn& in, EventContext& cx) {
+  LinkFault f = ReadLinkFault(in.e, in.kind, in.at, in.index);
+  for (const auto& other : cx.link_faults) {
+    if (Overlap(f, other)) {
+      in.e.Fail("at_s", in.kind + " on '" + f.link + "' overlaps the " + other.kind + " on '" + other.link +
+                            "' of events[" + std::to_string(other.event_index) +
+                            "]; overlapping faults on one link are not supported");
+    }
+  }
+  cx.link_faults.push_back(std::move(f));
+}
+
+// kill, restart.
+void ReadProcessEvent(const EventIn& in, EventContext& cx) {
+  ProcessFault pf;
+  pf.at = in.at;
+  pf.kind = in.kind == "kill" ? ProcessFault::Kind::kKill : ProcessFault::Kind::kRestart;
+  pf.node_name = in.e.String("node");
+  pf.node_id = ProcessNodeId(in.e, cx.sc, pf.node_name);
+  cx.process_faults.emplace_back(pf, in.e);
+}
+
+// Event kind -> its reader, in the order the kind's error message lists them.
+const std::vector<std::pair<std::string, EventReader>>& EventReaders() {
+  static const std::vector<std::pair<std::string, EventReader>> table = {
+      {"load_step", ReadLoadStep},                                  // grid
+      {"agc_on", ReadAgcOn},
+      {"agc_off", ReadAgcOff},
+      {"frr_set", ReadFrrSet},
+      {"unit_trip", ReadUnitTrip},
+      {"fc_malfunction", ReadAssetFault<FcMalfunctionFault>},      // nodes
+      {"asset_trip", ReadAssetFault<AssetTripFault>},
+      {"meter_freeze", ReadMeterFreeze},
+      {"meter_bias", ReadMeterBias},
+      {"wind_drop", ReadWindDrop},
+      {"irradiance_drop", ReadIrradianceDrop},
+      {"link_outage", ReadLinkEvent},                               // links
+      {"link_loss", ReadLinkEvent},
+      {"link_delay", ReadLinkEvent},
+      {"kill", ReadProcessEvent},                                   // launcher
+      {"restart", ReadProcessEvent},
+  };
+  return table;
+}
+
+// Kill/restart: per node, alternate kill, restart, kill ... in time order.
+void CheckProcessFaults(std::vector<std::pair<ProcessFault, ConfigNode>> process_faults, Scenario& sc) {
   std::stable_sort(process_faults.begin(), process_faults.end(),
                    [](const auto& a, const auto& b) { return a.first.at < b.first.at; });
   std::map<std::uint32_t, SimTime> killed_at;  // nodes down now
@@ -857,27 +928,64 @@ Scenario ReadScenario(ConfigNode& root, const std::string& source) {
     }
     sc.process_faults.push_back(pf);
   }
+}
 
-  // Record.
-  if (const auto r = root.OptionalChild("record")) {
-    RecordSpec& rs = sc.record;
-    rs.compress = r->Bool("compress", rs.compress);
-    if (r->Has("level") && !rs.compress) r->Fail("level", "a gzip level needs record.compress: true");
-    rs.level = static_cast<int>(r->Integer("level", rs.level, 1, 9));
-    if (const auto d = r->OptionalChild("decimate")) {
-      const auto& topics = RecordTopicNames();
-      for (const auto& topic : d->Keys()) {
-        if (std::find(topics.begin(), topics.end(), topic) == topics.end()) {
-          std::string list;
-          for (const auto& t : topics) list += (list.empty() ? "" : ", ") + t;
-          d->Fail(topic, "unknown record topic '" + topic + "' (topics: " + list + ")");
-        }
-        const auto k = static_cast<std::uint32_t>(d->Integer(topic, 1, 1'000'000));
-        if (k > 1) rs.decimate[topic] = k;
+void ReadEventsSection(const ConfigNode& root, Scenario& sc,
+                       const std::map<std::string, LinkModelParams>& configured_links) {
+  const auto& readers = EventReaders();
+  std::vector<std::string> kinds;
+  for (const auto& [name, reader] : readers) kinds.push_back(name);
+  EventContext cx{sc, {}, {}};
+  const auto event_nodes = root.Sequence("events");
+  for (std::size_t index = 0; index < event_nodes.size(); ++index) {
+    const ConfigNode& e = event_nodes[index];
+    const SimTime at = SimTime::FromSeconds(e.Number("at_s", TimeRange()));
+    if (at >= sc.timing.duration) e.Fail("at_s", "event lies at or after the end of the run (duration_s)");
+    const std::string kind = e.Choice("kind", kinds);
+    const auto it = std::find_if(readers.begin(), readers.end(), [&](const auto& r) { return r.first == kind; });
+    it->second(EventIn{e, kind, at, index}, cx);
+  }
+  ApplyLinkFaults(cx.link_faults, configured_links, sc.links);
+  CheckProcessFaults(std::move(cx.process_faults), sc);
+}
+
+// What the recorder writes.
+void ReadRecordSection(const ConfigNode& root, Scenario& sc) {
+  const auto r = root.OptionalChild("record");
+  if (!r) return;
+  RecordSpec& rs = sc.record;
+  rs.compress = r->Bool("compress", rs.compress);
+  if (r->Has("level") && !rs.compress) r->Fail("level", "a gzip level needs record.compress: true");
+  rs.level = static_cast<int>(r->Integer("level", rs.level, 1, 9));
+  if (const auto d = r->OptionalChild("decimate")) {
+    const auto& topics = RecordTopicNames();
+    for (const auto& topic : d->Keys()) {
+      if (std::find(topics.begin(), topics.end(), topic) == topics.end()) {
+        std::string list;
+        for (const auto& t : topics) list += (list.empty() ? "" : ", ") + t;
+        d->Fail(topic, "unknown record topic '" + topic + "' (topics: " + list + ")");
       }
+      const auto k = static_cast<std::uint32_t>(d->Integer(topic, 1, 1'000'000));
+      if (k > 1) rs.decimate[topic] = k;
     }
   }
+}
 
+Scenario ReadScenario(ConfigNode& root, const std::string& source) {
+  Scenario sc;
+  sc.source_path = source;
+  sc.name = root.String("name");
+  root.String("description", "");
+  sc.seed = static_cast<std::uint64_t>(root.Integer("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
+  ReadTimeSection(root, sc);
+  ReadSupervisionSection(root, sc);
+  ReadGridSection(root, sc);
+  ReadFcSection(root, sc);
+  ReadHppSection(root, sc);
+  ReadPlantsSection(root, sc);
+  const auto configured_links = ReadLinksSection(root, sc);
+  ReadEventsSection(root, sc, configured_links);
+  ReadRecordSection(root, sc);
   root.Finish();
   sc.resolved_yaml = root.Dump();
   return sc;

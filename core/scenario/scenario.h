@@ -17,6 +17,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "core/link/link_model.h"
@@ -170,17 +171,47 @@ struct EventSpec {
 enum class FaultKind { kFcMalfunction, kAssetTrip, kMeterFreeze, kMeterBias, kWindDrop, kIrradianceDrop };
 const char* ToString(FaultKind k);
 
+// What each fault kind carries (one struct per kind, in FaultKind's order).
+struct FcMalfunctionFault {
+  std::vector<std::uint32_t> asset_ids;    // ascending
+};
+struct AssetTripFault {
+  std::vector<std::uint32_t> asset_ids;    // ascending
+};
+struct MeterFreezeFault {
+  std::uint32_t meter_id = kHppId;         // 0 HPP, 1..3 plants
+};
+struct MeterBiasFault {
+  std::uint32_t meter_id = kHppId;
+  double p_bias_mw = 0.0;
+  double f_bias_hz = 0.0;
+};
+struct WindDropFault {
+  std::vector<std::uint32_t> asset_ids;    // WTs, ascending
+  double to_m_s = 0.0;
+  double ramp_s = 0.0;
+};
+struct IrradianceDropFault {
+  std::vector<std::uint32_t> asset_ids;    // PVs, ascending
+  double to_w_m2 = 0.0;
+  double ramp_s = 0.0;
+};
+using FaultAction = std::variant<FcMalfunctionFault, AssetTripFault, MeterFreezeFault, MeterBiasFault,
+                                 WindDropFault, IrradianceDropFault>;
+static_assert(std::variant_size_v<FaultAction> == static_cast<std::size_t>(FaultKind::kIrradianceDrop) + 1);
+
 struct FaultSpec {
-  FaultKind kind = FaultKind::kFcMalfunction;
   SimTime at;
   std::optional<SimTime> until;            // unset: to the end of the run
-  std::vector<std::uint32_t> asset_ids;    // asset faults, ascending
-  std::uint32_t meter_id = kHppId;         // meter faults: 0 HPP, 1..3 plants
-  double p_bias_mw = 0.0;                  // meter_bias
-  double f_bias_hz = 0.0;                  // meter_bias
-  double to_value = 0.0;                   // wind_drop [m/s], irradiance_drop [W/m²]
-  double ramp_s = 0.0;                     // wind_drop, irradiance_drop
+  FaultAction action;
 
+  FaultKind kind() const { return static_cast<FaultKind>(action.index()); }
+  template <class T>
+  const T* As() const { return std::get_if<T>(&action); }
+  // The assets of an asset or environment fault (ascending); empty for a meter fault.
+  const std::vector<std::uint32_t>& asset_ids() const;
+  // The meter of a meter fault; unset for the others.
+  std::optional<std::uint32_t> meter_id() const;
   bool ActiveAt(SimTime t) const { return t >= at && (!until || t < *until); }
   bool Concerns(std::uint32_t asset_id) const;
 };

@@ -85,7 +85,7 @@ double FcrAt(const AssetOperatingPoint& a, double f_hz) { return a.reserve_up.fc
 TEST(NodeFaultsTest, MalfunctionSilencesExactlyTheChosenAssets) {
   // round(0.5 * 7) = 4 of the 7 assets of the HPP, from 2 s to 4 s.
   AssetRig rig(Small({"events=[{at_s: 2, kind: fc_malfunction, plant: all, fraction: 0.5, until_s: 4}]"}));
-  const std::vector<std::uint32_t> chosen = rig.sc.faults.at(0).asset_ids;
+  const std::vector<std::uint32_t> chosen = rig.sc.faults.at(0).asset_ids();
   ASSERT_EQ(chosen.size(), 4u);
   auto is_chosen = [&](std::uint32_t id) { return std::find(chosen.begin(), chosen.end(), id) != chosen.end(); };
   const double f = 49.8;

@@ -47,8 +47,8 @@ TEST(ScenarioFaultsTest, MalfunctionOfNamedAssets) {
   const Scenario dut = Parse("  - {at_s: 10, kind: fc_malfunction, assets: [es01, wt02], until_s: 20}\n");
   ASSERT_EQ(dut.faults.size(), 1u);
   const FaultSpec& f = dut.faults[0];
-  EXPECT_EQ(f.kind, FaultKind::kFcMalfunction);
-  EXPECT_THAT(f.asset_ids, ElementsAre(1002u, 3001u));
+  EXPECT_EQ(f.kind(), FaultKind::kFcMalfunction);
+  EXPECT_THAT(f.asset_ids(), ElementsAre(1002u, 3001u));
   EXPECT_EQ(f.at, SimTime::FromWholeSeconds(10));
   ASSERT_TRUE(f.until.has_value());
   EXPECT_EQ(*f.until, SimTime::FromWholeSeconds(20));
@@ -71,7 +71,7 @@ TEST(ScenarioFaultsTest, FractionPicksRoundedCountOfThePlant) {
     const std::string ev = "  - {at_s: 1, kind: fc_malfunction, plant: " + c.plant +
                            ", fraction: " + std::to_string(c.fraction) + "}\n";
     const Scenario dut = Parse(ev);
-    const auto& ids = dut.faults.at(0).asset_ids;
+    const auto& ids = dut.faults.at(0).asset_ids();
     EXPECT_EQ(ids.size(), c.expected) << c.plant << " " << c.fraction;
     EXPECT_TRUE(std::is_sorted(ids.begin(), ids.end()));
     EXPECT_EQ(std::adjacent_find(ids.begin(), ids.end()), ids.end()) << "duplicate asset";
@@ -84,10 +84,10 @@ TEST(ScenarioFaultsTest, FractionPicksRoundedCountOfThePlant) {
       }
     }
     // Deterministic: the same file and seed pick the same assets.
-    EXPECT_EQ(Parse(ev).faults.at(0).asset_ids, ids);
+    EXPECT_EQ(Parse(ev).faults.at(0).asset_ids(), ids);
   }
   // Without fraction: every asset of the plant.
-  EXPECT_THAT(Parse("  - {at_s: 1, kind: asset_trip, plant: ess}\n").faults.at(0).asset_ids,
+  EXPECT_THAT(Parse("  - {at_s: 1, kind: asset_trip, plant: ess}\n").faults.at(0).asset_ids(),
               ElementsAre(3001u, 3002u));
 }
 
@@ -95,10 +95,10 @@ TEST(ScenarioFaultsTest, FractionChoiceDependsOnTheSeed) {
   // Over 20 seeds, picking 2 of 4 WTs must not always give the same pair (a choice that ignored
   // the seed would).
   const std::string ev = "  - {at_s: 1, kind: fc_malfunction, plant: wpp, fraction: 0.5}\n";
-  const auto first = Parse(ev, "seed: 1\n").faults.at(0).asset_ids;
+  const auto first = Parse(ev, "seed: 1\n").faults.at(0).asset_ids();
   bool differs = false;
   for (int seed = 2; seed <= 20 && !differs; ++seed) {
-    differs = Parse(ev, "seed: " + std::to_string(seed) + "\n").faults.at(0).asset_ids != first;
+    differs = Parse(ev, "seed: " + std::to_string(seed) + "\n").faults.at(0).asset_ids() != first;
   }
   EXPECT_TRUE(differs);
 }
@@ -146,15 +146,15 @@ TEST(ScenarioFaultsTest, MeterFreezeAndBias) {
       "  - {at_s: 20, kind: meter_bias, meter: wpp, p_mw: -1.5}\n"
       "  - {at_s: 30, kind: meter_bias, meter: ess, p_mw: 0.5, f_hz: 0.2, until_s: 40}\n");
   ASSERT_EQ(dut.faults.size(), 3u);
-  EXPECT_EQ(dut.faults[0].kind, FaultKind::kMeterFreeze);
-  EXPECT_EQ(dut.faults[0].meter_id, kHppId);
-  EXPECT_EQ(dut.faults[1].kind, FaultKind::kMeterBias);
-  EXPECT_EQ(dut.faults[1].meter_id, 1u);
-  EXPECT_DOUBLE_EQ(dut.faults[1].p_bias_mw, -1.5);
-  EXPECT_DOUBLE_EQ(dut.faults[1].f_bias_hz, 0.0);
+  EXPECT_EQ(dut.faults[0].kind(), FaultKind::kMeterFreeze);
+  EXPECT_EQ(dut.faults[0].meter_id(), kHppId);
+  EXPECT_EQ(dut.faults[1].kind(), FaultKind::kMeterBias);
+  EXPECT_EQ(dut.faults[1].meter_id(), 1u);
+  EXPECT_DOUBLE_EQ(dut.faults[1].As<MeterBiasFault>()->p_bias_mw, -1.5);
+  EXPECT_DOUBLE_EQ(dut.faults[1].As<MeterBiasFault>()->f_bias_hz, 0.0);
   EXPECT_FALSE(dut.faults[1].until.has_value());
-  EXPECT_EQ(dut.faults[2].meter_id, 3u);
-  EXPECT_DOUBLE_EQ(dut.faults[2].f_bias_hz, 0.2);
+  EXPECT_EQ(dut.faults[2].meter_id(), 3u);
+  EXPECT_DOUBLE_EQ(dut.faults[2].As<MeterBiasFault>()->f_bias_hz, 0.2);
   EXPECT_EQ(dut.FaultsOfMeter(kHppId).size(), 1u);
   EXPECT_EQ(dut.FaultsOfMeter(2).size(), 0u);
 }
@@ -192,7 +192,7 @@ TEST(ScenarioFaultsTest, WindDropChangesOnlyTheChosenTurbines) {
   const Scenario dut = Parse("  - {at_s: 10, kind: wind_drop, assets: [wt02], to_m_s: 6, ramp_s: 4}\n",
                              "");
   ASSERT_EQ(dut.faults.size(), 1u);
-  EXPECT_EQ(dut.faults[0].kind, FaultKind::kWindDrop);
+  EXPECT_EQ(dut.faults[0].kind(), FaultKind::kWindDrop);
   const WindSpeedSeries hit(dut.AssetSpecOf(1002).wind_speed_m_s);
   const WindSpeedSeries other(dut.AssetSpecOf(1001).wind_speed_m_s);
   EXPECT_NEAR(hit.At(5.0), 12.0, 1e-12);  // default 12 m/s
@@ -205,7 +205,7 @@ TEST(ScenarioFaultsTest, WindDropChangesOnlyTheChosenTurbines) {
   EXPECT_NEAR(op.asset(1003).p_available_mw, wt.AvailablePowerMw(7.0), 1e-12);
   EXPECT_NEAR(op.asset(1001).p_available_mw, wt.AvailablePowerMw(12.0), 1e-12);
   // plant: wpp = every turbine.
-  EXPECT_THAT(Parse("  - {at_s: 10, kind: wind_drop, plant: wpp, to_m_s: 6}\n").faults[0].asset_ids,
+  EXPECT_THAT(Parse("  - {at_s: 10, kind: wind_drop, plant: wpp, to_m_s: 6}\n").faults[0].asset_ids(),
               ElementsAre(1001u, 1002u, 1003u, 1004u));
 }
 
