@@ -22,7 +22,9 @@
 //   stability           verdict per plant meter and the HPP meter after the last event
 //                       (core/metrics/stability.h; amplitude floor 1 % of the meter's rating)
 
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -34,16 +36,9 @@
 
 namespace hpp {
 
-// The recorder's data must be sorted (Recorder::SortAll or Write).
-// With metrics = false only the record's completeness is summarised.
-nlohmann::json ComputeSummary(const Scenario& scenario, const Recorder& recorder, const RecordManifest& manifest,
-                              bool metrics = true);
-// ComputeSummary for a record that may end early (a failed or stopped run): the metrics a short
-// record cannot give are replaced by "metrics_error"; adds "sim_time_reached_s", the grid's last
-// exchange in the record plus one grid period (the duration for a whole run).
-nlohmann::json SummarizeRecord(const Scenario& scenario, const Recorder& recorder, const RecordManifest& manifest);
+// ---- What the summary computes (no output format) -----------------------------------------
 
-// The signals of the "nordic" block, extracted from the record by ComputeSummary.
+// The signals of the "nordic" block, extracted from the record by ComputeRunMetrics.
 struct NordicInputs {
   Series f_hz;              // grid frequency
   Series ffr_truth_mw;      // Σ assets' p_ffr_mw
@@ -57,17 +52,97 @@ struct NordicInputs {
   FcrCheckParams fcr;
   FrrCheckParams frr;
 };
-// {"ffr": {"ground_truth": {...}, "poc": {...}}, "fcr_d": {...}, "afrr": {"ground_truth": [...]},
-//  "pass": <every applicable ground-truth check passes>, "reserves_mw": {...}}
-nlohmann::json NordicSummary(const NordicInputs& in);
+// The Nordic checks on the ground truth and on the PoC response.
+struct NordicResult {
+  double ffr_reserve_mw = 0.0;
+  double fcr_reserve_mw = 0.0;
+  FfrCompliance ffr_truth;
+  std::optional<FfrCompliance> ffr_poc;   // unset: no PoC measurement
+  FcrCompliance fcr_truth;
+  std::optional<FcrCompliance> fcr_poc;   // unset: no PoC measurement, or FFR was active
+  bool has_poc = false;
+  bool ffr_idle = true;                   // the assets' FFR stayed at 0
+  std::vector<FrrCompliance> afrr;        // per change of P_FRR_set
+  bool pass = true;                       // every applicable ground-truth check passes
+};
+NordicResult CheckNordic(const NordicInputs& in);
 
-// One power signal for the "stability" block.
+// One power signal for the "stability" block, and its verdict.
 struct StabilityInput {
   std::string name;  // "HPP", "WPP", ...
   Series p_mw;
   double rating_mw = 0.0;
 };
+struct StabilityOfSignal {
+  std::string name;
+  StabilityResult result;
+  double amplitude_floor_mw = 0.0;
+  double window_s = 0.0;
+};
 // Each signal's amplitude floor is floor_fraction × its rating (params.amplitude_floor is ignored).
+std::vector<StabilityOfSignal> AssessSignals(const std::vector<StabilityInput>& signals, double last_event_t_s,
+                                             StabilityParams params = {}, double floor_fraction = 0.01);
+
+// A node's outage from the scenario's kill / restart (restart and rejoin unset: dead at the end).
+struct NodeOutage {
+  std::string node;
+  double killed_at_s = 0.0;
+  std::optional<double> restart_at_s;
+  std::optional<double> rejoined_at_s;
+};
+
+// The response to the first load event (t_event_s < 0: no such event; the rest unset).
+struct EventResponse {
+  double t_event_s = -1.0;
+  std::optional<Extremum> nadir;
+  std::optional<double> rocof_max_hz_per_s;
+  bool rise_measured = false;             // the HPP meter has data: rise, energy, pre-event set
+  std::optional<RiseTime> rise;           // unset when measured: no rise found
+  std::optional<double> response_energy_30s_mws;
+  std::optional<double> p_hpp_pre_event_mw;
+  std::optional<double> tracking_rms_mw;
+};
+
+struct ControllerMetrics {
+  std::string name;  // "WPP", ..., "HPPC"
+  double frob_rmse_mw = 0.0;
+  double model_rmse_mw = 0.0;
+  double counteraction_mwh = 0.0;
+};
+
+struct RunMetrics {
+  EventResponse event;
+  std::vector<ControllerMetrics> controllers;
+  double ffr_peak_mw = 0.0;
+  double fcr_peak_mw = 0.0;
+  std::optional<double> fcr_at_end_mw;
+  std::optional<NordicResult> nordic;   // unset: nordic_error says why
+  std::string nordic_error;
+  std::optional<std::vector<StabilityOfSignal>> stability;  // unset: stability_error says why
+  std::string stability_error;
+};
+
+// The recorder's data must be sorted (Recorder::SortAll or Write). Throws when the record
+// lacks what the event metrics need; the Nordic and stability blocks catch their own errors.
+RunMetrics ComputeRunMetrics(const Scenario& scenario, const Recorder& recorder);
+
+// ---- summary.json --------------------------------------------------------------------------
+
+// The manifest's part and, with metrics, the metrics' part of summary.json.
+nlohmann::json SummaryJson(const Scenario& scenario, const RecordManifest& manifest, const RunMetrics* metrics);
+// SummaryJson of ComputeRunMetrics; with metrics = false only the record's completeness.
+nlohmann::json ComputeSummary(const Scenario& scenario, const Recorder& recorder, const RecordManifest& manifest,
+                              bool metrics = true);
+// ComputeSummary for a record that may end early (a failed or stopped run): the metrics a short
+// record cannot give are replaced by "metrics_error"; adds "sim_time_reached_s", the grid's last
+// exchange in the record plus one grid period (the duration for a whole run).
+nlohmann::json SummarizeRecord(const Scenario& scenario, const Recorder& recorder, const RecordManifest& manifest);
+
+// {"ffr": {"ground_truth": {...}, "poc": {...}}, "fcr_d": {...}, "afrr": {"ground_truth": [...]},
+//  "pass": <every applicable ground-truth check passes>, "reserves_mw": {...}}
+nlohmann::json NordicJson(const NordicResult& r);
+nlohmann::json NordicSummary(const NordicInputs& in);  // NordicJson(CheckNordic(in))
+nlohmann::json StabilityJson(const std::vector<StabilityOfSignal>& verdicts);
 nlohmann::json StabilitySummary(const std::vector<StabilityInput>& signals, double last_event_t_s,
                                 StabilityParams params = {}, double floor_fraction = 0.01);
 
