@@ -57,6 +57,7 @@
 #include "core/plant_control/nominal_models.h"
 #include "core/scenario/scenario.h"
 #include "host/controller_config.h"
+#include "launch/process_supervisor.h"
 
 #ifndef HPP_SOURCE_DIR
 #define HPP_SOURCE_DIR "."
@@ -798,8 +799,7 @@ void RunPlots(const std::string& out_dir) {
     std::fprintf(stderr, "hpp_analyze: plots skipped (/usr/bin/python3 or %s missing)\n", script.c_str());
     return;
   }
-  const std::string cmd = "/usr/bin/python3 '" + script + "' '" + out_dir + "' > '" + out_dir + "/plots.log' 2>&1";
-  if (std::system(cmd.c_str()) != 0) {
+  if (RunToEnd({"plots", {"/usr/bin/python3", script, out_dir}, {}, out_dir + "/plots.log"}) != 0) {
     std::fprintf(stderr, "hpp_analyze: plotting failed, see %s/plots.log\n", out_dir.c_str());
   } else {
     std::printf("\nplots: %s/<loop>/fig14_bode.png, fig19_robust.png\n", out_dir.c_str());

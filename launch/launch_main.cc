@@ -67,8 +67,7 @@ int RunPlots(const std::string& out_dir) {
     std::fprintf(stderr, "hpp_launch: plots skipped (/usr/bin/python3 or %s missing)\n", script.c_str());
     return 1;
   }
-  const std::string cmd = "/usr/bin/python3 '" + script + "' '" + out_dir + "' > '" + out_dir + "/logs/plots.log' 2>&1";
-  const int rc = std::system(cmd.c_str());
+  const int rc = hpp::RunToEnd({"plots", {"/usr/bin/python3", script, out_dir}, {}, out_dir + "/logs/plots.log"});
   if (rc != 0) std::fprintf(stderr, "hpp_launch: plotting failed, see %s/logs/plots.log\n", out_dir.c_str());
   return rc;
 }

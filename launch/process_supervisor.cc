@@ -11,6 +11,7 @@
 
 #include <atomic>
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
@@ -292,6 +293,34 @@ bool ProcessSupervisor::Reap(Child& child, bool block) {
   rec.requested = ev.requested;
   pending_.push_back(std::move(ev));
   return true;
+}
+
+ExitEvent ProcessSupervisor::Wait(const std::string& name) {
+  Child* child = Find(name);
+  if (child == nullptr) throw std::invalid_argument("process '" + name + "' was never started");
+  Reap(*child, true);
+  for (auto it = pending_.begin(); it != pending_.end(); ++it) {
+    if (it->name == name) {
+      ExitEvent ev = std::move(*it);
+      pending_.erase(it);
+      return ev;
+    }
+  }
+  throw std::logic_error("process '" + name + "' ended without an exit event");
+}
+
+int RunToEnd(const ProcessSpec& spec, std::string* error) {
+  if (!spec.log_path.empty()) std::remove(spec.log_path.c_str());  // replace, as '>' would
+  ProcessSupervisor sup;
+  try {
+    sup.Start(spec);
+  } catch (const std::exception& e) {
+    if (error) *error = e.what();
+    return -1;
+  }
+  const ExitEvent ev = sup.Wait(spec.name);
+  if (ev.Signaled() && error) *error = DescribeExit(ev.exit_code, ev.signal);
+  return ev.Signaled() ? -1 : ev.exit_code;
 }
 
 std::vector<ExitEvent> ProcessSupervisor::Poll() {

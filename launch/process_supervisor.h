@@ -83,6 +83,13 @@ std::string DescribeExit(int exit_code, int signal);
 // "SIGINT" for 2, "signal 64" for a number without a name.
 std::string DescribeSignal(int signal);
 
+class ProcessSupervisor;
+
+// Runs one command to its end (argv, no shell): its output replaces the file log_path. Returns
+// its exit code, or -1 when it could not be started or was killed by a signal (`error` then
+// says why).
+int RunToEnd(const ProcessSpec& spec, std::string* error = nullptr);
+
 class ProcessSupervisor {
  public:
   static constexpr std::chrono::milliseconds kDefaultGrace{2000};
@@ -112,6 +119,10 @@ class ProcessSupervisor {
   // Starts `name` again with its last spec (stopping it first if it is still running) and
   // returns the new pid. Throws std::invalid_argument for a name never started.
   pid_t Restart(const std::string& name, std::chrono::milliseconds grace = kDefaultGrace);
+
+  // Blocks until `name` has ended and returns how (its event is not reported by Poll again).
+  // Throws std::invalid_argument for a name never started.
+  ExitEvent Wait(const std::string& name);
 
   // SIGTERM to every running child, waits up to `grace` for all of them, SIGKILL to the rest;
   // returns when every child is reaped.

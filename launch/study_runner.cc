@@ -39,9 +39,7 @@ int RunStudyReport(const std::string& study_dir) {
     std::fprintf(stderr, "hpp_launch: report skipped (/usr/bin/python3 or %s missing)\n", script.c_str());
     return 1;
   }
-  const std::string cmd = "/usr/bin/python3 '" + script + "' '" + study_dir + "' > '" + study_dir +
-                          "/report.log' 2>&1";
-  const int rc = std::system(cmd.c_str());
+  const int rc = RunToEnd({"report", {"/usr/bin/python3", script, study_dir}, {}, study_dir + "/report.log"});
   if (rc != 0) std::fprintf(stderr, "hpp_launch: the report failed, see %s/report.log\n", study_dir.c_str());
   return rc;
 }
