@@ -6,5 +6,5 @@ target_include_directories(hpp_analysis PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hpp_analysis PUBLIC hpp_core PRIVATE hpp_warnings)
 
 add_executable(hpp_analyze hpp_analyze.cc)
-target_link_libraries(hpp_analyze PRIVATE hpp_analysis hpp_host hpp_supervisor CLI11::CLI11 nlohmann_json::nlohmann_json hpp_warnings)
+target_link_libraries(hpp_analyze PRIVATE hpp_analysis hpp_host hpp_supervisor fmt::fmt CLI11::CLI11 nlohmann_json::nlohmann_json hpp_warnings)
 target_compile_definitions(hpp_analyze PRIVATE HPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

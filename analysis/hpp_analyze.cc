@@ -59,6 +59,8 @@
 #include "host/controller_config.h"
 #include "launch/process_supervisor.h"
 
+#include <fmt/format.h>
+
 #ifndef HPP_SOURCE_DIR
 #define HPP_SOURCE_DIR "."
 #endif
@@ -395,72 +397,359 @@ std::ofstream OpenCsv(const fs::path& p) {
   return f;
 }
 
-// Analyse one case; prints the summary, writes its folder, returns its JSON.
-json Analyse(const Case& c, const Options& o, const std::vector<double>& grid, const fs::path& dir) {
-  fs::create_directories(dir);
-  const double nyquist = std::numbers::pi / c.period_s;
-  std::printf("\n== %s ==\n  model: %s\n  PI: kp = %.6g, ki = %.6g 1/s (target crossover %.4g Hz); period %.4g s "
-              "(pi/T_s = %.4g rad/s)\n",
-              c.name.c_str(), c.model.c_str(), c.kp, c.ki, c.crossover_hz, c.period_s, nyquist);
-  std::printf("  scenario FROB: n = %d, omega_c = %.4g rad/s\n", c.scenario_order, c.scenario_omega_c_rad_s);
+// ---- One case: compute (CaseResult), then print, write the CSVs and the JSON apart ---------
 
-  // Algorithm 1.
+// The continuous-time loop of one filter variant: nominal poles, M1 / M2 and the exact poles of
+// every M1 set.
+struct ContinuousVariant {
+  StabilityResult nominal;
+  RobustCheck m1, m2;
+  int exact_stable = 0;
+  double exact_max_re = -1e300;
+  std::vector<std::string> unstable_sets;
+  std::string worst_set;  // the set with the largest |M1| where the M1 margin is smallest
+};
+
+// The sampled-data loop of one filter variant (discrete_loop.h).
+struct DiscreteVariant {
+  LoopMargins continuous_margins;
+  std::string unavailable;                    // non-empty: the controller is not realisable at T
+  std::vector<DiscreteLoopPoint> points;      // on the grid below π/T
+  LoopMargins margins;
+  DiscreteStability stability;
+  RobustCheck m1, m2;
+  std::optional<double> critical_extra_delay_s;  // unset: stable up to the scan's end
+  int sets_stable = 0;
+  double sets_max_abs = 0.0;
+  std::vector<std::string> disagreements;     // with the continuous analysis
+};
+
+struct CaseResult {
+  double nyquist = 0.0;
   Algorithm1Options ao;
+  Algorithm1Result a1;
+  std::vector<Variant> vars;
+  std::vector<LoopResponse> resp;
+  std::vector<double> w1, w2;                 // M1 and M2 weights on the grid
+  std::vector<ContinuousVariant> continuous;  // per variant
+  std::string discrete_skipped;               // non-empty: why the sampled-data loop is not analysed
+  std::vector<double> grid_d;                 // the grid below π/T
+  std::vector<DiscreteVariant> discrete;      // per variant (empty when skipped)
+};
+
+std::vector<Complex> OpenLoopOf(const LoopResponse& r) {
+  std::vector<Complex> l;
+  for (const LoopPoint& p : r.points) l.push_back(p.l);
+  return l;
+}
+
+ContinuousVariant ComputeContinuous(const Case& c, const std::vector<double>& grid, const CaseResult& r,
+                                    std::size_t vi) {
+  const Variant& v = r.vars[vi];
+  const TransferFunction q = FrobFilterOrNone(v.order, v.omega_c_rad_s);
+  const std::vector<Complex> l = OpenLoopOf(r.resp[vi]);
+  ContinuousVariant cv;
+  cv.nominal = CheckClosedLoopStability(c.loop, q);
+  cv.m1 = CheckRobustStability(grid, r.w1, l);
+  cv.m2 = CheckRobustStability(grid, r.w2, l);
+  for (std::size_t k = 0; k < c.perturbed_tf.size(); ++k) {
+    PlantLoop pl = c.loop;
+    pl.g = c.perturbed_tf[k];
+    const StabilityResult s = CheckClosedLoopStability(pl, q);
+    cv.exact_stable += s.stable ? 1 : 0;
+    cv.exact_max_re = std::max(cv.exact_max_re, s.max_real_part);
+    if (!s.stable) cv.unstable_sets.push_back(c.labels[k]);
+  }
+  if (!c.perturbed.empty() && std::isfinite(cv.m1.min_margin)) {
+    const std::size_t i = static_cast<std::size_t>(
+        std::lower_bound(grid.begin(), grid.end(), cv.m1.omega_at_min_rad_s) - grid.begin());
+    const std::vector<Complex> g0 = Sample(c.loop.g, {grid[i]});
+    double best = -1.0;
+    for (std::size_t k = 0; k < c.perturbed.size(); ++k) {
+      const double m = std::abs(c.perturbed[k][i] / g0[0] - 1.0);
+      if (m > best) {
+        best = m;
+        cv.worst_set = c.labels[k];
+      }
+    }
+  }
+  return cv;
+}
+
+DiscreteVariant ComputeDiscrete(const Case& c, const Options& o, const std::vector<double>& grid, const CaseResult& r,
+                                const std::vector<double>& w1_d, const std::vector<double>& w2_d, std::size_t vi) {
+  const Variant& v = r.vars[vi];
+  const std::vector<Complex> l_c = OpenLoopOf(r.resp[vi]);
+  DiscreteVariant dv;
+  dv.continuous_margins = ComputeMargins(grid, l_c);
+  const LoopMargins& mc = dv.continuous_margins;
+  DiscreteLoop dl;
+  dl.plant = c.discrete_plant(0.0);
+  try {
+    dl.controller = MakeDiscreteController(c.kp, c.ki, c.period_s, v.order, v.omega_c_rad_s, c.frob_models,
+                                           c.frob_weights, c.frob_method, c.frob_prewarp_rad_s, c.frob_timing);
+  } catch (const std::invalid_argument& e) {
+    dv.unavailable = e.what();
+    return dv;
+  }
+  std::vector<Complex> l_d;
+  for (double w : r.grid_d) {
+    dv.points.push_back(EvaluateDiscreteLoop(dl, w));
+    l_d.push_back(dv.points.back().l);
+  }
+  dv.margins = ComputeMargins(r.grid_d, l_d);
+  dv.stability = CheckDiscreteStability(dl);
+  dv.m1 = CheckRobustStability(r.grid_d, w1_d, l_d);
+  dv.m2 = CheckRobustStability(r.grid_d, w2_d, l_d);
+  const RobustCheck r1c = CheckRobustStability(grid, r.w1, l_c);
+  const RobustCheck r2c = CheckRobustStability(grid, r.w2, l_c);
+  // Critical extra delay on the command path: first unstable point of a scan, then bisection.
+  auto stable_at = [&](double extra) {
+    DiscreteLoop x = dl;
+    x.plant = c.discrete_plant(extra);
+    return CheckDiscreteStability(x).stable;
+  };
+  if (dv.stability.stable) {
+    double ok = 0.0;
+    for (double t = c.delay_step_s; t <= o.delay_scan_max_s + 1e-9; t += c.delay_step_s) {
+      if (!stable_at(t)) {
+        double lo = ok, hi = t;
+        const bool integer_hops = c.name == "hppc";
+        while (!integer_hops && hi - lo > 1e-3) {
+          const double mid = 0.5 * (lo + hi);
+          (stable_at(mid) ? lo : hi) = mid;
+        }
+        dv.critical_extra_delay_s = hi;
+        break;
+      }
+      ok = t;
+    }
+  } else {
+    dv.critical_extra_delay_s = 0.0;
+  }
+  // Exact discrete poles of every M1 set.
+  for (const DiscreteStateSpace& pk : c.discrete_perturbed) {
+    DiscreteLoop x = dl;
+    x.plant = pk;
+    const DiscreteStability s = CheckDiscreteStability(x);
+    dv.sets_stable += s.stable ? 1 : 0;
+    dv.sets_max_abs = std::max(dv.sets_max_abs, s.max_abs_pole);
+  }
+  // Where the two analyses disagree.
+  const ContinuousVariant& cv = r.continuous[vi];
+  const DiscreteStability& ds = dv.stability;
+  const RobustCheck& r1 = dv.m1;
+  const RobustCheck& r2 = dv.m2;
+  const LoopMargins& md = dv.margins;
+  const std::optional<double>& critical = dv.critical_extra_delay_s;
+  const int sets_stable = dv.sets_stable;
+  auto disagree = [&](const std::string& what) { dv.disagreements.push_back(what); };
+  if (cv.nominal.stable != ds.stable) {
+    disagree(std::string("nominal stability: continuous ") + (cv.nominal.stable ? "stable" : "unstable") +
+             ", discrete " + (ds.stable ? "stable" : "unstable") + " (max|z| = " + Fmt(ds.max_abs_pole) + ")");
+  }
+  if (r1c.pass != r1.pass) {
+    disagree("M1: continuous " + Fmt(r1c.min_margin_db, 3) + " dB, discrete " + Fmt(r1.min_margin_db, 3) + " dB");
+  }
+  if (!c.discrete_perturbed.empty() && !c.perturbed_tf.empty() && cv.exact_stable != sets_stable) {
+    disagree("M1 exact poles: continuous " + std::to_string(cv.exact_stable) + "/" +
+             std::to_string(c.perturbed_tf.size()) + " sets stable, discrete " + std::to_string(sets_stable) + "/" +
+             std::to_string(c.discrete_perturbed.size()));
+  }
+  if (r1.pass && sets_stable < static_cast<int>(c.discrete_perturbed.size())) {
+    disagree("discrete M1 passes, but " + std::to_string(c.discrete_perturbed.size() - sets_stable) + " of " +
+             std::to_string(c.discrete_perturbed.size()) +
+             " sets give an unstable closed loop: their perturbation is not stable (for the HPPC: the plant's "
+             "own loop), so the small-gain test does not apply to them");
+  }
+  if (r2c.pass != r2.pass) {
+    disagree("M2: continuous " + Fmt(r2c.min_margin_db, 3) + " dB, discrete " + Fmt(r2.min_margin_db, 3) + " dB");
+  }
+  if (mc.has_gain_crossover && md.has_gain_crossover && std::abs(mc.phase_margin_deg - md.phase_margin_deg) > 10.0) {
+    disagree("phase margin: continuous " + Fmt(mc.phase_margin_deg, 3) + " deg, discrete " +
+             Fmt(md.phase_margin_deg, 3) + " deg");
+  }
+  if (mc.has_gain_crossover && critical && mc.delay_margin_s > 0.0 &&
+      std::abs(*critical - mc.delay_margin_s) > 0.25 * mc.delay_margin_s) {
+    disagree("delay margin: continuous PM/w_gc " + Fmt(mc.delay_margin_s, 3) + " s, discrete critical extra delay " +
+             Fmt(*critical, 3) + " s");
+  }
+  return dv;
+}
+
+// The sampled-data loop of every variant, beside the continuous one.
+void ComputeDiscreteLoops(const Case& c, const Options& o, const std::vector<double>& grid, CaseResult& r) {
+  const bool grid_below_nyquist = grid.size() >= 2 && grid[1] < 0.999 * r.nyquist;
+  if (!c.discrete_unavailable.empty() || !c.discrete_plant || !grid_below_nyquist) {
+    r.discrete_skipped = !c.discrete_unavailable.empty() ? c.discrete_unavailable
+                         : !c.discrete_plant             ? "no discrete model"
+                                                         : "fewer than 2 grid points below pi/T";
+    return;
+  }
+  // Grid below the Nyquist frequency π/T (the discrete response is periodic beyond it).
+  std::vector<double> w1_d, w2_d;
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    if (!(grid[i] < 0.999 * r.nyquist)) continue;
+    r.grid_d.push_back(grid[i]);
+    w1_d.push_back(r.w1[i]);
+    w2_d.push_back(r.w2[i]);
+  }
+  const DiscreteStateSpace plant0 = c.discrete_plant(0.0);
+  // W1 of the sampled loop: the M1 sets as discrete plants against the nominal one (this keeps
+  // what sampling folds below π/T, e.g. a plant resonance above it).
+  if (!c.discrete_perturbed.empty()) {
+    std::fill(w1_d.begin(), w1_d.end(), 0.0);
+    for (const DiscreteStateSpace& pk : c.discrete_perturbed) {
+      for (std::size_t j = 0; j < r.grid_d.size(); ++j) {
+        const double w = r.grid_d[j];
+        w1_d[j] = std::max(w1_d[j], std::abs(pk.FreqResponse(w) / plant0.FreqResponse(w) - 1.0));
+      }
+    }
+  }
+  for (std::size_t vi = 0; vi < r.vars.size(); ++vi) r.discrete.push_back(ComputeDiscrete(c, o, grid, r, w1_d, w2_d, vi));
+}
+
+CaseResult ComputeCase(const Case& c, const Options& o, const std::vector<double>& grid) {
+  CaseResult r;
+  r.nyquist = std::numbers::pi / c.period_s;
+  // Algorithm 1.
+  Algorithm1Options& ao = r.ao;
   ao.omega_c_rad_s = o.omega_c_rad_s.value_or(c.scenario_omega_c_rad_s);
   ao.tune_omega_c = !o.omega_c_rad_s.has_value();
-  ao.omega_c_max_rad_s = std::max(0.9 * nyquist, ao.omega_c_rad_s);
+  ao.omega_c_max_rad_s = std::max(0.9 * r.nyquist, ao.omega_c_rad_s);
   ao.fr_band_rad_s = o.fr_band_rad_s.value_or(2.0 * std::numbers::pi * c.crossover_hz);
   ao.noise_rad_s = o.noise_rad_s;
   ao.accept_tol_db = o.accept_tol_db;
   ao.noise_max_db = o.noise_max_db;
   ao.max_order = o.max_order;
   ao.omega_rad_s = grid;
-  const Algorithm1Result a1 = RunAlgorithm1(c.loop, ao);
+  r.a1 = RunAlgorithm1(c.loop, ao);
+  // Variants: the requested orders at the chosen ω_c, the Algorithm 1 choice, the scenario's filter.
+  std::set<int> orders(o.orders.begin(), o.orders.end());
+  orders.insert(r.a1.order);
+  for (int n : orders) r.vars.push_back({Label(n), n, r.a1.omega_c_rad_s});
+  r.vars.push_back({"scenario", c.scenario_order, c.scenario_omega_c_rad_s});
+  for (const Variant& v : r.vars) r.resp.push_back(EvaluateLoop(c.loop, FrobFilterOrNone(v.order, v.omega_c_rad_s), grid));
+  // Robust stability.
+  r.w1 = MultiplicativeBound(c.perturbed, Sample(c.loop.g, grid));
+  r.w2.resize(grid.size());
+  for (std::size_t i = 0; i < grid.size(); ++i) r.w2[i] = DelayBound(grid[i], o.delay_s[0], o.delay_s[1]);
+  for (std::size_t vi = 0; vi < r.vars.size(); ++vi) r.continuous.push_back(ComputeContinuous(c, grid, r, vi));
+  ComputeDiscreteLoops(c, o, grid, r);
+  return r;
+}
+
+std::string MarginsText(const LoopMargins& m) {
+  if (!m.has_gain_crossover) return "no crossover";
+  return fmt::format("{:6.1f} deg @ {:<6.3g} {}, DM {:.3g} s", m.phase_margin_deg, m.crossover_rad_s,
+                     m.has_phase_crossover ? Fmt(m.gain_margin_db, 3) + " dB" : std::string("GM inf"), m.delay_margin_s);
+}
+
+// The case's text summary on stdout.
+void PrintCase(const Case& c, const Options& o, const CaseResult& r) {
+  const double nyquist = r.nyquist;
+  const Algorithm1Result& a1 = r.a1;
+  std::printf("\n== %s ==\n  model: %s\n  PI: kp = %.6g, ki = %.6g 1/s (target crossover %.4g Hz); period %.4g s "
+              "(pi/T_s = %.4g rad/s)\n",
+              c.name.c_str(), c.model.c_str(), c.kp, c.ki, c.crossover_hz, c.period_s, nyquist);
+  std::printf("  scenario FROB: n = %d, omega_c = %.4g rad/s\n", c.scenario_order, c.scenario_omega_c_rad_s);
   std::printf("  Algorithm 1 (acceptance: |G_Pdy/(C_A2 G_A)| within +-%.3g dB; noise: |G_ny| <= %.3g dB; "
               "frequency-response range %.4g rad/s):\n",
-              o.accept_tol_db, o.noise_max_db, ao.fr_band_rad_s);
+              o.accept_tol_db, o.noise_max_db, r.ao.fr_band_rad_s);
   for (const std::string& s : a1.steps) std::printf("    %s\n", s.c_str());
   std::printf("    -> choice n = %d, omega_c = %.4g rad/s. Reason: %s\n", a1.order, a1.omega_c_rad_s, a1.reason.c_str());
   if (a1.omega_c_rad_s >= nyquist) {
     std::printf("    WARNING: omega_c >= pi/T_s: the discretised filter cannot realise it\n");
   }
+  std::printf("  M1: %s\n  M2: delay T in [%.4g, %.4g] s\n", c.m1_description.c_str(), o.delay_s[0], o.delay_s[1]);
+  std::printf("  %-9s %5s %8s | %-9s | %-28s | %-28s | %s\n", "filter", "n", "omega_c", "nominal", "M1 margin (min |1+1/L|/|W1|)",
+              "M2 margin (min |1+1/L|/|W2|)", "M1 exact poles");
+  auto cell = [](const RobustCheck& x) {
+    return fmt::format("{:8.2f} dB @ {:<8.3g} {}", x.min_margin_db, x.omega_at_min_rad_s, x.pass ? "PASS" : "FAIL");
+  };
+  for (std::size_t vi = 0; vi < r.vars.size(); ++vi) {
+    const Variant& v = r.vars[vi];
+    const ContinuousVariant& cv = r.continuous[vi];
+    const std::string exact = c.perturbed_tf.empty()
+                                  ? std::string("n/a")
+                                  : std::to_string(cv.exact_stable) + "/" + std::to_string(c.perturbed_tf.size()) +
+                                        " stable (max Re " + Fmt(cv.exact_max_re, 3) + ")";
+    std::printf("  %-9s %5d %8.4g | %-9s | %-28s | %-28s | %s\n", v.label.c_str(), v.order, v.omega_c_rad_s,
+                cv.nominal.stable ? "stable" : "UNSTABLE", cell(cv.m1).c_str(), cell(cv.m2).c_str(), exact.c_str());
+  }
+  for (std::size_t vi = 0; vi < r.vars.size(); ++vi) {
+    const ContinuousVariant& cv = r.continuous[vi];
+    std::printf("%s\n", ("    " + r.vars[vi].label + ": M1 worst set at " + Fmt(cv.m1.omega_at_min_rad_s) +
+                         " rad/s: " + cv.worst_set +
+                         (cv.unstable_sets.empty() ? std::string()
+                                                   : "; exact poles unstable for " + std::to_string(cv.unstable_sets.size()) +
+                                                         " sets, e.g. " + cv.unstable_sets.front()))
+                            .c_str());
+  }
+  if (!r.discrete_skipped.empty()) {
+    std::printf("  sampled-data loop: not analysed (%s)\n", r.discrete_skipped.c_str());
+    return;
+  }
+  std::printf("  sampled-data loop as implemented (T = %.4g s): %s\n", c.period_s, c.discrete_model.c_str());
+  std::printf("  %-9s | %-36s | %-51s | %s\n", "filter", "continuous: PM @ w_gc, GM, delay margin",
+              "discrete: max|z|, PM @ w_gc, GM, delay margin", "discrete M1 / M2 (min margin @ w), critical extra delay, M1 sets");
+  bool any_disagreement = false;
+  for (std::size_t vi = 0; vi < r.vars.size(); ++vi) {
+    const Variant& v = r.vars[vi];
+    const DiscreteVariant& dv = r.discrete[vi];
+    if (!dv.unavailable.empty()) {
+      std::printf("  %-9s | %-36s | not realisable at T: %s\n", v.label.c_str(), MarginsText(dv.continuous_margins).c_str(),
+                  dv.unavailable.c_str());
+      continue;
+    }
+    const std::string crit = dv.critical_extra_delay_s ? Fmt(*dv.critical_extra_delay_s, 3) + " s"
+                                                       : "> " + Fmt(o.delay_scan_max_s) + " s";
+    const std::string sets = c.discrete_perturbed.empty()
+                                 ? std::string()
+                                 : ", M1 sets " + std::to_string(dv.sets_stable) + "/" +
+                                       std::to_string(c.discrete_perturbed.size()) + " stable (max|z| " +
+                                       Fmt(dv.sets_max_abs, 4) + ")";
+    const std::string dbuf = fmt::format("{:.4f} {}, {}", dv.stability.max_abs_pole,
+                                         dv.stability.stable ? "stable" : "UNSTABLE", MarginsText(dv.margins));
+    auto rc = [](const RobustCheck& x) {
+      return Fmt(x.min_margin_db, 3) + " dB @ " + Fmt(x.omega_at_min_rad_s, 3) + (x.pass ? " PASS" : " FAIL");
+    };
+    std::printf("  %-9s | %-36s | %-51s | %s / %s, %s%s\n", v.label.c_str(), MarginsText(dv.continuous_margins).c_str(),
+                dbuf.c_str(), rc(dv.m1).c_str(), rc(dv.m2).c_str(), crit.c_str(), sets.c_str());
+    for (const std::string& what : dv.disagreements) std::printf("    DISAGREE %s: %s\n", v.label.c_str(), what.c_str());
+    any_disagreement = any_disagreement || !dv.disagreements.empty();
+  }
+  if (!any_disagreement) std::printf("    continuous and sampled-data verdicts agree for every filter\n");
+}
+
+// merits.csv, bode_*.csv, robust.csv, bode_discrete.csv.
+void WriteCaseCsvs(const Case& c, const Options& o, const std::vector<double>& grid, const CaseResult& r,
+                   const fs::path& dir) {
   {
     std::ofstream f = OpenCsv(dir / "merits.csv");
     f << "order,omega_c_rad_s,acceptance_band_rad_s,noise_band_rad_s,gny_peak_db,gny_peak_rad_s\n";
-    for (const FrobMerit& m : a1.merits) {
-      f << m.order << "," << a1.omega_c_rad_s << "," << m.acceptance_band_rad_s << "," << m.noise_band_rad_s << ","
+    for (const FrobMerit& m : r.a1.merits) {
+      f << m.order << "," << r.a1.omega_c_rad_s << "," << m.acceptance_band_rad_s << "," << m.noise_band_rad_s << ","
         << m.gny_peak_db << "," << m.gny_peak_rad_s << "\n";
     }
   }
-
-  // Variants: the requested orders at the chosen ω_c, the Algorithm 1 choice, the scenario's filter.
-  std::set<int> orders(o.orders.begin(), o.orders.end());
-  orders.insert(a1.order);
-  std::vector<Variant> vars;
-  for (int n : orders) vars.push_back({Label(n), n, a1.omega_c_rad_s});
-  vars.push_back({"scenario", c.scenario_order, c.scenario_omega_c_rad_s});
-
-  std::vector<LoopResponse> resp;
-  for (const Variant& v : vars) resp.push_back(EvaluateLoop(c.loop, FrobFilterOrNone(v.order, v.omega_c_rad_s), grid));
-
-  // Bode CSVs.
   auto bode_csv = [&](const std::string& file, const std::string& key, auto pick, bool with_gpd) {
     std::ofstream f = OpenCsv(dir / file);
     std::vector<BodeData> b;
-    for (const LoopResponse& r : resp) {
+    for (const LoopResponse& x : r.resp) {
       std::vector<Complex> h;
-      for (const LoopPoint& p : r.points) h.push_back(pick(p));
+      for (const LoopPoint& p : x.points) h.push_back(pick(p));
       b.push_back(MakeBode(grid, h));
     }
     BodeData ref;
     if (with_gpd) {
       std::vector<Complex> h;
-      for (const LoopPoint& p : resp.front().points) h.push_back(p.gpd);
+      for (const LoopPoint& p : r.resp.front().points) h.push_back(p.gpd);
       ref = MakeBode(grid, h);
     }
     f << "omega_rad_s,f_hz";
     if (with_gpd) f << ",gpd_mag_db,gpd_phase_deg";
-    for (const Variant& v : vars) f << "," << key << "_mag_db_" << v.label << "," << key << "_phase_deg_" << v.label;
+    for (const Variant& v : r.vars) f << "," << key << "_mag_db_" << v.label << "," << key << "_phase_deg_" << v.label;
     f << "\n";
     for (std::size_t i = 0; i < grid.size(); ++i) {
       f << grid[i] << "," << grid[i] / (2.0 * std::numbers::pi);
@@ -473,301 +762,102 @@ json Analyse(const Case& c, const Options& o, const std::vector<double>& grid, c
   bode_csv("bode_gpdy.csv", "gpdy", [](const LoopPoint& p) { return p.gpdy; }, true);
   bode_csv("bode_gny.csv", "gny", [](const LoopPoint& p) { return p.gny; }, false);
   bode_csv("bode_l.csv", "l", [](const LoopPoint& p) { return p.l; }, false);
-
-  // Robust stability.
-  const std::vector<double> w1 = MultiplicativeBound(c.perturbed, Sample(c.loop.g, grid));
-  std::vector<double> w2(grid.size());
-  for (std::size_t i = 0; i < grid.size(); ++i) w2[i] = DelayBound(grid[i], o.delay_s[0], o.delay_s[1]);
-  std::printf("  M1: %s\n  M2: delay T in [%.4g, %.4g] s\n", c.m1_description.c_str(), o.delay_s[0], o.delay_s[1]);
-  std::printf("  %-9s %5s %8s | %-9s | %-28s | %-28s | %s\n", "filter", "n", "omega_c", "nominal", "M1 margin (min |1+1/L|/|W1|)",
-              "M2 margin (min |1+1/L|/|W2|)", "M1 exact poles");
-  json jvars = json::array();
-  std::vector<std::string> notes;
-  std::vector<std::vector<double>> bounds;
-  for (std::size_t vi = 0; vi < vars.size(); ++vi) {
-    const Variant& v = vars[vi];
-    const TransferFunction q = FrobFilterOrNone(v.order, v.omega_c_rad_s);
-    std::vector<Complex> l;
-    for (const LoopPoint& p : resp[vi].points) l.push_back(p.l);
-    const StabilityResult st = CheckClosedLoopStability(c.loop, q);
-    const RobustCheck r1 = CheckRobustStability(grid, w1, l);
-    const RobustCheck r2 = CheckRobustStability(grid, w2, l);
-    bounds.push_back(r1.bound_abs);
-    int exact_stable = 0;
-    double exact_max_re = -1e300;
-    std::vector<std::string> unstable_sets;
-    for (std::size_t k = 0; k < c.perturbed_tf.size(); ++k) {
-      PlantLoop pl = c.loop;
-      pl.g = c.perturbed_tf[k];
-      const StabilityResult s = CheckClosedLoopStability(pl, q);
-      exact_stable += s.stable ? 1 : 0;
-      exact_max_re = std::max(exact_max_re, s.max_real_part);
-      if (!s.stable) unstable_sets.push_back(c.labels[k]);
-    }
-    // The set with the largest |M1| where the M1 margin is smallest.
-    std::string worst_set;
-    if (!c.perturbed.empty() && std::isfinite(r1.min_margin)) {
-      const std::size_t i = static_cast<std::size_t>(
-          std::lower_bound(grid.begin(), grid.end(), r1.omega_at_min_rad_s) - grid.begin());
-      const std::vector<Complex> g0 = Sample(c.loop.g, {grid[i]});
-      double best = -1.0;
-      for (std::size_t k = 0; k < c.perturbed.size(); ++k) {
-        const double m = std::abs(c.perturbed[k][i] / g0[0] - 1.0);
-        if (m > best) {
-          best = m;
-          worst_set = c.labels[k];
-        }
-      }
-    }
-    notes.push_back("    " + v.label + ": M1 worst set at " + Fmt(r1.omega_at_min_rad_s) + " rad/s: " + worst_set +
-                    (unstable_sets.empty() ? std::string()
-                                           : "; exact poles unstable for " + std::to_string(unstable_sets.size()) +
-                                                 " sets, e.g. " + unstable_sets.front()));
-    const std::string exact = c.perturbed_tf.empty()
-                                  ? std::string("n/a")
-                                  : std::to_string(exact_stable) + "/" + std::to_string(c.perturbed_tf.size()) +
-                                        " stable (max Re " + Fmt(exact_max_re, 3) + ")";
-    auto cell = [](const RobustCheck& r) {
-      char buf[96];
-      std::snprintf(buf, sizeof buf, "%8.2f dB @ %-8.3g %s", r.min_margin_db, r.omega_at_min_rad_s,
-                    r.pass ? "PASS" : "FAIL");
-      return std::string(buf);
-    };
-    std::printf("  %-9s %5d %8.4g | %-9s | %-28s | %-28s | %s\n", v.label.c_str(), v.order, v.omega_c_rad_s,
-                st.stable ? "stable" : "UNSTABLE", cell(r1).c_str(), cell(r2).c_str(), exact.c_str());
-    auto jr = [](const RobustCheck& r) {
-      return json{{"min_margin", std::isfinite(r.min_margin) ? json(r.min_margin) : json("inf")},
-                  {"min_margin_db", std::isfinite(r.min_margin_db) ? json(r.min_margin_db) : json("inf")},
-                  {"omega_at_min_rad_s", r.omega_at_min_rad_s},
-                  {"pass", r.pass}};
-    };
-    jvars.push_back({{"label", v.label},
-                     {"order", v.order},
-                     {"omega_c_rad_s", v.omega_c_rad_s},
-                     {"nominal_stable", st.stable},
-                     {"nominal_max_real_part", st.max_real_part},
-                     {"m1", jr(r1)},
-                     {"m2", jr(r2)},
-                     {"m1_exact_sets_stable", exact_stable},
-                     {"m1_worst_set", worst_set},
-                     {"m1_unstable_sets", unstable_sets},
-                     {"m1_exact_sets", c.perturbed_tf.size()}});
-  }
-  for (const std::string& n : notes) std::printf("%s\n", n.c_str());
   {
     std::ofstream f = OpenCsv(dir / "robust.csv");
     f << "omega_rad_s,f_hz,w1_mag_db,w2_mag_db,m1_lower_mag_db,m1_upper_mag_db,m2_t2_mag_db";
-    for (const Variant& v : vars) f << ",one_plus_inv_l_mag_db_" << v.label;
+    for (const Variant& v : r.vars) f << ",one_plus_inv_l_mag_db_" << v.label;
     f << "\n";
     for (std::size_t i = 0; i < grid.size(); ++i) {
       const double m2 = std::abs(std::exp(Complex(0.0, -grid[i] * o.delay_s[1])) - 1.0);
-      f << grid[i] << "," << grid[i] / (2.0 * std::numbers::pi) << "," << Db(w1[i]) << "," << Db(w2[i]) << ","
+      f << grid[i] << "," << grid[i] / (2.0 * std::numbers::pi) << "," << Db(r.w1[i]) << "," << Db(r.w2[i]) << ","
         << Db(std::abs(c.m1_lo[i])) << "," << Db(std::abs(c.m1_hi[i])) << "," << Db(m2);
-      for (const std::vector<double>& b : bounds) f << "," << (std::isfinite(b[i]) ? Db(b[i]) : 400.0);
+      for (const ContinuousVariant& cv : r.continuous) {
+        const double b = cv.m1.bound_abs[i];
+        f << "," << (std::isfinite(b) ? Db(b) : 400.0);
+      }
       f << "\n";
     }
   }
-  // Sampled-data loop as implemented, beside the continuous one (discrete_loop.h).
-  json disagreements = json::array();
-  const bool grid_below_nyquist = grid.size() >= 2 && grid[1] < 0.999 * nyquist;
-  if (!c.discrete_unavailable.empty() || !c.discrete_plant || !grid_below_nyquist) {
-    std::printf("  sampled-data loop: not analysed (%s)\n",
-                !c.discrete_unavailable.empty() ? c.discrete_unavailable.c_str()
-                : !c.discrete_plant             ? "no discrete model"
-                                                : "fewer than 2 grid points below pi/T");
-  } else {
-    // Grid below the Nyquist frequency π/T (the discrete response is periodic beyond it).
-    std::vector<std::size_t> idx;
-    for (std::size_t i = 0; i < grid.size(); ++i) {
-      if (grid[i] < 0.999 * nyquist) idx.push_back(i);
-    }
-    std::vector<double> grid_d, w1_d, w2_d;
-    for (std::size_t i : idx) {
-      grid_d.push_back(grid[i]);
-      w1_d.push_back(w1[i]);
-      w2_d.push_back(w2[i]);
-    }
-    const DiscreteStateSpace plant0 = c.discrete_plant(0.0);
-    // W1 of the sampled loop: the M1 sets as discrete plants against the nominal one (this keeps
-    // what sampling folds below π/T, e.g. a plant resonance above it).
-    if (!c.discrete_perturbed.empty()) {
-      std::fill(w1_d.begin(), w1_d.end(), 0.0);
-      for (const DiscreteStateSpace& pk : c.discrete_perturbed) {
-        for (std::size_t j = 0; j < grid_d.size(); ++j) {
-          const double w = grid_d[j];
-          w1_d[j] = std::max(w1_d[j], std::abs(pk.FreqResponse(w) / plant0.FreqResponse(w) - 1.0));
-        }
-      }
-    }
-    std::printf("  sampled-data loop as implemented (T = %.4g s): %s\n", c.period_s, c.discrete_model.c_str());
-    std::printf("  %-9s | %-36s | %-51s | %s\n", "filter", "continuous: PM @ w_gc, GM, delay margin",
-                "discrete: max|z|, PM @ w_gc, GM, delay margin", "discrete M1 / M2 (min margin @ w), critical extra delay, M1 sets");
-    std::ofstream bf = OpenCsv(dir / "bode_discrete.csv");
-    bf << "omega_rad_s,f_hz";
-    for (const Variant& v : vars) {
-      bf << ",l_mag_db_" << v.label << ",l_phase_deg_" << v.label << ",gyry_mag_db_" << v.label
-         << ",acceptance_mag_db_" << v.label << ",gny_mag_db_" << v.label;
-    }
-    bf << "\n";
-    std::vector<std::vector<DiscreteLoopPoint>> dpts(vars.size());
-    auto fmt_margins = [](const LoopMargins& m) {
-      char buf[128];
-      if (!m.has_gain_crossover) {
-        std::snprintf(buf, sizeof buf, "no crossover");
-      } else {
-        std::snprintf(buf, sizeof buf, "%6.1f deg @ %-6.3g %s, DM %.3g s", m.phase_margin_deg, m.crossover_rad_s,
-                      m.has_phase_crossover ? (Fmt(m.gain_margin_db, 3) + " dB").c_str() : "GM inf", m.delay_margin_s);
-      }
-      return std::string(buf);
-    };
-    auto jm = [](const LoopMargins& m) {
-      auto num = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
-      return json{{"gain_crossover_rad_s", num(m.crossover_rad_s)}, {"phase_margin_deg", num(m.phase_margin_deg)},
-                  {"delay_margin_s", num(m.delay_margin_s)}, {"phase_crossover_rad_s", num(m.phase_crossover_rad_s)},
-                  {"gain_margin_db", num(m.gain_margin_db)}};
-    };
-    for (std::size_t vi = 0; vi < vars.size(); ++vi) {
-      const Variant& v = vars[vi];
-      std::vector<Complex> l_c;
-      for (const LoopPoint& p : resp[vi].points) l_c.push_back(p.l);
-      const LoopMargins mc = ComputeMargins(grid, l_c);
-      jvars[vi]["continuous_margins"] = jm(mc);
-      DiscreteLoop dl;
-      dl.plant = plant0;
-      try {
-        dl.controller = MakeDiscreteController(c.kp, c.ki, c.period_s, v.order, v.omega_c_rad_s, c.frob_models,
-                                               c.frob_weights, c.frob_method, c.frob_prewarp_rad_s, c.frob_timing);
-      } catch (const std::invalid_argument& e) {
-        std::printf("  %-9s | %-36s | not realisable at T: %s\n", v.label.c_str(), fmt_margins(mc).c_str(), e.what());
-        jvars[vi]["discrete"] = {{"unavailable", e.what()}};
+  if (!r.discrete_skipped.empty()) return;
+  std::ofstream bf = OpenCsv(dir / "bode_discrete.csv");
+  bf << "omega_rad_s,f_hz";
+  for (const Variant& v : r.vars) {
+    bf << ",l_mag_db_" << v.label << ",l_phase_deg_" << v.label << ",gyry_mag_db_" << v.label << ",acceptance_mag_db_"
+       << v.label << ",gny_mag_db_" << v.label;
+  }
+  bf << "\n";
+  for (std::size_t j = 0; j < r.grid_d.size(); ++j) {
+    bf << r.grid_d[j] << "," << r.grid_d[j] / (2.0 * std::numbers::pi);
+    for (const DiscreteVariant& dv : r.discrete) {
+      if (dv.points.empty()) {
+        bf << ",,,,,";
         continue;
       }
-      std::vector<Complex> l_d;
-      for (double w : grid_d) {
-        dpts[vi].push_back(EvaluateDiscreteLoop(dl, w));
-        l_d.push_back(dpts[vi].back().l);
-      }
-      const LoopMargins md = ComputeMargins(grid_d, l_d);
-      const DiscreteStability ds = CheckDiscreteStability(dl);
-      const RobustCheck r1 = CheckRobustStability(grid_d, w1_d, l_d);
-      const RobustCheck r2 = CheckRobustStability(grid_d, w2_d, l_d);
-      const RobustCheck r1c = CheckRobustStability(grid, w1, l_c);
-      const RobustCheck r2c = CheckRobustStability(grid, w2, l_c);
-      // Critical extra delay on the command path: first unstable point of a scan, then bisection.
-      auto stable_at = [&](double extra) {
-        DiscreteLoop x = dl;
-        x.plant = c.discrete_plant(extra);
-        return CheckDiscreteStability(x).stable;
-      };
-      std::optional<double> critical;
-      if (ds.stable) {
-        double ok = 0.0;
-        for (double t = c.delay_step_s; t <= o.delay_scan_max_s + 1e-9; t += c.delay_step_s) {
-          if (!stable_at(t)) {
-            double lo = ok, hi = t;
-            const bool integer_hops = c.name == "hppc";
-            while (!integer_hops && hi - lo > 1e-3) {
-              const double mid = 0.5 * (lo + hi);
-              (stable_at(mid) ? lo : hi) = mid;
-            }
-            critical = hi;
-            break;
-          }
-          ok = t;
-        }
+      const DiscreteLoopPoint& p = dv.points[j];
+      bf << "," << Db(std::abs(p.l)) << "," << std::arg(p.l) * 180.0 / std::numbers::pi << "," << Db(std::abs(p.gyry))
+         << "," << Db(std::abs(p.acceptance)) << "," << Db(std::abs(p.gny));
+    }
+    bf << "\n";
+  }
+}
+
+json InfOr(double x) { return std::isfinite(x) ? json(x) : json("inf"); }
+
+json MarginsJson(const LoopMargins& m) {
+  auto num = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+  return json{{"gain_crossover_rad_s", num(m.crossover_rad_s)}, {"phase_margin_deg", num(m.phase_margin_deg)},
+              {"delay_margin_s", num(m.delay_margin_s)}, {"phase_crossover_rad_s", num(m.phase_crossover_rad_s)},
+              {"gain_margin_db", num(m.gain_margin_db)}};
+}
+
+// The case's entry of analysis.json.
+json CaseJson(const Case& c, const Options& o, const CaseResult& r) {
+  auto jr = [](const RobustCheck& x) {
+    return json{{"min_margin", InfOr(x.min_margin)},
+                {"min_margin_db", InfOr(x.min_margin_db)},
+                {"omega_at_min_rad_s", x.omega_at_min_rad_s},
+                {"pass", x.pass}};
+  };
+  json jvars = json::array();
+  json disagreements = json::array();
+  for (std::size_t vi = 0; vi < r.vars.size(); ++vi) {
+    const Variant& v = r.vars[vi];
+    const ContinuousVariant& cv = r.continuous[vi];
+    json jv = {{"label", v.label},
+               {"order", v.order},
+               {"omega_c_rad_s", v.omega_c_rad_s},
+               {"nominal_stable", cv.nominal.stable},
+               {"nominal_max_real_part", cv.nominal.max_real_part},
+               {"m1", jr(cv.m1)},
+               {"m2", jr(cv.m2)},
+               {"m1_exact_sets_stable", cv.exact_stable},
+               {"m1_worst_set", cv.worst_set},
+               {"m1_unstable_sets", cv.unstable_sets},
+               {"m1_exact_sets", c.perturbed_tf.size()}};
+    if (r.discrete_skipped.empty()) {
+      const DiscreteVariant& dv = r.discrete[vi];
+      jv["continuous_margins"] = MarginsJson(dv.continuous_margins);
+      if (!dv.unavailable.empty()) {
+        jv["discrete"] = {{"unavailable", dv.unavailable}};
       } else {
-        critical = 0.0;
+        for (const std::string& what : dv.disagreements) disagreements.push_back({{"filter", v.label}, {"what", what}});
+        jv["discrete"] = {{"stable", dv.stability.stable},
+                          {"max_abs_pole", dv.stability.max_abs_pole},
+                          {"margins", MarginsJson(dv.margins)},
+                          {"m1_min_margin_db", InfOr(dv.m1.min_margin_db)},
+                          {"m1_pass", dv.m1.pass},
+                          {"m2_min_margin_db", InfOr(dv.m2.min_margin_db)},
+                          {"m2_pass", dv.m2.pass},
+                          {"critical_extra_delay_s", dv.critical_extra_delay_s ? json(*dv.critical_extra_delay_s) : json(nullptr)},
+                          {"m1_sets_stable", dv.sets_stable},
+                          {"m1_sets", c.discrete_perturbed.size()},
+                          {"delay_scan_max_s", o.delay_scan_max_s}};
       }
-      const std::string crit = critical ? Fmt(*critical, 3) + " s" : "> " + Fmt(o.delay_scan_max_s) + " s";
-      // Exact discrete poles of every M1 set.
-      int sets_stable = 0;
-      double sets_max_abs = 0.0;
-      for (const DiscreteStateSpace& pk : c.discrete_perturbed) {
-        DiscreteLoop x = dl;
-        x.plant = pk;
-        const DiscreteStability s = CheckDiscreteStability(x);
-        sets_stable += s.stable ? 1 : 0;
-        sets_max_abs = std::max(sets_max_abs, s.max_abs_pole);
-      }
-      const std::string sets = c.discrete_perturbed.empty()
-                                   ? std::string()
-                                   : ", M1 sets " + std::to_string(sets_stable) + "/" +
-                                         std::to_string(c.discrete_perturbed.size()) + " stable (max|z| " +
-                                         Fmt(sets_max_abs, 4) + ")";
-      char dbuf[160];
-      std::snprintf(dbuf, sizeof dbuf, "%.4f %s, %s", ds.max_abs_pole, ds.stable ? "stable" : "UNSTABLE",
-                    fmt_margins(md).c_str());
-      auto rc = [](const RobustCheck& r) {
-        return Fmt(r.min_margin_db, 3) + " dB @ " + Fmt(r.omega_at_min_rad_s, 3) + (r.pass ? " PASS" : " FAIL");
-      };
-      std::printf("  %-9s | %-36s | %-51s | %s / %s, %s%s\n", v.label.c_str(), fmt_margins(mc).c_str(), dbuf,
-                  rc(r1).c_str(), rc(r2).c_str(), crit.c_str(), sets.c_str());
-      // Where the two analyses disagree.
-      const StabilityResult st = CheckClosedLoopStability(c.loop, FrobFilterOrNone(v.order, v.omega_c_rad_s));
-      auto disagree = [&](const std::string& what) {
-        disagreements.push_back({{"filter", v.label}, {"what", what}});
-        std::printf("    DISAGREE %s: %s\n", v.label.c_str(), what.c_str());
-      };
-      if (st.stable != ds.stable) {
-        disagree(std::string("nominal stability: continuous ") + (st.stable ? "stable" : "unstable") +
-                 ", discrete " + (ds.stable ? "stable" : "unstable") + " (max|z| = " + Fmt(ds.max_abs_pole) + ")");
-      }
-      if (r1c.pass != r1.pass) {
-        disagree("M1: continuous " + Fmt(r1c.min_margin_db, 3) + " dB, discrete " + Fmt(r1.min_margin_db, 3) + " dB");
-      }
-      if (!c.discrete_perturbed.empty() && !c.perturbed_tf.empty() &&
-          jvars[vi]["m1_exact_sets_stable"].get<int>() != sets_stable) {
-        disagree("M1 exact poles: continuous " + std::to_string(jvars[vi]["m1_exact_sets_stable"].get<int>()) + "/" +
-                 std::to_string(c.perturbed_tf.size()) + " sets stable, discrete " + std::to_string(sets_stable) + "/" +
-                 std::to_string(c.discrete_perturbed.size()));
-      }
-      if (r1.pass && sets_stable < static_cast<int>(c.discrete_perturbed.size())) {
-        disagree("discrete M1 passes, but " + std::to_string(c.discrete_perturbed.size() - sets_stable) + " of " +
-                 std::to_string(c.discrete_perturbed.size()) +
-                 " sets give an unstable closed loop: their perturbation is not stable (for the HPPC: the plant's "
-                 "own loop), so the small-gain test does not apply to them");
-      }
-      if (r2c.pass != r2.pass) {
-        disagree("M2: continuous " + Fmt(r2c.min_margin_db, 3) + " dB, discrete " + Fmt(r2.min_margin_db, 3) + " dB");
-      }
-      if (mc.has_gain_crossover && md.has_gain_crossover && std::abs(mc.phase_margin_deg - md.phase_margin_deg) > 10.0) {
-        disagree("phase margin: continuous " + Fmt(mc.phase_margin_deg, 3) + " deg, discrete " +
-                 Fmt(md.phase_margin_deg, 3) + " deg");
-      }
-      if (mc.has_gain_crossover && critical && mc.delay_margin_s > 0.0 &&
-          std::abs(*critical - mc.delay_margin_s) > 0.25 * mc.delay_margin_s) {
-        disagree("delay margin: continuous PM/w_gc " + Fmt(mc.delay_margin_s, 3) + " s, discrete critical extra delay " +
-                 Fmt(*critical, 3) + " s");
-      }
-      jvars[vi]["discrete"] = {{"stable", ds.stable},
-                               {"max_abs_pole", ds.max_abs_pole},
-                               {"margins", jm(md)},
-                               {"m1_min_margin_db", std::isfinite(r1.min_margin_db) ? json(r1.min_margin_db) : json("inf")},
-                               {"m1_pass", r1.pass},
-                               {"m2_min_margin_db", std::isfinite(r2.min_margin_db) ? json(r2.min_margin_db) : json("inf")},
-                               {"m2_pass", r2.pass},
-                               {"critical_extra_delay_s", critical ? json(*critical) : json(nullptr)},
-                               {"m1_sets_stable", sets_stable},
-                               {"m1_sets", c.discrete_perturbed.size()},
-                               {"delay_scan_max_s", o.delay_scan_max_s}};
     }
-    for (std::size_t j = 0; j < grid_d.size(); ++j) {
-      bf << grid_d[j] << "," << grid_d[j] / (2.0 * std::numbers::pi);
-      for (std::size_t vi = 0; vi < vars.size(); ++vi) {
-        if (dpts[vi].empty()) {
-          bf << ",,,,,";
-          continue;
-        }
-        const DiscreteLoopPoint& p = dpts[vi][j];
-        bf << "," << Db(std::abs(p.l)) << "," << std::arg(p.l) * 180.0 / std::numbers::pi << "," << Db(std::abs(p.gyry))
-           << "," << Db(std::abs(p.acceptance)) << "," << Db(std::abs(p.gny));
-      }
-      bf << "\n";
-    }
-    if (disagreements.empty()) std::printf("    continuous and sampled-data verdicts agree for every filter\n");
+    jvars.push_back(std::move(jv));
   }
   json merits = json::array();
-  for (const FrobMerit& m : a1.merits) {
+  for (const FrobMerit& m : r.a1.merits) {
     merits.push_back({{"order", m.order},
                       {"acceptance_band_rad_s", m.acceptance_band_rad_s},
                       {"noise_band_rad_s", m.noise_band_rad_s},
@@ -780,17 +870,26 @@ json Analyse(const Case& c, const Options& o, const std::vector<double>& grid, c
           {"period_s", c.period_s},
           {"scenario_frob", {{"order", c.scenario_order}, {"omega_c_rad_s", c.scenario_omega_c_rad_s}}},
           {"algorithm1",
-           {{"order", a1.order},
-            {"omega_c_rad_s", a1.omega_c_rad_s},
-            {"reason", a1.reason},
-            {"steps", a1.steps},
-            {"fr_band_rad_s", ao.fr_band_rad_s},
+           {{"order", r.a1.order},
+            {"omega_c_rad_s", r.a1.omega_c_rad_s},
+            {"reason", r.a1.reason},
+            {"steps", r.a1.steps},
+            {"fr_band_rad_s", r.ao.fr_band_rad_s},
             {"merits", merits}}},
           {"m1", {{"description", c.m1_description}, {"sets", c.m1_total}, {"excluded_unstable", c.m1_excluded}}},
           {"m2", {{"t1_s", o.delay_s[0]}, {"t2_s", o.delay_s[1]}}},
           {"discrete_model", c.discrete_model},
           {"disagreements", disagreements},
           {"variants", jvars}};
+}
+
+// Analyse one case; prints the summary, writes its folder, returns its JSON.
+json Analyse(const Case& c, const Options& o, const std::vector<double>& grid, const fs::path& dir) {
+  fs::create_directories(dir);
+  const CaseResult r = ComputeCase(c, o, grid);
+  PrintCase(c, o, r);
+  WriteCaseCsvs(c, o, grid, r, dir);
+  return CaseJson(c, o, r);
 }
 
 void RunPlots(const std::string& out_dir) {
