@@ -3,6 +3,8 @@
 // HPPC are built the same way from their params structs (same field names), so the mapping is
 // written once here. Not part of any block's public API.
 
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "core/control/pi_controller.h"
@@ -11,6 +13,22 @@
 #include "core/lti/transfer_function.h"
 
 namespace hpp::controller_params {
+
+// The params after their own Validate() (for a constructor's member initialiser list).
+template <class P>
+const P& Validated(const P& p) {
+  p.Validate();
+  return p;
+}
+
+// The tuner's gains when auto_tune (an infeasible tuning throws, naming `who`), else none.
+template <class P, class Tune>
+PiTuningResult TuneIfAsked(const P& p, const char* who, Tune tune) {
+  if (!p.auto_tune) return {};
+  PiTuningResult r = tune(p);
+  if (!r.feasible) throw std::invalid_argument(std::string(who) + ": auto_tune found no feasible PI gains: " + r.message);
+  return r;
+}
 
 // Explicit gains, or the tuner's when auto_tune.
 template <class P>

@@ -15,18 +15,10 @@ namespace {
 constexpr const char* kBlock = "HppControllerParams";
 constexpr std::size_t kEss = static_cast<std::size_t>(PlantId::kEss);
 
-const HppControllerParams& Validated(const HppControllerParams& p) {
-  p.Validate();
-  return p;
-}
-
 PiTuningResult TuneIfAsked(const HppControllerParams& p) {
-  if (!p.auto_tune) return {};
-  PiTuningResult r = TunedHppGains(p.plant_models[kEss], p.tuning_targets);
-  if (!r.feasible) {
-    throw std::invalid_argument("HppController: auto_tune found no feasible PI gains: " + r.message);
-  }
-  return r;
+  return controller_params::TuneIfAsked(p, "HppController", [](const HppControllerParams& q) {
+    return TunedHppGains(q.plant_models[kEss], q.tuning_targets);
+  });
 }
 
 PiControllerParams MakePiParams(const HppControllerParams& p, const PiTuningResult& t) {
@@ -94,7 +86,7 @@ void HppControllerParams::Validate() const {
 }
 
 HppController::HppController(HppControllerParams params)
-    : params_(Validated(params)),
+    : params_(controller_params::Validated(params)),
       tuning_(TuneIfAsked(params_)),
       pi_(MakePiParams(params_, tuning_)),
       frob_(MakeFrobParams(params_)),

@@ -14,18 +14,9 @@ namespace {
 
 constexpr const char* kBlock = "PlantControllerParams";
 
-const PlantControllerParams& Validated(const PlantControllerParams& p) {
-  p.Validate();
-  return p;
-}
-
 PiTuningResult TuneIfAsked(const PlantControllerParams& p) {
-  if (!p.auto_tune) return {};
-  PiTuningResult r = TunedPlantGains(p.nominal_model);
-  if (!r.feasible) {
-    throw std::invalid_argument("PlantController: auto_tune found no feasible PI gains: " + r.message);
-  }
-  return r;
+  return controller_params::TuneIfAsked(p, "PlantController",
+                                        [](const PlantControllerParams& q) { return TunedPlantGains(q.nominal_model); });
 }
 
 PiControllerParams MakePiParams(const PlantControllerParams& p, const PiTuningResult& t) {
@@ -74,7 +65,7 @@ void PlantControllerParams::Validate() const {
 }
 
 PlantController::PlantController(PlantControllerParams params)
-    : params_(Validated(params)),
+    : params_(controller_params::Validated(params)),
       tuning_(TuneIfAsked(params_)),
       pi_(MakePiParams(params_, tuning_)),
       frob_(MakeFrobParams(params_)),
