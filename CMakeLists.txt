@@ -24,6 +24,7 @@ target_compile_options(hpp_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow 
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(spdlog REQUIRED)
+find_package(fmt REQUIRED)  # formatted text without fixed buffers (snprintf)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)

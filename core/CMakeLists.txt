@@ -2,7 +2,7 @@
 # Each subfolder appends its sources with target_sources(); no GLOB.
 add_library(hpp_core STATIC)
 target_include_directories(hpp_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hpp_core PUBLIC Eigen3::Eigen yaml-cpp PRIVATE hpp_warnings)
+target_link_libraries(hpp_core PUBLIC Eigen3::Eigen yaml-cpp PRIVATE fmt::fmt hpp_warnings)
 
 add_subdirectory(time)
 add_subdirectory(config)

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <typeindex>
 
+#include <fmt/format.h>
+
 #include "host/record_shard.h"
 #include "idl/hpp_msgs.h"
 
@@ -27,13 +29,12 @@ constexpr double kHistoryRows = 3000.0;
 double Round(double v, double scale) { return std::isfinite(v) ? std::round(v * scale) / scale : 0.0; }
 
 std::string EventText(const EventSpec& e) {
-  char buf[96];
   switch (e.kind) {
-    case EventKind::kLoadStep: std::snprintf(buf, sizeof buf, "load step %+.3g pu", e.value); return buf;
+    case EventKind::kLoadStep: return fmt::format("load step {:+.3g} pu", e.value);
     case EventKind::kAgcOn: return "AGC on";
     case EventKind::kAgcOff: return "AGC off";
-    case EventKind::kFrrSet: std::snprintf(buf, sizeof buf, "FRR set %.3g MW", e.value); return buf;
-    case EventKind::kUnitTrip: std::snprintf(buf, sizeof buf, "unit trip %.3g", e.value); return buf;
+    case EventKind::kFrrSet: return fmt::format("FRR set {:.3g} MW", e.value);
+    case EventKind::kUnitTrip: return fmt::format("unit trip {:.3g}", e.value);
   }
   return "event";
 }

@@ -7,19 +7,17 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
 namespace hpp {
 namespace {
 
 // "sim/total s sim  RTF x  wall w s"
 std::string Figures(double sim_t_s, double total_sim_s, double wall_s) {
-  char buf[128];
   if (wall_s > 0.0) {
-    std::snprintf(buf, sizeof buf, "%.1f/%.1f s sim  RTF %.1fx  wall %.1f s", sim_t_s, total_sim_s,
-                  sim_t_s / wall_s, wall_s);
-  } else {
-    std::snprintf(buf, sizeof buf, "%.1f/%.1f s sim  RTF -  wall %.1f s", sim_t_s, total_sim_s, wall_s);
+    return fmt::format("{:.1f}/{:.1f} s sim  RTF {:.1f}x  wall {:.1f} s", sim_t_s, total_sim_s, sim_t_s / wall_s, wall_s);
   }
-  return buf;
+  return fmt::format("{:.1f}/{:.1f} s sim  RTF -  wall {:.1f} s", sim_t_s, total_sim_s, wall_s);
 }
 
 }  // namespace
@@ -54,9 +52,7 @@ void ProgressBar::Draw(double sim_t_s, double wall_elapsed_s) {
 }
 
 void ProgressBar::PrintPlain(int percent, double sim_t_s, double wall_elapsed_s) {
-  char head[32];
-  std::snprintf(head, sizeof head, "progress %3d %%  ", percent);
-  out_ << head << Figures(sim_t_s, total_sim_s_, wall_elapsed_s) << '\n' << std::flush;
+  out_ << fmt::format("progress {:3d} %  ", percent) << Figures(sim_t_s, total_sim_s_, wall_elapsed_s) << '\n' << std::flush;
 }
 
 void ProgressBar::Update(double sim_t_s, double wall_elapsed_s) {

@@ -8,6 +8,8 @@
 #include <limits>
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "core/config/config_node.h"
 #include "core/scenario/scenario.h"
 #include "launch/record_file.h"
@@ -172,9 +174,7 @@ std::vector<StudyCase> ExpandStudy(const StudySpec& spec) {
     StudyCase c;
     c.index = static_cast<int>(cases.size());
     c.overrides = spec.sets;
-    char folder_buf[32];
-    std::snprintf(folder_buf, sizeof folder_buf, "cases/%02d", c.index);
-    std::string folder(folder_buf);
+    std::string folder = fmt::format("cases/{:02d}", c.index);
     for (std::size_t i = 0; i < spec.variables.size(); ++i) {
       const StudyVariable& v = spec.variables[i];
       const std::string& value = v.values[digit[i]];
@@ -356,9 +356,7 @@ std::string Cell(const nlohmann::json& v) {
   if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
   if (v.is_number_integer()) return std::to_string(v.get<long long>());
   if (v.is_number()) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.6g", v.get<double>());
-    return buf;
+    return fmt::format("{:.6g}", v.get<double>());
   }
   return v.dump();
 }

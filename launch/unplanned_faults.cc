@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
 namespace hpp {
@@ -31,10 +32,8 @@ namespace {
 std::string AddNodeEvent(const std::string& yaml, const char* kind, const std::string& node, SimTime at) {
   YAML::Node root = YAML::Load(yaml);
   YAML::Node event(YAML::NodeType::Map);
-  char at_text[40];
   // Whole nanoseconds, as SimTime holds them (FromSeconds rounds to the nearest ns).
-  std::snprintf(at_text, sizeof at_text, "%lld.%09lld", static_cast<long long>(at.ns() / 1'000'000'000),
-                static_cast<long long>(at.ns() % 1'000'000'000));
+  const std::string at_text = fmt::format("{}.{:09}", at.ns() / 1'000'000'000, at.ns() % 1'000'000'000);
   event["at_s"] = YAML::Load(at_text);
   event["kind"] = kind;
   // Scenario node names are lower case (the plant processes are named WPP, SPP, ESS).

@@ -2,4 +2,4 @@
 # reads live in core/link (the bus applies them).
 add_library(hpp_scenario STATIC scenario.cc operating_point.cc)
 target_include_directories(hpp_scenario PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hpp_scenario PUBLIC hpp_core PRIVATE hpp_warnings)
+target_link_libraries(hpp_scenario PUBLIC hpp_core PRIVATE fmt::fmt hpp_warnings)

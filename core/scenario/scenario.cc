@@ -8,6 +8,8 @@
 #include <map>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
 #include "core/physics/random.h"
 
 namespace hpp {
@@ -241,9 +243,7 @@ void ReadEs(const ConfigNode& g, AssetGroupSpec& a) {
 // ---- Faults -------------------------------------------------------------------------------
 
 std::string SecondsText(SimTime t) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g s", t.seconds());
-  return buf;
+  return fmt::format("{:.9g} s", t.seconds());
 }
 
 // Optional until_s of an event: must lie after at_s.
@@ -492,9 +492,7 @@ std::vector<AssetInfo> Scenario::AssetsOf(PlantId p) const {
     a.plant = p;
     a.kind = AssetKindOf(p);
     a.index = i;
-    char buf[16];
-    std::snprintf(buf, sizeof buf, "%s%02d", ToString(a.kind), i);
-    a.name = buf;
+    a.name = fmt::format("{}{:02d}", ToString(a.kind), i);
     a.rated_mw = ps.assets.rated_mw;
     out.push_back(a);
   }

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <fmt/format.h>
+
 namespace hpp {
 
 SimTime SimTime::FromSeconds(double t_s) {
@@ -27,11 +29,7 @@ std::string SimTime::ToString() const {
   // Work in unsigned to keep INT64_MIN well defined.
   const std::uint64_t mag = negative ? (~static_cast<std::uint64_t>(ns_) + 1U)
                                      : static_cast<std::uint64_t>(ns_);
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%s%llu.%09llu s", negative ? "-" : "",
-                static_cast<unsigned long long>(mag / 1'000'000'000ULL),
-                static_cast<unsigned long long>(mag % 1'000'000'000ULL));
-  return buf;
+  return fmt::format("{}{}.{:09} s", negative ? "-" : "", mag / 1'000'000'000ULL, mag % 1'000'000'000ULL);
 }
 
 }  // namespace hpp
