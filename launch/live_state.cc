@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <typeindex>
 
+#include <fmt/format.h>
+
 #include "host/record_shard.h"
 #include "idl/hpp_msgs.h"
 
@@ -27,13 +29,12 @@ constexpr double kHistoryRows = 3000.0;
 double Round(double v, double scale) { return std::isfinite(v) ? std::round(v * scale) / scale : 0.0; }
 
 std::string EventText(const EventSpec& e) {
-  char buf[96];
   switch (e.kind) {
-    case EventKind::kLoadStep: std::snprintf(buf, sizeof buf, "load step %+.3g pu", e.value); return buf;
+    case EventKind::kLoadStep: return fmt::format("load step {:+.3g} pu", e.value);
     case EventKind::kAgcOn: return "AGC on";
     case EventKind::kAgcOff: return "AGC off";
-    case EventKind::kFrrSet: std::snprintf(buf, sizeof buf, "FRR set %.3g MW", e.value); return buf;
-    case EventKind::kUnitTrip: std::snprintf(buf, sizeof buf, "unit trip %.3g", e.value); return buf;
+    case EventKind::kFrrSet: return fmt::format("FRR set {:.3g} MW", e.value);
+    case EventKind::kUnitTrip: return fmt::format("unit trip {:.3g}", e.value);
   }
   return "event";
 }
@@ -239,8 +240,9 @@ nlohmann::json LiveState::Meta() const {
   nlohmann::json events = nlohmann::json::array();
   for (const EventSpec& e : sc_.events) events.push_back({{"t", e.at.seconds()}, {"text", EventText(e)}});
   for (const FaultSpec& f : sc_.faults) {
-    std::string text = ToString(f.kind);
-    if (!f.asset_ids.empty()) text += " (" + std::to_string(f.asset_ids.size()) + " asset" + (f.asset_ids.size() > 1 ? "s)" : ")");
+    std::string text = ToString(f.kind());
+    const auto& ids = f.asset_ids();
+    if (!ids.empty()) text += " (" + std::to_string(ids.size()) + " asset" + (ids.size() > 1 ? "s)" : ")");
     nlohmann::json e = {{"t", f.at.seconds()}, {"text", text}};
     if (f.until) e["until"] = f.until->seconds();
     events.push_back(e);
