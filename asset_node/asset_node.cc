@@ -39,6 +39,7 @@ msg::AssetStatus StatusOf(const AssetControllerOutput& c, const AssetDeviceOutpu
 
 AssetNode::AssetNode(const Scenario& sc, const OperatingPoint& start, std::uint32_t asset_id, Bus& bus)
     : scenario_(sc),
+      topology_(sc),
       info_(start.asset(asset_id).info),
       schedule_{sc.timing.asset_period, kZeroTime},
       substep_(sc.timing.physics_substep),
@@ -49,17 +50,16 @@ AssetNode::AssetNode(const Scenario& sc, const OperatingPoint& start, std::uint3
       f_local_hz_(f_grid_hz_),
       setpoint_mw_(start.asset(asset_id).p_setpoint_mw),
       faults_(sc.FaultsOfAsset(asset_id)),
-      output_(bus.CreateWriter<msg::AssetMeasurement>(kTopicAssetOutput, Peers(Topology(sc).readers_of_asset_output()))),
+      output_(bus.CreateWriter<msg::AssetMeasurement>(kTopicAssetOutput, Peers(topology_.readers_of_asset_output()))),
       measurement_(bus.CreateWriter<msg::AssetMeasurement>(AssetMeasurementTopic(info_.plant),
-                                                           NotRecorded(Peers(Topology(sc).readers_of_asset_measurement())))),
-      reports_(Topology(sc).AssetReportsOf(asset_id)),
+                                                           NotRecorded(Peers(topology_.readers_of_asset_measurement())))),
+      reports_(topology_.AssetReportsOf(asset_id)),
       diagnostics_(bus.CreateWriter<msg::AssetDiagnostics>(
-          kTopicAssetDiagnostics, Diagnostics(Topology(sc).readers_of_asset_diagnostics()))) {
-  const Topology topo(sc);
+          kTopicAssetDiagnostics, Diagnostics(topology_.readers_of_asset_diagnostics()))) {
   grid_frequency_ = bus.CreateReader<msg::GridFrequency>(kTopicGridFrequency, "grid->asset", Peers(1));
-  grid_frequency_->ExpectProducer(kHppId, topo.grid_schedule);
+  grid_frequency_->ExpectProducer(kHppId, topology_.grid_schedule);
   reference_ = bus.CreateReader<msg::AssetReference>(AssetReferenceTopic(info_.id), "plant->asset", Peers(1));
-  reference_->ExpectProducer(info_.id, topo.ScheduleOf(PlantEntityId(info_.plant)));
+  reference_->ExpectProducer(info_.id, topology_.ScheduleOf(PlantEntityId(info_.plant)));
 
   device_.Initialise(setpoint_mw_);
   controller_.Reset(controller_state_, setpoint_mw_);

@@ -52,6 +52,7 @@ class AssetNode final : public EmulatorNode {
   void ApplyFaults(SimTime t);
 
   const Scenario& scenario_;
+  const Topology topology_;
   AssetInfo info_;
   NodeSchedule schedule_;
   SimTime substep_;

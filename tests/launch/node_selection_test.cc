@@ -8,6 +8,7 @@
 #include <set>
 
 #include "core/config/config_node.h"
+#include "tests/launch/config_error_of.h"
 
 namespace hpp {
 namespace {
@@ -18,14 +19,6 @@ using ::testing::HasSubstr;
 const std::vector<std::string> kNodes = {"grid", "hppc", "WPP", "SPP", "ESS", "wt01", "wt02", "wt03",
                                          "pv01", "pv02", "es01", "es02"};
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 TEST(SelectNodes, NamesAndGlobsInLauncherOrder) {
   EXPECT_THAT(SelectNodes("hppc,grid", kNodes), ElementsAre("grid", "hppc"));
@@ -44,13 +37,13 @@ TEST(SelectNodes, TwoHostsCoverThePlantOnce) {
 }
 
 TEST(SelectNodes, RefusesBadSelections) {
-  EXPECT_THAT(ErrorOf([] { SelectNodes("", kNodes); }), HasSubstr("empty selection"));
-  EXPECT_THAT(ErrorOf([] { SelectNodes("  ", kNodes); }), HasSubstr("empty selection"));
-  EXPECT_THAT(ErrorOf([] { SelectNodes("grid,,hppc", kNodes); }), HasSubstr("empty item"));
-  EXPECT_THAT(ErrorOf([] { SelectNodes("grid,", kNodes); }), HasSubstr("empty item"));
-  EXPECT_THAT(ErrorOf([] { SelectNodes("grid,wt9*", kNodes); }), HasSubstr("'wt9*' matches no node"));
-  EXPECT_THAT(ErrorOf([] { SelectNodes("gird", kNodes); }), HasSubstr("nodes: grid,hppc,WPP"));
-  EXPECT_THAT(ErrorOf([] { SelectNodes("grid,recorder", kNodes); }), HasSubstr("no recorder process"));
+  EXPECT_THAT(ConfigErrorOf([] { SelectNodes("", kNodes); }), HasSubstr("empty selection"));
+  EXPECT_THAT(ConfigErrorOf([] { SelectNodes("  ", kNodes); }), HasSubstr("empty selection"));
+  EXPECT_THAT(ConfigErrorOf([] { SelectNodes("grid,,hppc", kNodes); }), HasSubstr("empty item"));
+  EXPECT_THAT(ConfigErrorOf([] { SelectNodes("grid,", kNodes); }), HasSubstr("empty item"));
+  EXPECT_THAT(ConfigErrorOf([] { SelectNodes("grid,wt9*", kNodes); }), HasSubstr("'wt9*' matches no node"));
+  EXPECT_THAT(ConfigErrorOf([] { SelectNodes("gird", kNodes); }), HasSubstr("nodes: grid,hppc,WPP"));
+  EXPECT_THAT(ConfigErrorOf([] { SelectNodes("grid,recorder", kNodes); }), HasSubstr("no recorder process"));
 }
 
 TEST(RunIdentity, DeterministicDomainAndPartition) {
@@ -77,12 +70,12 @@ TEST(RunIdentity, DeterministicDomainAndPartition) {
 }
 
 TEST(RunIdentity, RefusesBadIdsAndDomains) {
-  EXPECT_THAT(ErrorOf([] { DeriveRunIdentity("", std::nullopt); }), HasSubstr("1 to 64 characters"));
-  EXPECT_THAT(ErrorOf([] { DeriveRunIdentity(std::string(65, 'x'), std::nullopt); }), HasSubstr("1 to 64"));
-  EXPECT_THAT(ErrorOf([] { DeriveRunIdentity("a b", std::nullopt); }), HasSubstr("got ' '"));
-  EXPECT_THAT(ErrorOf([] { DeriveRunIdentity("hpp-*", std::nullopt); }), HasSubstr("got '*'"));
-  EXPECT_THAT(ErrorOf([] { DeriveRunIdentity("ok", 233); }), HasSubstr("0..232, got 233"));
-  EXPECT_THAT(ErrorOf([] { DeriveRunIdentity("ok", -1); }), HasSubstr("0..232, got -1"));
+  EXPECT_THAT(ConfigErrorOf([] { DeriveRunIdentity("", std::nullopt); }), HasSubstr("1 to 64 characters"));
+  EXPECT_THAT(ConfigErrorOf([] { DeriveRunIdentity(std::string(65, 'x'), std::nullopt); }), HasSubstr("1 to 64"));
+  EXPECT_THAT(ConfigErrorOf([] { DeriveRunIdentity("a b", std::nullopt); }), HasSubstr("got ' '"));
+  EXPECT_THAT(ConfigErrorOf([] { DeriveRunIdentity("hpp-*", std::nullopt); }), HasSubstr("got '*'"));
+  EXPECT_THAT(ConfigErrorOf([] { DeriveRunIdentity("ok", 233); }), HasSubstr("0..232, got 233"));
+  EXPECT_THAT(ConfigErrorOf([] { DeriveRunIdentity("ok", -1); }), HasSubstr("0..232, got -1"));
 }
 
 TEST(DiscoveryServerArg, ModesAndAddresses) {
@@ -93,7 +86,7 @@ TEST(DiscoveryServerArg, ModesAndAddresses) {
   EXPECT_TRUE(IsDiscoveryAddress("10.211.0.1:11811"));
   for (const char* bad : {"yes", "10.211.0.1", "10.211.0.1:", "10.211.0.1:0", "10.211.0.1:70000", "host:11811",
                           "10.211.0.300:11811", "10.211.0.1:11a"}) {
-    EXPECT_THAT(ErrorOf([&] { CheckDiscoveryServerArg(bad); }), HasSubstr("IPV4:PORT")) << bad;
+    EXPECT_THAT(ConfigErrorOf([&] { CheckDiscoveryServerArg(bad); }), HasSubstr("IPV4:PORT")) << bad;
   }
 }
 

@@ -13,6 +13,7 @@
 #include <fstream>
 
 #include "core/config/config_node.h"
+#include "tests/launch/config_error_of.h"
 #include "launch/shm_cleanup.h"
 
 namespace hpp {
@@ -30,23 +31,15 @@ fs::path Scratch(const std::string& name) {
 
 void Touch(const fs::path& p) { std::ofstream(p) << "x\n"; }
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 TEST(RunFolder, AFolderInUseIsRefusedUntilItsOwnerEnds) {
   const fs::path dir = Scratch("lock");
   {
     RunFolder first(dir.string(), RunFolder::Earlier::kRefuse);
-    const std::string err = ErrorOf([&] { RunFolder second(dir.string(), RunFolder::Earlier::kRemove); });
+    const std::string err = ConfigErrorOf([&] { RunFolder second(dir.string(), RunFolder::Earlier::kRemove); });
     EXPECT_THAT(err, HasSubstr("in use by another hpp_launch (pid " + std::to_string(::getpid()) + ")"));
   }
-  EXPECT_EQ(ErrorOf([&] { RunFolder again(dir.string(), RunFolder::Earlier::kRefuse); }), "");
+  EXPECT_EQ(ConfigErrorOf([&] { RunFolder again(dir.string(), RunFolder::Earlier::kRefuse); }), "");
 }
 
 TEST(RunFolder, AnEarlierRunIsRefusedOrRemovedButOtherFilesStay) {
@@ -55,15 +48,15 @@ TEST(RunFolder, AnEarlierRunIsRefusedOrRemovedButOtherFilesStay) {
   fs::create_directories(dir / "record");
   Touch(dir / "record" / "grid_frequency.csv");
   Touch(dir / "notes.txt");  // the user's own
-  const std::string err = ErrorOf([&] { RunFolder f(dir.string(), RunFolder::Earlier::kRefuse); });
+  const std::string err = ConfigErrorOf([&] { RunFolder f(dir.string(), RunFolder::Earlier::kRefuse); });
   EXPECT_THAT(err, HasSubstr("holds an earlier run (summary.json, record)"));
   EXPECT_THAT(err, HasSubstr("--overwrite"));
   EXPECT_TRUE(fs::exists(dir / "summary.json"));  // refusing touches nothing
 
-  EXPECT_EQ(ErrorOf([&] { RunFolder f(dir.string(), RunFolder::Earlier::kKeep); }), "");
+  EXPECT_EQ(ConfigErrorOf([&] { RunFolder f(dir.string(), RunFolder::Earlier::kKeep); }), "");
   EXPECT_TRUE(fs::exists(dir / "record" / "grid_frequency.csv"));
 
-  EXPECT_EQ(ErrorOf([&] { RunFolder f(dir.string(), RunFolder::Earlier::kRemove); }), "");
+  EXPECT_EQ(ConfigErrorOf([&] { RunFolder f(dir.string(), RunFolder::Earlier::kRemove); }), "");
   EXPECT_FALSE(fs::exists(dir / "summary.json"));
   EXPECT_FALSE(fs::exists(dir / "record"));
   EXPECT_TRUE(fs::exists(dir / "notes.txt"));
