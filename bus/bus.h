@@ -97,6 +97,9 @@ class Bus {
   virtual bool WaitForMatched(std::chrono::milliseconds timeout) = 0;
   // True when every written sample is acknowledged by the matched readers; false on timeout.
   virtual bool WaitForAcknowledgments(std::chrono::milliseconds timeout) = 0;
+  // How many times WaitForMatched started the transport's discovery anew (DdsBus: a stuck
+  // security handshake); 0 for transports that never do.
+  virtual int discovery_restarts() const { return 0; }
 
   // Lockstep: the first sim time not run; readers reject samples stamped at or after it
   // (bus/sample_validation.h). Until it is set no stamp is too late.

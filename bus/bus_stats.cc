@@ -141,6 +141,7 @@ nlohmann::json ToJson(const NodeRunStats& s) {
           {"max_start_late_ns", s.max_start_late_ns},
           {"blocking_waits", s.blocking_waits},
           {"stopped_by_signal", s.stopped_by_signal},
+          {"discovery_restarts", s.discovery_restarts},
           {"kind", s.kind},
           {"cpu_s", s.cpu_s},
           {"max_rss_mb", s.max_rss_mb},
@@ -158,6 +159,7 @@ NodeRunStats NodeRunStatsFromJson(const nlohmann::json& j) {
   s.max_start_late_ns = Get<std::int64_t>(j, "max_start_late_ns", what);
   s.blocking_waits = Get<std::uint64_t>(j, "blocking_waits", what);
   s.stopped_by_signal = Get<int>(j, "stopped_by_signal", what);
+  s.discovery_restarts = Get<int>(j, "discovery_restarts", what);
   s.kind = Get<std::string>(j, "kind", what);
   s.cpu_s = Get<double>(j, "cpu_s", what);
   s.max_rss_mb = Get<double>(j, "max_rss_mb", what);

@@ -80,6 +80,7 @@ struct NodeRunStats {
   std::int64_t max_start_late_ns = 0;
   std::uint64_t blocking_waits = 0;
   int stopped_by_signal = 0;  // the run was stopped by this signal (bus/stop_signal.h), 0: not
+  int discovery_restarts = 0;  // Bus::discovery_restarts() before the run
   BusStats bus;
   // The process (getrusage at the end of the run; 0 in process): executable name, CPU seconds
   // (user + system) and peak resident set.

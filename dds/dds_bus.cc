@@ -2,6 +2,7 @@
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -24,6 +25,8 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <set>
+#include <sstream>
 #include <optional>
 #include <algorithm>
 #include <mutex>
@@ -77,9 +80,12 @@ std::string ExeDir() {
   return ec ? std::string() : p.parent_path().string();
 }
 
+// Writes through the bus's slot, whose DataWriter a participant rebuild replaces (see
+// HandshakeWatch); the rebuild happens before the run, when nothing writes.
 class DdsRawWriter final : public RawWriter {
  public:
-  DdsRawWriter(fdds::DataWriter* writer, std::string topic) : writer_(writer), topic_(std::move(topic)) {}
+  // Both refer to the bus's slot of the writer.
+  DdsRawWriter(fdds::DataWriter* const& writer, const std::string& topic) : writer_(writer), topic_(topic) {}
   void WriteRaw(const void* sample) override {
     if (!writer_->write(const_cast<void*>(sample))) {
       spdlog::error("dds: write on topic '{}' failed (history full and not acknowledged in time?)", topic_);
@@ -87,8 +93,8 @@ class DdsRawWriter final : public RawWriter {
   }
 
  private:
-  fdds::DataWriter* writer_;
-  std::string topic_;
+  fdds::DataWriter* const& writer_;
+  const std::string& topic_;
 };
 
 // Copies every valid sample into the bus reader's mailbox (no node state touched here). Takes
@@ -233,6 +239,81 @@ DdsTransport ParseDdsTransport(const std::string& name) {
   throw std::invalid_argument("transport: shm, udp or both expected, got '" + name + "'");
 }
 
+// Fast DDS 2.9.1 now and then leaves the DDS Security handshake of a pair of participants
+// unfinished for good: both discovered each other, neither ever reports the other authorized,
+// and the endpoints they share never match. Measured on the secured 13-process small plant
+// (real time, 2 cores): 2 to 3 of 5 runs had such a pair (the same pairs of identities more
+// often than chance), with the 1 s start gap, 2.5 s gaps, shared memory or UDP alone, SCHED_FIFO
+// or not, with or without rtps/discovery protection in the governance. Deleting the participant
+// and creating it anew starts every handshake again, so a participant that waits for matching
+// while a discovered secured peer stays unauthenticated for kHandshakeStuckAfter rebuilds
+// itself (DdsBus::WaitForMatched), at most kMaxRebuilds times.
+constexpr std::chrono::seconds kHandshakeStuckAfter{10};
+constexpr int kMaxRebuilds = 4;
+
+class HandshakeWatch final : public fdds::DomainParticipantListener {
+ public:
+  using Clock = std::chrono::steady_clock;
+  struct Stuck {
+    std::string name, guid;
+    double seconds = 0.0;
+  };
+
+  void on_participant_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using S = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+    std::lock_guard lock(mutex_);
+    const std::string guid = ToString(info.info.m_guid);
+    if (info.status == S::DISCOVERED_PARTICIPANT) {
+      // A participant without an identity never authenticates (a stranger): not waited for.
+      if (!info.info.identity_token_.is_nil() && !authorized_.count(guid)) {
+        pending_.emplace(guid, Entry{info.info.m_participantName.to_string(), Clock::now()});
+      }
+    } else if (info.status == S::REMOVED_PARTICIPANT || info.status == S::DROPPED_PARTICIPANT) {
+      pending_.erase(guid);
+      authorized_.erase(guid);
+    }
+  }
+  void onParticipantAuthentication(fdds::DomainParticipant*,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    std::lock_guard lock(mutex_);
+    const std::string guid = ToString(info.guid);
+    pending_.erase(guid);  // authorized, or refused for good: no longer in progress
+    if (info.status == eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT) {
+      authorized_.insert(guid);
+    }
+  }
+  // The peer whose handshake has been in progress longest, if longer than `after`.
+  std::optional<Stuck> OldestStuck(Clock::duration after) const {
+    std::lock_guard lock(mutex_);
+    std::optional<Stuck> out;
+    const auto now = Clock::now();
+    for (const auto& [guid, e] : pending_) {
+      const double age = std::chrono::duration<double>(now - e.since).count();
+      if (now - e.since >= after && (!out || age > out->seconds)) out = Stuck{e.name, guid, age};
+    }
+    return out;
+  }
+  void Clear() {
+    std::lock_guard lock(mutex_);
+    pending_.clear();
+    authorized_.clear();
+  }
+
+ private:
+  struct Entry {
+    std::string name;
+    Clock::time_point since;
+  };
+  static std::string ToString(const eprosima::fastrtps::rtps::GUID_t& g) {
+    std::ostringstream o;
+    o << g.guidPrefix;
+    return o.str();
+  }
+  mutable std::mutex mutex_;
+  std::map<std::string, Entry> pending_;
+  std::set<std::string> authorized_;
+};
+
 struct DdsBus::Impl {
   DdsBusOptions options;
   std::string qos_file;
@@ -243,18 +324,91 @@ struct DdsBus::Impl {
   std::map<std::type_index, fdds::TypeSupport> types;
   struct WriterSlot {
     fdds::DataWriter* writer;
-    int min_matched;
-    std::string topic;
+    Bus::EndpointSpec spec;
+    std::string profile;
+    fdds::DataWriterQos qos;
   };
   struct ReaderSlot {
     fdds::DataReader* reader;
-    int min_matched;
-    std::string topic;
+    Bus::EndpointSpec spec;
+    std::string profile;
+    fdds::DataReaderQos qos;
     std::unique_ptr<fdds::DataReaderListener> listener;
   };
-  std::vector<WriterSlot> writers;
+  fdds::DomainParticipantQos participant_qos;
+  HandshakeWatch handshakes;  // listener of the participant: outlives it
+  int rebuilds = 0;
+  std::vector<std::unique_ptr<WriterSlot>> writers;  // stable addresses (DdsRawWriter)
   std::vector<ReaderSlot> readers;
   std::mutex mutex;
+
+  // Participant, publisher and subscriber from participant_qos and the options.
+  void CreateParticipant() {
+    auto* factory = fdds::DomainParticipantFactory::get_instance();
+    // The listener only gets the discovery callbacks (participant discovery and authentication
+    // are not statuses of the mask); data and matching callbacks stay with the endpoints.
+    participant = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain_id), participant_qos,
+                                              options.security.enabled() ? &handshakes : nullptr,
+                                              fdds::StatusMask::none());
+    if (participant == nullptr) {
+      throw std::runtime_error("DdsBus: cannot create participant on domain " + std::to_string(options.domain_id) +
+                               (options.security.enabled() ? " with the identity " + options.security.identity_certificate +
+                                                                 " (certificate, key, governance or permissions refused)"
+                                                           : std::string()));
+    }
+    fdds::PublisherQos pub_qos = fdds::PUBLISHER_QOS_DEFAULT;
+    fdds::SubscriberQos sub_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+    for (const auto& p : options.partitions) {
+      pub_qos.partition().push_back(p.c_str());
+      sub_qos.partition().push_back(p.c_str());
+    }
+    publisher = participant->create_publisher(pub_qos);
+    subscriber = participant->create_subscriber(sub_qos);
+    if (publisher == nullptr || subscriber == nullptr) {
+      DeleteParticipant();
+      throw std::runtime_error("DdsBus: cannot create publisher/subscriber");
+    }
+  }
+
+  void DeleteParticipant() {
+    for (auto& r : readers) {
+      if (r.reader != nullptr) r.reader->set_listener(nullptr);
+    }
+    participant->delete_contained_entities();
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+    participant = nullptr;
+    publisher = nullptr;
+    subscriber = nullptr;
+    topics.clear();
+    types.clear();
+  }
+
+  fdds::DataWriter* MakeWriter(const WriterSlot& w) {
+    fdds::DataWriter* out = publisher->create_datawriter(TopicFor(w.spec), w.qos);
+    if (out == nullptr) {
+      throw std::runtime_error("DdsBus: cannot create writer on '" + w.spec.topic + "' (" + w.profile + ")" +
+                               (options.security.enabled() ? ": not granted by the permissions?" : ""));
+    }
+    return out;
+  }
+  fdds::DataReader* MakeReader(const ReaderSlot& r) {
+    fdds::DataReader* out = subscriber->create_datareader(TopicFor(r.spec), r.qos, r.listener.get());
+    if (out == nullptr) {
+      throw std::runtime_error("DdsBus: cannot create reader on '" + r.spec.topic + "' (" + r.profile + ")" +
+                               (options.security.enabled() ? ": not granted by the permissions?" : ""));
+    }
+    return out;
+  }
+
+  // A new participant with the same endpoints: every authentication handshake starts again.
+  // The bus's readers keep what they received; nothing has been written yet (before the run).
+  void Rebuild() {
+    DeleteParticipant();
+    handshakes.Clear();
+    CreateParticipant();
+    for (auto& w : writers) w->writer = MakeWriter(*w);
+    for (auto& r : readers) r.reader = MakeReader(r);
+  }
 
   fdds::Topic* TopicFor(const EndpointSpec& spec) {
     auto type_it = types.find(spec.type);
@@ -301,36 +455,14 @@ DdsBus::DdsBus(BusConfig config, DdsBusOptions options) : Bus(std::move(config))
   if (options.participant_id >= 0) pqos.wire_protocol().participant_id = options.participant_id;
   if (options.security.enabled()) AddSecurityProperties(options.security, pqos);
   if (options.transport != DdsTransport::kProfile) SelectTransports(options.transport, pqos);
-  impl_->participant = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain_id), pqos);
-  if (impl_->participant == nullptr) {
-    throw std::runtime_error("DdsBus: cannot create participant on domain " + std::to_string(options.domain_id) +
-                             (options.security.enabled() ? " with the identity " + options.security.identity_certificate +
-                                                               " (certificate, key, governance or permissions refused)"
-                                                         : std::string()));
-  }
-  fdds::PublisherQos pub_qos = fdds::PUBLISHER_QOS_DEFAULT;
-  fdds::SubscriberQos sub_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
-  for (const auto& p : options.partitions) {
-    pub_qos.partition().push_back(p.c_str());
-    sub_qos.partition().push_back(p.c_str());
-  }
-  impl_->publisher = impl_->participant->create_publisher(pub_qos);
-  impl_->subscriber = impl_->participant->create_subscriber(sub_qos);
-  if (impl_->publisher == nullptr || impl_->subscriber == nullptr) {
-    impl_->participant->delete_contained_entities();
-    factory->delete_participant(impl_->participant);
-    throw std::runtime_error("DdsBus: cannot create publisher/subscriber");
-  }
+  impl_->participant_qos = pqos;
+  impl_->CreateParticipant();
   spdlog::debug("dds: participant '{}' on domain {} (QoS {})", options.participant_name, options.domain_id,
                 impl_->qos_file);
 }
 
 DdsBus::~DdsBus() {
-  if (impl_->participant != nullptr) {
-    for (auto& r : impl_->readers) r.reader->set_listener(nullptr);
-    impl_->participant->delete_contained_entities();
-    fdds::DomainParticipantFactory::get_instance()->delete_participant(impl_->participant);
-  }
+  if (impl_->participant != nullptr) impl_->DeleteParticipant();
 }
 
 static std::string ProfileFor(const BusConfig& config, const EndpointOptions& options) {
@@ -340,25 +472,21 @@ static std::string ProfileFor(const BusConfig& config, const EndpointOptions& op
 
 std::unique_ptr<RawWriter> DdsBus::CreateRawWriter(const EndpointSpec& spec) {
   std::lock_guard lock(impl_->mutex);
-  fdds::Topic* topic = impl_->TopicFor(spec);
   const std::string profile = ProfileFor(config(), spec.options);
   fdds::DataWriterQos qos;
   if (impl_->publisher->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
     throw std::invalid_argument("DdsBus: unknown writer QoS profile '" + profile + "' in " + impl_->qos_file);
   }
   qos.reliable_writer_qos().disable_heartbeat_piggyback = impl_->options.disable_heartbeat_piggyback;
-  fdds::DataWriter* w = impl_->publisher->create_datawriter(topic, qos);
-  if (w == nullptr) {
-    throw std::runtime_error("DdsBus: cannot create writer on '" + spec.topic + "' (" + profile + ")" +
-                             (impl_->options.security.enabled() ? ": not granted by the permissions?" : ""));
-  }
-  impl_->writers.push_back({w, spec.options.min_matched, spec.topic});
-  return std::make_unique<DdsRawWriter>(w, spec.topic);
+  auto slot = std::make_unique<Impl::WriterSlot>(Impl::WriterSlot{nullptr, spec, profile, qos});
+  slot->writer = impl_->MakeWriter(*slot);
+  auto raw = std::make_unique<DdsRawWriter>(slot->writer, slot->spec.topic);
+  impl_->writers.push_back(std::move(slot));
+  return raw;
 }
 
 void DdsBus::AttachReader(const EndpointSpec& spec, std::shared_ptr<ReaderBase> reader) {
   std::lock_guard lock(impl_->mutex);
-  fdds::Topic* topic = impl_->TopicFor(spec);
   const std::string profile = ProfileFor(config(), spec.options);
   fdds::DataReaderQos qos;
   if (impl_->subscriber->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
@@ -367,13 +495,9 @@ void DdsBus::AttachReader(const EndpointSpec& spec, std::shared_ptr<ReaderBase> 
   // Key filters (EndpointOptions::keys) are applied on arrival by the Reader. A DDS content filter
   // would save the traffic, but writer-side filtering in Fast DDS 2.9 livelocked in GAP processing
   // with 10 filtered readers of one KEEP_ALL writer (measured with bus_bench --plants 10).
-  auto listener = ListenerTable().at(spec.type)(std::move(reader));
-  fdds::DataReader* r = impl_->subscriber->create_datareader(topic, qos, listener.get());
-  if (r == nullptr) {
-    throw std::runtime_error("DdsBus: cannot create reader on '" + spec.topic + "' (" + profile + ")" +
-                             (impl_->options.security.enabled() ? ": not granted by the permissions?" : ""));
-  }
-  impl_->readers.push_back({r, spec.options.min_matched, spec.topic, std::move(listener)});
+  Impl::ReaderSlot slot{nullptr, spec, profile, qos, ListenerTable().at(spec.type)(std::move(reader))};
+  slot.reader = impl_->MakeReader(slot);
+  impl_->readers.push_back(std::move(slot));
 }
 
 bool DdsBus::WaitForMatched(std::chrono::milliseconds timeout) {
@@ -384,10 +508,10 @@ bool DdsBus::WaitForMatched(std::chrono::milliseconds timeout) {
       std::lock_guard lock(impl_->mutex);
       for (const auto& w : impl_->writers) {
         fdds::PublicationMatchedStatus st;
-        w.writer->get_publication_matched_status(st);
-        if (st.current_count < w.min_matched) {
-          missing = "writer on '" + w.topic + "' has " + std::to_string(st.current_count) + " of " +
-                    std::to_string(w.min_matched) + " readers";
+        w->writer->get_publication_matched_status(st);
+        if (st.current_count < w->spec.options.min_matched) {
+          missing = "writer on '" + w->spec.topic + "' has " + std::to_string(st.current_count) + " of " +
+                    std::to_string(w->spec.options.min_matched) + " readers";
           break;
         }
       }
@@ -395,11 +519,22 @@ bool DdsBus::WaitForMatched(std::chrono::milliseconds timeout) {
         for (const auto& r : impl_->readers) {
           fdds::SubscriptionMatchedStatus st;
           r.reader->get_subscription_matched_status(st);
-          if (st.current_count < r.min_matched) {
-            missing = "reader on '" + r.topic + "' has " + std::to_string(st.current_count) + " of " +
-                      std::to_string(r.min_matched) + " writers";
+          if (st.current_count < r.spec.options.min_matched) {
+            missing = "reader on '" + r.spec.topic + "' has " + std::to_string(st.current_count) + " of " +
+                      std::to_string(r.spec.options.min_matched) + " writers";
             break;
           }
+        }
+      }
+      if (!missing.empty() && impl_->options.security.enabled() && impl_->rebuilds < kMaxRebuilds) {
+        if (const auto stuck = impl_->handshakes.OldestStuck(kHandshakeStuckAfter)) {
+          ++impl_->rebuilds;
+          spdlog::warn("dds: '{}': the security handshake with participant '{}' ({}) has not finished after {:.1f} s "
+                       "while {}; creating this participant anew (rebuild {} of at most {})",
+                       impl_->options.participant_name, stuck->name, stuck->guid, stuck->seconds, missing,
+                       impl_->rebuilds, kMaxRebuilds);
+          impl_->Rebuild();
+          continue;
         }
       }
     }
@@ -415,6 +550,8 @@ bool DdsBus::WaitForMatched(std::chrono::milliseconds timeout) {
   }
 }
 
+int DdsBus::discovery_restarts() const { return impl_->rebuilds; }
+
 bool DdsBus::WaitForAcknowledgments(std::chrono::milliseconds timeout) {
   std::lock_guard lock(impl_->mutex);
   const auto deadline = std::chrono::steady_clock::now() + timeout;
@@ -424,13 +561,13 @@ bool DdsBus::WaitForAcknowledgments(std::chrono::milliseconds timeout) {
     // a reader whose process was killed never acknowledges (the lease is infinite).
     while (true) {
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
-      if (w.writer->wait_for_acknowledgments(ToDuration(std::clamp(left, std::chrono::milliseconds(0),
+      if (w->writer->wait_for_acknowledgments(ToDuration(std::clamp(left, std::chrono::milliseconds(0),
                                                                    std::chrono::milliseconds(500)))) ==
           ReturnCode_t::RETCODE_OK) {
         break;
       }
       if (StopRequested() || left <= std::chrono::milliseconds(0)) {
-        if (!StopRequested()) spdlog::error("dds: writer on '{}' not acknowledged within {} ms", w.topic, timeout.count());
+        if (!StopRequested()) spdlog::error("dds: writer on '{}' not acknowledged within {} ms", w->spec.topic, timeout.count());
         ok = false;
         break;
       }

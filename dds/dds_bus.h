@@ -61,8 +61,14 @@ class DdsBus final : public Bus {
   DdsBus(BusConfig config, DdsBusOptions options);
   ~DdsBus() override;
 
+  // With security: while matching is incomplete and a discovered secured participant has not
+  // finished its authentication handshake within 10 s (a Fast DDS 2.9.1 failure, see
+  // dds_bus.cc), the participant is deleted and created anew with the same endpoints, at most
+  // 4 times; only before the run (nothing written yet; received samples stay with the readers).
   bool WaitForMatched(std::chrono::milliseconds timeout) override;
   bool WaitForAcknowledgments(std::chrono::milliseconds timeout) override;
+  // How many times WaitForMatched created the participant anew.
+  int discovery_restarts() const override;
 
  protected:
   std::unique_ptr<RawWriter> CreateRawWriter(const EndpointSpec& spec) override;

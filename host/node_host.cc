@@ -120,6 +120,7 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
   NodeRunStats run_stats;
   run_stats.node = node.name();
   run_stats.id = node.id();
+  run_stats.discovery_restarts = bus.discovery_restarts();
 
   int rc = 0;
   if (sc.timing.mode == TimeModeSpec::kLockstep) {

@@ -23,8 +23,10 @@ nlohmann::json SummarizeNodeStats(const std::vector<NodeRunStats>& nodes, const 
   nlohmann::json lateness = nlohmann::json::object();
   nlohmann::json waits = nlohmann::json::object();
   nlohmann::json stopped = nlohmann::json::object();
+  nlohmann::json restarts = nlohmann::json::object();
   for (const NodeRunStats& n : nodes) {
     if (n.stopped_by_signal != 0) stopped[n.node] = n.stopped_by_signal;
+    if (n.discovery_restarts != 0) restarts[n.node] = n.discovery_restarts;
     all.Merge(n.bus);
     overruns[n.node] = n.overruns;
     lateness[n.node] = Ms(static_cast<double>(n.max_start_late_ns));
@@ -90,6 +92,7 @@ nlohmann::json SummarizeNodeStats(const std::vector<NodeRunStats>& nodes, const 
           {"worst_start_lateness_ms", lateness},
           {"lockstep_blocking_waits", waits},
           {"nodes_stopped_by_signal", stopped},
+          {"discovery_restarts", restarts},
           {"stats_missing", missing}};
 }
 

@@ -19,6 +19,9 @@
 //   overruns:          {<node>: n}                     real-time loop overruns
 //   worst_start_lateness_ms: {<node>: x}               real-time loop, worst tick start lateness
 //   lockstep_blocking_waits: {<node>: n}
+//   discovery_restarts: {<node>: n}                    nodes that created their DDS participant
+//                                                      anew before the run (a stuck security
+//                                                      handshake, dds/dds_bus.h); absent: 0
 //   stats_missing:     [<node>, ...]                   nodes whose file is missing or unreadable
 //   deliveries:        {total, filtered_out, by_topic: {<topic kind>: n}, grid_ticks, per_grid_tick}
 //                      samples the transport handed to node readers (one per receiving process),

@@ -179,7 +179,7 @@ TEST(BusStats, JsonRoundTripAndMerge) {
   b.topics["t"] = {1, 1, 0, 0, 0, 0};
   b.topics["u"] = {2, 0, 0, 0, 0, 0};
   b.links["grid->asset"].latency.Add(7'000'000);
-  NodeRunStats node{"wt1", 3001, "realtime", 500, 4, 1'500'000, 0, 15, a, "asset_node", 1.25, 18.5};
+  NodeRunStats node{"wt1", 3001, "realtime", 500, 4, 1'500'000, 0, 15, 2, a, "asset_node", 1.25, 18.5};
   const NodeRunStats back = NodeRunStatsFromJson(nlohmann::json::parse(ToJson(node).dump()));
   EXPECT_EQ(back.node, "wt1");
   EXPECT_EQ(back.id, 3001u);
@@ -187,6 +187,7 @@ TEST(BusStats, JsonRoundTripAndMerge) {
   EXPECT_EQ(back.max_start_late_ns, 1'500'000);
   EXPECT_EQ(back.bus, a);
   EXPECT_EQ(back.stopped_by_signal, 15);
+  EXPECT_EQ(back.discovery_restarts, 2);
   BusStats dut = a;
   dut.Merge(b);
   EXPECT_EQ(dut.topics.at("t"), (TopicStats{6, 2, 2, 3, 0, 0}));
