@@ -534,7 +534,7 @@ bool DdsBus::WaitForMatched(std::chrono::milliseconds timeout) {
                        impl_->options.participant_name, stuck->name, stuck->guid, stuck->seconds, missing,
                        impl_->rebuilds, kMaxRebuilds);
           impl_->Rebuild();
-          continue;
+          continue;  // the counter stays; the deadline too
         }
       }
     }
@@ -548,6 +548,12 @@ bool DdsBus::WaitForMatched(std::chrono::milliseconds timeout) {
     // discovery it waits for.
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+}
+
+void DdsBus::RestartDiscovery() {
+  std::lock_guard lock(impl_->mutex);
+  ++impl_->rebuilds;
+  impl_->Rebuild();
 }
 
 int DdsBus::discovery_restarts() const { return impl_->rebuilds; }

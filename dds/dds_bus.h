@@ -67,7 +67,12 @@ class DdsBus final : public Bus {
   // 4 times; only before the run (nothing written yet; received samples stay with the readers).
   bool WaitForMatched(std::chrono::milliseconds timeout) override;
   bool WaitForAcknowledgments(std::chrono::milliseconds timeout) override;
-  // How many times WaitForMatched created the participant anew.
+  // Deletes the participant and creates it anew with the same endpoints (what WaitForMatched
+  // does for a stuck handshake): writers write through the new DataWriters, readers keep their
+  // mailboxes and get the new DataReaders' samples. Only before the run: no thread may write or
+  // wait meanwhile. Counts in discovery_restarts().
+  void RestartDiscovery();
+  // How many times the participant was created anew.
   int discovery_restarts() const override;
 
  protected:

@@ -161,6 +161,44 @@ TEST(Transports, OnlyParticipantsWithACommonTransportMatch) {
   EXPECT_EQ(r->arrived_count(), 1u);
 }
 
+TEST(RestartDiscovery, ParticipantsCreatedAnewMatchAgainAndCarrySamples) {
+  DdsBusOptions opt;
+  opt.domain_id = 156;
+  opt.partitions.push_back(UniquePartition("restart"));
+  DdsBus writer_bus(BusConfig{}, opt);
+  opt.participant_name = "restarted_reader";
+  DdsBus reader_bus(BusConfig{}, opt);
+  EndpointOptions one;
+  one.min_matched = 1;
+  auto w = writer_bus.CreateWriter<msg::AssetReference>(kTopicAssetReference, one);
+  auto r = reader_bus.CreateReader<msg::AssetReference>(kTopicAssetReference, "plant->asset", one);
+  ASSERT_TRUE(writer_bus.WaitForMatched(5s));
+  ASSERT_TRUE(reader_bus.WaitForMatched(5s));
+  auto send_and_receive = [&](std::uint32_t key) {
+    msg::AssetReference m;
+    m.id(key);
+    w.Write(m, kZeroTime);
+    const auto deadline = std::chrono::steady_clock::now() + 5s;
+    while (std::chrono::steady_clock::now() < deadline) {
+      for (const auto& i : r->Take(SimTime::FromWholeSeconds(1))) {
+        if (i.sample.id() == key) return true;
+      }
+      std::this_thread::sleep_for(2ms);
+    }
+    return false;
+  };
+  ASSERT_TRUE(send_and_receive(1));
+  reader_bus.RestartDiscovery();  // the reader's side anew: the writer loses and regains its reader
+  ASSERT_TRUE(reader_bus.WaitForMatched(5s));
+  ASSERT_TRUE(writer_bus.WaitForMatched(5s));
+  EXPECT_TRUE(send_and_receive(2)) << "the new DataReader feeds the same bus reader";
+  writer_bus.RestartDiscovery();  // and the writer's: the Writer handle writes through the new DataWriter
+  ASSERT_TRUE(writer_bus.WaitForMatched(5s));
+  EXPECT_TRUE(send_and_receive(3));
+  EXPECT_EQ(reader_bus.discovery_restarts(), 1);
+  EXPECT_EQ(writer_bus.discovery_restarts(), 1);
+}
+
 TEST(KeyFilter, AFilteredReaderOverDdsDeliversOnlyItsKeys) {
   DdsBusOptions opt;
   opt.domain_id = 154;
