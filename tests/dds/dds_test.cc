@@ -12,6 +12,7 @@
 #include "bus/lifecycle.h"
 #include "dds/dds_bus.h"
 #include "dds/domain_id.h"
+#include "tests/dds/bus_pair.h"
 #include "tests/dds/spawn.h"
 #include "tests/dds/toy_loop.h"
 
@@ -162,12 +163,9 @@ TEST(Transports, OnlyParticipantsWithACommonTransportMatch) {
 }
 
 TEST(RestartDiscovery, ParticipantsCreatedAnewMatchAgainAndCarrySamples) {
-  DdsBusOptions opt;
-  opt.domain_id = 156;
-  opt.partitions.push_back(UniquePartition("restart"));
-  DdsBus writer_bus(BusConfig{}, opt);
-  opt.participant_name = "restarted_reader";
-  DdsBus reader_bus(BusConfig{}, opt);
+  BusPair pair(156, "restart", "hpp_node", "restarted_reader");
+  DdsBus& writer_bus = pair.writer_bus;
+  DdsBus& reader_bus = pair.reader_bus;
   EndpointOptions one;
   one.min_matched = 1;
   auto w = writer_bus.CreateWriter<msg::AssetReference>(kTopicAssetReference, one);
@@ -200,12 +198,9 @@ TEST(RestartDiscovery, ParticipantsCreatedAnewMatchAgainAndCarrySamples) {
 }
 
 TEST(KeyFilter, AFilteredReaderOverDdsDeliversOnlyItsKeys) {
-  DdsBusOptions opt;
-  opt.domain_id = 154;
-  opt.partitions.push_back(UniquePartition("keyfilter"));
-  DdsBus writer_bus(BusConfig{}, opt);
-  opt.participant_name = "filtered_reader";
-  DdsBus reader_bus(BusConfig{}, opt);
+  BusPair pair(154, "keyfilter", "hpp_node", "filtered_reader");
+  DdsBus& writer_bus = pair.writer_bus;
+  DdsBus& reader_bus = pair.reader_bus;
   EndpointOptions one;
   one.min_matched = 1;
   auto w = writer_bus.CreateWriter<msg::AssetReference>(kTopicAssetReference, one);

@@ -7,7 +7,7 @@
 #include <thread>
 
 #include "dds/dds_bus.h"
-#include "tests/dds/spawn.h"
+#include "tests/dds/bus_pair.h"
 
 namespace hpp::testing {
 namespace {
@@ -15,13 +15,9 @@ namespace {
 using namespace std::chrono_literals;
 
 TEST(DdsValidation, BadSamplesFromAnotherParticipantAreRejectedAndCounted) {
-  DdsBusOptions opt;
-  opt.domain_id = 214;  // own domain of this test
-  opt.partitions.push_back(UniquePartition("validation"));
-  opt.participant_name = "bad_publisher";
-  DdsBus writer_bus(BusConfig{}, opt);
-  opt.participant_name = "checked_reader";
-  DdsBus reader_bus(BusConfig{}, opt);
+  BusPair pair(214, "validation", "bad_publisher", "checked_reader");  // own domain of this test
+  DdsBus& writer_bus = pair.writer_bus;
+  DdsBus& reader_bus = pair.reader_bus;
   EndpointOptions one;
   one.min_matched = 1;
   auto w = writer_bus.CreateWriter<msg::GridFrequency>(kTopicGridFrequency, one);
