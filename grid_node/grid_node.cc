@@ -55,12 +55,10 @@ void GridNode::Tick(SimTime t) {
     if (e.kind == EventKind::kFrrSet) p_frr_set_mw_ = e.value;
   }
 
-  // 2. Outputs of time t.
+  // 2. Outputs of time t. The meters (a few readers each: plant controllers, HPPC) and the
+  // operator command go out before the frequency, which every asset reads: written first, the
+  // frequency's fan-out delayed the meter samples by its whole length.
   const PowerSystemOutput out = power_system_.Output(state_, state_.last_p_hpp_mw);
-  msg::GridFrequency f;
-  f.id(kHppId);
-  f.f_hz(out.f_hz);
-  frequency_out_.Write(f, t);
 
   std::array<double, kPlantCount + 1> sums{};  // [0] HPP, [1..3] plants
   for (const auto& [id, p] : asset_p_mw_) {
@@ -98,6 +96,10 @@ void GridNode::Tick(SimTime t) {
   cmd.agc_on(agc_on_);
   cmd.p_frr_set_mw(p_frr_set_mw_);
   operator_out_.Write(cmd, t);
+  msg::GridFrequency f;
+  f.id(kHppId);
+  f.f_hz(out.f_hz);
+  frequency_out_.Write(f, t);
 
   // 3. Physics over [t, t + period).
   power_system_.Step(state_, PowerSystemInput{sums[0]}, topology_.grid_schedule.period);
