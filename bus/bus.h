@@ -104,6 +104,8 @@ class Bus {
   // Lockstep: the first sim time not run; readers reject samples stamped at or after it
   // (bus/sample_validation.h). Until it is set no stamp is too late.
   void SetRunEnd(SimTime end) { run_end_ns_.store(end.ns()); }
+  // The run has started (SetRunEnd was called): samples may be in flight.
+  bool run_started() const { return run_end_ns_.load() != std::numeric_limits<std::int64_t>::max(); }
   // Lockstep: every reader of this bus skips samples stamped before `t` (a restarted node's
   // process, host/topology.h). Call before samples flow.
   void IgnoreInputsBefore(SimTime t) { ignore_before_ns_.store(t.ns()); }

@@ -22,7 +22,6 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -85,11 +84,9 @@ std::string ExeDir() {
 // HandshakeWatch); the rebuild happens before the run, when nothing writes.
 class DdsRawWriter final : public RawWriter {
  public:
-  // All three refer to the bus's slot of the writer.
-  DdsRawWriter(fdds::DataWriter* const& writer, const std::string& topic, std::atomic<bool>& used)
-      : writer_(writer), topic_(topic), used_(used) {}
+  // Both refer to the bus's slot of the writer.
+  DdsRawWriter(fdds::DataWriter* const& writer, const std::string& topic) : writer_(writer), topic_(topic) {}
   void WriteRaw(const void* sample) override {
-    used_.store(true, std::memory_order_relaxed);
     if (!writer_->write(const_cast<void*>(sample))) {
       spdlog::error("dds: write on topic '{}' failed (history full and not acknowledged in time?)", topic_);
     }
@@ -98,7 +95,6 @@ class DdsRawWriter final : public RawWriter {
  private:
   fdds::DataWriter* const& writer_;
   const std::string& topic_;
-  std::atomic<bool>& used_;  // a rebuild after the first write would lose samples in flight
 };
 
 // Copies every valid sample into the bus reader's mailbox (no node state touched here). Takes
@@ -331,7 +327,6 @@ struct DdsBus::Impl {
     Bus::EndpointSpec spec;
     std::string profile;
     fdds::DataWriterQos qos;
-    std::atomic<bool> used{false};
   };
   struct ReaderSlot {
     fdds::DataReader* reader;
@@ -483,9 +478,9 @@ std::unique_ptr<RawWriter> DdsBus::CreateRawWriter(const EndpointSpec& spec) {
     throw std::invalid_argument("DdsBus: unknown writer QoS profile '" + profile + "' in " + impl_->qos_file);
   }
   qos.reliable_writer_qos().disable_heartbeat_piggyback = impl_->options.disable_heartbeat_piggyback;
-  auto slot = std::make_unique<Impl::WriterSlot>(nullptr, spec, profile, qos);
+  auto slot = std::make_unique<Impl::WriterSlot>(Impl::WriterSlot{nullptr, spec, profile, qos});
   slot->writer = impl_->MakeWriter(*slot);
-  auto raw = std::make_unique<DdsRawWriter>(slot->writer, slot->spec.topic, slot->used);
+  auto raw = std::make_unique<DdsRawWriter>(slot->writer, slot->spec.topic);
   impl_->writers.push_back(std::move(slot));
   return raw;
 }
@@ -531,10 +526,9 @@ bool DdsBus::WaitForMatched(std::chrono::milliseconds timeout) {
           }
         }
       }
-      // Only before the first write: a rejoin wait in the middle of a run keeps its participant.
-      const bool before_run = std::none_of(impl_->writers.begin(), impl_->writers.end(),
-                                           [](const auto& w) { return w->used.load(std::memory_order_relaxed); });
-      if (!missing.empty() && before_run && impl_->options.security.enabled() && impl_->rebuilds < kMaxRebuilds) {
+      // Only before the run: a rejoin wait in the middle of a run keeps its participant (a
+      // rebuild would lose the samples in flight).
+      if (!missing.empty() && !run_started() && impl_->options.security.enabled() && impl_->rebuilds < kMaxRebuilds) {
         if (const auto stuck = impl_->handshakes.OldestStuck(kHandshakeStuckAfter)) {
           ++impl_->rebuilds;
           spdlog::warn("dds: '{}': the security handshake with participant '{}' ({}) has not finished after {:.1f} s "

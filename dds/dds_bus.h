@@ -64,8 +64,7 @@ class DdsBus final : public Bus {
   // With security: while matching is incomplete and a discovered secured participant has not
   // finished its authentication handshake within 10 s (a Fast DDS 2.9.1 failure, see
   // dds_bus.cc), the participant is deleted and created anew with the same endpoints, at most
-  // 4 times; only while none of its writers has written (before the run; received samples stay
-  // with the readers).
+  // 4 times; only before the run (Bus::run_started(); received samples stay with the readers).
   bool WaitForMatched(std::chrono::milliseconds timeout) override;
   bool WaitForAcknowledgments(std::chrono::milliseconds timeout) override;
   // Deletes the participant and creates it anew with the same endpoints (what WaitForMatched
