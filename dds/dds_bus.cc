@@ -37,6 +37,7 @@
 
 #include "bus/stop_signal.h"
 #include "dds/domain_id.h"
+#include "dds/thread_id_cache.h"
 #include "idl/hpp_msgsPubSubTypes.h"
 
 #ifndef HPP_QOS_PROFILES_SOURCE
@@ -457,8 +458,8 @@ DdsBus::DdsBus(BusConfig config, DdsBusOptions options) : Bus(std::move(config))
   if (options.transport != DdsTransport::kProfile) SelectTransports(options.transport, pqos);
   impl_->participant_qos = pqos;
   impl_->CreateParticipant();
-  spdlog::debug("dds: participant '{}' on domain {} (QoS {})", options.participant_name, options.domain_id,
-                impl_->qos_file);
+  spdlog::debug("dds: participant '{}' on domain {} (QoS {}), gettid cache {}", options.participant_name,
+                options.domain_id, impl_->qos_file, ThreadIdCacheActive() ? "active" : "not bound");
 }
 
 DdsBus::~DdsBus() {

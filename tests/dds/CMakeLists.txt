@@ -21,3 +21,6 @@ hpp_add_gtest(dds_validation_test SOURCES dds_validation_test.cc LIBS hpp_dds GT
 # A participant from outside a run, with or without a DDS Security identity (issue #15).
 add_executable(dds_outsider dds_outsider_main.cc)
 target_link_libraries(dds_outsider PRIVATE hpp_dds hpp_host CLI11::CLI11 spdlog::spdlog hpp_warnings)
+
+# The gettid cache that spares Fast DDS's assertion checks a system call (issue #11).
+hpp_add_gtest(thread_id_cache_test SOURCES thread_id_cache_test.cc LIBS hpp_dds)
