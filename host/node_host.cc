@@ -59,24 +59,36 @@ bool OthersDeadAt(const Topology& topo, std::uint32_t self, SimTime t) {
 }
 
 // The node as RunLockstep ticks it: after every tick its samples go to the record shard.
+// Also hands the shard writer, about once a wall second, the latency statistics of the node's
+// inputs per link class (the live view's latency panel). They are taken on the ticking thread,
+// which is the one that reads the inputs and so updates the histograms.
 class ShardedTicks final : public LockstepNode {
  public:
-  ShardedTicks(LockstepNode& node, ShardWriter* shard) : node_(node), shard_(shard) {}
+  static constexpr auto kLinkStatsPeriod = std::chrono::seconds(1);
+  ShardedTicks(LockstepNode& node, const Bus& bus, ShardWriter* shard) : node_(node), bus_(bus), shard_(shard) {}
   std::string name() const override { return node_.name(); }
   NodeSchedule schedule() const override { return node_.schedule(); }
   void Tick(SimTime t) override {
     node_.Tick(t);
-    if (shard_ != nullptr) shard_->EndOfTick();
+    if (shard_ == nullptr) return;
+    shard_->EndOfTick();
+    if (!shard_->wants_link_stats()) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now < next_link_stats_) return;
+    next_link_stats_ = now + kLinkStatsPeriod;
+    shard_->SetLinkStats(ToJson(bus_.Stats()).at("links").dump());
   }
 
  private:
   LockstepNode& node_;
+  const Bus& bus_;
   ShardWriter* shard_;
+  std::chrono::steady_clock::time_point next_link_stats_{};
 };
 
 int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNode& node,
               const std::string& stats_out, const Topology::Rejoin* rejoin, ShardWriter* shard) {
-  ShardedTicks ticked(node, shard);
+  ShardedTicks ticked(node, bus, shard);
   const Topology topo(sc);
   // Rejoin announcements travel member to member: only scenarios with restarts pay for it.
   LifecycleMember member(bus, node.id(), node.name(), !topo.rejoins.empty());
@@ -287,11 +299,14 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
       ->check(CLI::Range(0, 119));
   app.add_option("--rejoin-at", rejoin_at_s, "restarted process: the scenario restart time [s] (set by hpp_launch)");
   app.add_option("--first-seq", first_seq, "restarted process: first sequence number of its writers (set by hpp_launch)");
-  std::string record_shard, progress_file;
+  std::string record_shard, progress_file, link_stats_file;
   app.add_option("--record-shard", record_shard, "write every sample this node sends to this record shard file "
                                                  "(merged into the run record by hpp_launch; host/record_shard.h)");
   app.add_option("--progress-file", progress_file, "with --record-shard: keep the highest stamp sent in this file "
                                                    "(the launcher's progress bar)");
+  app.add_option("--link-stats", link_stats_file, "with --record-shard: keep the latency statistics of this node's "
+                                                  "inputs per link class in this JSON file, renewed about every "
+                                                  "wall second (the live view's latency panel)");
   app.add_option("--stats-out", stats_out, "write the run statistics (ticks, overruns, bus counters, latencies) "
                                           "as JSON to this file at the end");
   std::string keystore, identity;
@@ -345,7 +360,7 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
     if (!transport.empty()) opts.transport = ParseDdsTransport(transport);
     bus = std::make_unique<DdsBus>(MakeBusConfig(*sc), opts);
     if (!record_shard.empty()) {
-      shard = std::make_unique<ShardWriter>(record_shard, progress_file);
+      shard = std::make_unique<ShardWriter>(record_shard, progress_file, link_stats_file);
       bus->SetRecordSink(shard.get());
     }
     if (rejoin_at_s) {

@@ -86,8 +86,8 @@ void Append(std::string& out, const T& sample, std::int64_t wall_ns) {
 
 }  // namespace
 
-ShardWriter::ShardWriter(std::string path, std::string progress_path)
-    : path_(std::move(path)), progress_path_(std::move(progress_path)) {
+ShardWriter::ShardWriter(std::string path, std::string progress_path, std::string links_path)
+    : path_(std::move(path)), progress_path_(std::move(progress_path)), links_path_(std::move(links_path)) {
   file_ = std::fopen(path_.c_str(), "wb");
   if (file_ == nullptr) throw std::runtime_error("record shard: cannot create " + path_ + ": " + std::strerror(errno));
   buffer_.assign(kMagic, kMagicLen);
@@ -130,6 +130,23 @@ void ShardWriter::Flush() {
 void ShardWriter::FlushLocked() {
   WriteBufferLocked();
   WriteProgressLocked();
+  WriteLinksLocked();
+}
+
+void ShardWriter::SetLinkStats(std::string json) {
+  std::lock_guard lock(mutex_);
+  links_json_ = std::move(json);
+  links_dirty_ = true;
+}
+
+void ShardWriter::WriteLinksLocked() {
+  if (links_path_.empty() || !links_dirty_) return;
+  const std::string tmp = links_path_ + ".tmp";
+  if (std::FILE* f = std::fopen(tmp.c_str(), "w")) {
+    const bool ok = std::fwrite(links_json_.data(), 1, links_json_.size(), f) == links_json_.size();
+    if (std::fclose(f) == 0 && ok) std::rename(tmp.c_str(), links_path_.c_str());
+  }
+  links_dirty_ = false;
 }
 
 void ShardWriter::WriteProgressLocked() {
@@ -159,6 +176,7 @@ void ShardWriter::FlusherLoop() {
     cv_.wait_for(lock, std::chrono::milliseconds(200), [this] { return stop_; });
     WriteBufferLocked();  // samples sent outside a tick (none today), as a safety net
     WriteProgressLocked();
+    WriteLinksLocked();
   }
 }
 

@@ -63,8 +63,10 @@ class ShardWriter final : public RecordSink {
  public:
   // Creates (truncates) `path`; throws std::runtime_error naming it if it cannot. With a
   // `progress_path`, every flush also writes the highest sample stamp recorded so far (integer
-  // ns, one line) to that file (replaced atomically): the launcher's progress bar.
-  explicit ShardWriter(std::string path, std::string progress_path = {});
+  // ns, one line) to that file (replaced atomically): the launcher's progress bar. With a
+  // `links_path`, the flusher writes there (replaced atomically) the latest text handed to
+  // SetLinkStats: the live view's latency panel.
+  explicit ShardWriter(std::string path, std::string progress_path = {}, std::string links_path = {});
   ~ShardWriter() override;  // flushes and closes
   ShardWriter(const ShardWriter&) = delete;
   ShardWriter& operator=(const ShardWriter&) = delete;
@@ -75,15 +77,22 @@ class ShardWriter final : public RecordSink {
   // Writes everything buffered to the file now.
   void Flush();
   std::uint64_t samples() const { return samples_; }
+  bool wants_link_stats() const { return !links_path_.empty(); }
+  // The node's per-link-class input statistics (JSON text), written by the flusher thread.
+  void SetLinkStats(std::string json);
 
  private:
   void FlushLocked();
   void WriteBufferLocked();
   void WriteProgressLocked();
+  void WriteLinksLocked();
   void FlusherLoop();
 
   std::string path_;
   std::string progress_path_;
+  std::string links_path_;
+  std::string links_json_;      // guarded by mutex_
+  bool links_dirty_ = false;    // guarded by mutex_
   std::int64_t highest_stamp_ns_ = -1;  // guarded by mutex_
   std::int64_t progress_written_ns_ = -1;
   std::FILE* file_ = nullptr;

@@ -253,7 +253,8 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
     // Every node host writes its run statistics (launch/node_stats.h) and its record shard.
     outcome.stats_files.emplace_back(s.name, logs + "/" + s.name + ".stats.json");
     s.argv.insert(s.argv.end(), {"--stats-out", outcome.stats_files.back().second, "--record-shard",
-                                 shard_dir + "/" + s.name + ".shard"});
+                                 shard_dir + "/" + s.name + ".shard", "--link-stats",
+                                 shard_dir + "/" + s.name + ".links.json"});
   }
   // The launcher is no DDS participant: progress comes from the grid's progress file.
 

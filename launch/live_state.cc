@@ -104,6 +104,13 @@ void LiveState::SetWallSeconds(double wall_s) {
   wall_s_ = wall_s;
 }
 
+void LiveState::SetLinkLatency(nlohmann::json table) {
+  std::lock_guard lock(mutex_);
+  if (table == links_) return;
+  links_ = std::move(table);
+  ++links_version_;
+}
+
 bool LiveState::NewStep(int tag, std::uint32_t id, std::int64_t ns) {
   if (id >= kIdSlots) return false;  // no id of the scheme: not shown
   std::int64_t& last = last_step_[static_cast<std::size_t>(tag) * kIdSlots + id];
@@ -316,6 +323,10 @@ nlohmann::json LiveState::Delta(Cursor& c) const {
   if (summary_ && !c.summary_sent) {
     j["summary"] = *summary_;
     c.summary_sent = true;
+  }
+  if (links_version_ != c.links_version) {
+    j["links"] = links_;
+    c.links_version = links_version_;
   }
   return j;
 }

@@ -54,6 +54,9 @@ class LiveState final : public RecordSink {
   void AddMarker(double t_s, const std::string& text);
   // Wall seconds since the run started (for the real-time factor); hpp_view sets the run's.
   void SetWallSeconds(double wall_s);
+  // The per-link-class latency table (launch/node_stats.h LatencyTable) of the nodes' inputs so
+  // far; a page gets it again whenever it changed.
+  void SetLinkLatency(nlohmann::json table);
 
   // The static description of the run: plants, assets, thresholds, scenario events.
   nlohmann::json Meta() const;
@@ -64,6 +67,7 @@ class LiveState final : public RecordSink {
     std::vector<std::size_t> next;  // per series: the first point not sent yet
     std::size_t markers = 0;
     bool summary_sent = false;
+    std::uint64_t links_version = 0;
   };
   // Everything new since `cursor` (a fresh cursor gets everything), the progress and the latest
   // asset rows; advances the cursor. After a Reset the answer has "reset": true and starts over.
@@ -130,6 +134,8 @@ class LiveState final : public RecordSink {
   double wall_s_ = 0.0;
   std::vector<nlohmann::json> markers_;
   std::optional<nlohmann::json> summary_;
+  nlohmann::json links_;              // guarded
+  std::uint64_t links_version_ = 0;   // guarded; 0: no table yet
 };
 
 }  // namespace hpp

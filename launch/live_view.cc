@@ -5,12 +5,15 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <stdexcept>
 
 #include <spdlog/spdlog.h>
 
+#include "bus/bus_stats.h"
 #include "host/record_shard.h"
+#include "launch/node_stats.h"
 #include "launch/view_assets.h"
 
 namespace hpp {
@@ -20,7 +23,34 @@ namespace fs = std::filesystem;
 struct LiveView::Tails {
   std::map<std::string, std::unique_ptr<ShardTail>> by_path;
   std::map<std::string, bool> reported;  // paths whose read error was logged
+  int polls = 0;
 };
+
+namespace {
+
+// The nodes' input latency per link class (--link-stats files beside the shards, renewed about
+// every wall second by each node), merged bin by bin as the summary merges the stats files.
+// A file that cannot be read or parsed is left out of this round (it is replaced atomically, so
+// that means a node that has not written one yet); its error is logged once.
+std::map<std::string, LinkClassStats> ReadLinkStats(const std::string& shard_dir, std::map<std::string, bool>& reported) {
+  BusStats all;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(shard_dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.size() < 11 || name.compare(name.size() - 11, 11, ".links.json") != 0) continue;
+    try {
+      std::ifstream f(e.path());
+      const nlohmann::json links = nlohmann::json::parse(f);
+      all.Merge(BusStatsFromJson({{"topics", nlohmann::json::object()}, {"links", links}}));
+    } catch (const std::exception& ex) {
+      if (!reported[e.path().string()]) spdlog::warn("live view: {}: {}", e.path().string(), ex.what());
+      reported[e.path().string()] = true;
+    }
+  }
+  return all.links;
+}
+
+}  // namespace
 
 LiveView::LiveView(LiveState& state, int port, bool live, bool try_following_ports)
     : state_(state), live_(live), server_(std::make_unique<httplib::Server>()), tails_(std::make_unique<Tails>()) {
@@ -159,6 +189,10 @@ void LiveView::PollShardsOnce(const std::string& shard_dir) {
     // A lockstep replay: the run starts again from 0 with new shards. Start the view over too.
     state_.Reset();
     tails_->by_path.clear();
+  }
+  if (tails_->polls++ % kLinkPollEvery == 0) {
+    const auto links = ReadLinkStats(shard_dir, tails_->reported);
+    if (!links.empty()) state_.SetLinkLatency(LatencyTable(links));
   }
 }
 

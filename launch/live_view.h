@@ -13,7 +13,9 @@
 //
 // hpp_launch --view feeds the state in process from the bus (beside the recorder) or, over
 // DDS, by tailing the node record shards (TailShards: one thread, every kTailPeriod), so no node
-// process does any extra work for the view. hpp_view serves a finished run folder.
+// process does any extra work for the view; the per-link latency comes from the small JSON
+// files each node renews about once a wall second beside its shard (--link-stats), read every
+// kLinkPollEvery tail periods. hpp_view serves a finished run folder (latency: its summary).
 
 #include <atomic>
 #include <chrono>
@@ -38,6 +40,7 @@ class LiveView {
   static constexpr int kDefaultPort = 8765;
   static constexpr auto kUpdatePeriod = std::chrono::milliseconds(200);
   static constexpr auto kTailPeriod = std::chrono::milliseconds(200);
+  static constexpr int kLinkPollEvery = 5;  // tail periods between reads of the nodes' link stats
 
   // Serves `state` on 127.0.0.1:`port` (0: a free port the kernel picks). With
   // `try_following_ports` a busy port is followed by the next ones (up to 20). `live`: the page

@@ -13,6 +13,23 @@ double Ms(double ns) { return ns * 1e-6; }
 
 }  // namespace
 
+nlohmann::json LatencyTable(const std::map<std::string, LinkClassStats>& links) {
+  nlohmann::json latency = nlohmann::json::object();
+  for (const auto& [cls, l] : links) {
+    latency[cls] = {{"count", l.latency.count()},
+                    {"p50", Ms(l.latency.QuantileNs(0.50))},
+                    {"p99", Ms(l.latency.QuantileNs(0.99))},
+                    {"max", Ms(static_cast<double>(l.latency.max_ns()))},
+                    {"mean", Ms(l.latency.MeanNs())},
+                    {"injected_mean", Ms(l.injected_delay.MeanNs())},
+                    {"injected_max", Ms(static_cast<double>(l.injected_delay.max_ns()))},
+                    {"transport_p50", Ms(l.transport.QuantileNs(0.50))},
+                    {"transport_p99", Ms(l.transport.QuantileNs(0.99))},
+                    {"transport_max", Ms(static_cast<double>(l.transport.max_ns()))}};
+  }
+  return latency;
+}
+
 nlohmann::json SummarizeNodeStats(const std::vector<NodeRunStats>& nodes, const std::vector<std::string>& missing,
                                   std::int64_t grid_ticks) {
   BusStats all;
@@ -38,19 +55,7 @@ nlohmann::json SummarizeNodeStats(const std::vector<NodeRunStats>& nodes, const 
       rss_sum += n.max_rss_mb;
     }
   }
-  nlohmann::json latency = nlohmann::json::object();
-  for (const auto& [cls, l] : all.links) {
-    latency[cls] = {{"count", l.latency.count()},
-                    {"p50", Ms(l.latency.QuantileNs(0.50))},
-                    {"p99", Ms(l.latency.QuantileNs(0.99))},
-                    {"max", Ms(static_cast<double>(l.latency.max_ns()))},
-                    {"mean", Ms(l.latency.MeanNs())},
-                    {"injected_mean", Ms(l.injected_delay.MeanNs())},
-                    {"injected_max", Ms(static_cast<double>(l.injected_delay.max_ns()))},
-                    {"transport_p50", Ms(l.transport.QuantileNs(0.50))},
-                    {"transport_p99", Ms(l.transport.QuantileNs(0.99))},
-                    {"transport_max", Ms(static_cast<double>(l.transport.max_ns()))}};
-  }
+  const nlohmann::json latency = LatencyTable(all.links);
   nlohmann::json rejected = nlohmann::json::object();
   nlohmann::json dropped = nlohmann::json::object();
   nlohmann::json deadline = nlohmann::json::object();

@@ -42,6 +42,11 @@
 
 namespace hpp {
 
+// The summary's latency_ms table: per link class the delivery latency (p50, p99, max, mean), the
+// injected delay (mean, max) and the transport latency (p50, p99, max), all in ms. The live view
+// shows the same table while a run goes on.
+nlohmann::json LatencyTable(const std::map<std::string, LinkClassStats>& links);
+
 // grid_ticks: ticks of the grid node (for deliveries.per_grid_tick); -1: the ticks of the node
 // named "grid".
 nlohmann::json SummarizeNodeStats(const std::vector<NodeRunStats>& nodes, const std::vector<std::string>& missing,

@@ -299,6 +299,23 @@ function renderVerdicts(s) {
   $("verdicts").innerHTML = `<table>${rows.map((r) => `<tr><td>${r[0]}</td><td>${r[1]}</td></tr>`).join("")}</table>`;
 }
 
+// Per link class (summary.json latency_ms, or the live table of the same shape): samples, one-way
+// transport latency (wall receive - wall send), delivery latency (to the consuming tick) and the
+// injected delay, all in ms.
+function renderLinks(table) {
+  const rows = Object.entries(table || {}).filter(([, v]) => v && v.count > 0);
+  if (!rows.length) return;
+  const f = (v) => (typeof v === "number" ? v.toFixed(v < 10 ? 2 : 1) : "-");
+  const head = "<tr><th>link</th><th>n</th><th title=\"transport latency p50\">tr p50</th><th title=\"transport latency p99\">tr p99</th>" +
+    "<th title=\"transport latency max\">tr max</th><th title=\"delivery latency p99 (to the consuming tick)\">dl p99</th>" +
+    "<th title=\"mean injected delay\">inj</th></tr>";
+  const body = rows.map(([k, v]) => `<tr data-link="${escapeHtml(k)}"><td>${escapeHtml(k)}</td><td>${v.count}</td>` +
+    `<td>${f(v.transport_p50)}</td><td class="${v.transport_p99 > 2 ? "warn" : ""}">${f(v.transport_p99)}</td>` +
+    `<td>${f(v.transport_max)}</td><td>${f(v.p99)}</td><td>${f(v.injected_mean)}</td></tr>`).join("");
+  $("links").className = "";
+  $("links").innerHTML = `<table>${head}${body}</table>`;
+}
+
 // Every object below `nordic` with a boolean "pass" is one check: ffr.ground_truth, fcr_d.poc, ...
 // ("applicable": false is a check that could not be made: shown as n/a with its reason).
 function walkChecks(o, path, rows, pf) {
@@ -341,7 +358,12 @@ function apply(d) {
   $("f-now").textContent = f && f.v.length ? f.v[f.v.length - 1].toFixed(4) : "-";
   $("p-now").textContent = p && p.v.length ? p.v[p.v.length - 1].toFixed(3) : "-";
   if (view.cursorT === null && d.assets) renderAssets(d.assets);
-  if (d.summary) { renderVerdicts(d.summary); view.finished = true; }
+  if (d.links) renderLinks(d.links);
+  if (d.summary) {
+    renderVerdicts(d.summary);
+    renderLinks(d.summary.latency_ms);  // the final figures, also of a run without live ones
+    view.finished = true;
+  }
   renderEvents();
   redraw();
 }

@@ -48,13 +48,13 @@ set_tests_properties(e2e.unplanned_lockstep_crash e2e.unplanned_lockstep_restart
                      e2e.unplanned_sigint_launcher PROPERTIES RUN_SERIAL TRUE)
 # The live view in headless chromium (issue #14): live in process and over DDS, and hpp_view's
 # replay. Label "browser" (each well under a minute); exit 77 (skipped) without chromium.
-foreach(case inprocess multiprocess replay)
+foreach(case inprocess multiprocess realtime replay)
   add_test(NAME view.${case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/view_test.py --bin ${CMAKE_BINARY_DIR}/bin
                    --launch ${PROJECT_SOURCE_DIR}/launch --work ${CMAKE_CURRENT_BINARY_DIR}/work --case ${case})
   set_tests_properties(view.${case} PROPERTIES LABELS "browser" TIMEOUT 300 SKIP_RETURN_CODE 77)
 endforeach()
-set_tests_properties(view.multiprocess PROPERTIES RUN_SERIAL TRUE)
+set_tests_properties(view.multiprocess view.realtime PROPERTIES RUN_SERIAL TRUE)
 # DDS Security (issue #15): keystore, outside participants against a secured run, and the
 # secured lockstep record against the plain one.
 foreach(case keystore outsider foreign identical)

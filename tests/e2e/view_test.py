@@ -2,13 +2,16 @@
 """Browser tests of the live view (issue #14), in Debian's headless chromium, driven over the
 DevTools protocol (a small WebSocket client below: only the Python standard library).
 
-  view_test.py --bin BUILD/bin --launch LAUNCH_DIR --work DIR --case inprocess|multiprocess|replay
+  view_test.py --bin BUILD/bin --launch LAUNCH_DIR --work DIR --case inprocess|multiprocess|realtime|replay
 
-inprocess / multiprocess: starts the small plant with `hpp_launch --view 0`, opens the printed URL,
+inprocess / multiprocess / realtime: starts the small plant with `hpp_launch --view 0` (realtime: 20 s
+with --realtime), opens the printed URL,
 samples the page while the run goes on and checks that the frequency trace and the asset table
 change, that the page's frequency minimum is the summary's nadir, that its asset table at the end
 holds the record's values, that the verdicts appear and that the console has no error; saves
-screenshots into the run folder (view_live.png, view_end.png).
+screenshots into the run folder (view_live.png, view_end.png). The latency panel must end with the
+summary's latency_ms table (classes and sample counts; in real time also the transport p99) and,
+over DDS, be renewed while the run goes on.
 replay: runs the small plant in process, opens `hpp_view RUN --port 0` and moves the time slider:
 the asset table and the frequency readout show the record's values at the slider's time.
 
@@ -188,7 +191,9 @@ PAGE_STATE = """(() => {
           f_points: f.t.length, f_min: f.v.length ? Math.min(...f.v) : null, sim_t: v.simT || 0,
           updates: v.updates || 0, finished: !!v.finished, conn: document.getElementById('conn').textContent,
           assets: Object.fromEntries(cells.map(c => [c.id.split('-')[1], c.textContent])),
-          verdicts: document.getElementById('verdicts').textContent};
+          verdicts: document.getElementById('verdicts').textContent,
+          links: Object.fromEntries(Array.from(document.querySelectorAll('#links tr[data-link]')).map(
+              r => [r.dataset.link, {n: Number(r.children[1].textContent), p99: r.children[3].textContent}]))};
 })()"""
 
 
@@ -250,12 +255,16 @@ def close_to(page_text, value, tol):
 
 # ---- cases --------------------------------------------------------------------------------------
 
-def live_case(args, browser, multiprocess):
-    name = "view_multiprocess" if multiprocess else "view_inprocess"
+def live_case(args, browser, multiprocess, realtime=False):
+    name = "view_realtime" if realtime else "view_multiprocess" if multiprocess else "view_inprocess"
     out = os.path.join(args.work, name)
     cmd = [os.path.join(args.bin, "hpp_launch"), os.path.join(args.launch, "benchmark_wpp_ess_small.yaml"),
            "--out", out, "--overwrite", "--no-plots", "--view", "0"]
-    if multiprocess:
+    if realtime:
+        # 20 s of wall clock, the load step at 8 s.
+        cmd += ["--realtime", "--set", "duration_s=20", "--set", "events=[{at_s: 8, kind: load_step, pu: 0.05}]",
+                "--domain", "172"]
+    elif multiprocess:
         # 60 s with the load step at 20 s: long enough to watch, short enough for the label.
         cmd += ["--set", "duration_s=60", "--set", "events=[{at_s: 20, kind: load_step, pu: 0.05}]", "--domain", "171"]
     else:
@@ -313,6 +322,20 @@ def live_case(args, browser, multiprocess):
     expect(want and not wrong, f"asset P on the page at the end = the record's ({len(want)} assets; wrong: {wrong[:4]})")
     expect("Nordic checks" in last["verdicts"] and "record complete" in last["verdicts"], "the verdicts are shown at the end")
     expect(os.path.getsize(os.path.join(out, "view_live.png")) > 10_000, "a screenshot of the live page was saved")
+    # The latency panel: over DDS it shows the nodes' figures while the run goes on (renewed
+    # about every second), in process from the summary at the end; the final table is the
+    # summary's latency_ms.
+    classes = {k for k, v in summary["latency_ms"].items() if v["count"] > 0}
+    expect(set(last["links"]) == classes and all(last["links"][k]["n"] == summary["latency_ms"][k]["count"] for k in classes),
+           f"the latency panel at the end is the summary's ({sorted(last['links'].items())[:3]} vs {sorted(classes)})")
+    live_counts = [s["links"].get("grid->asset", {}).get("n", 0) for s in during if s["links"]]
+    print(f"{name}: latency panel during the run: {len(live_counts)} samples, grid->asset n {live_counts[:1]} .. {live_counts[-1:]}")
+    if multiprocess:
+        expect(len(set(live_counts)) >= 2 and live_counts[-1] > live_counts[0],
+               "the latency panel was renewed while the run went on")
+    if realtime:
+        expect(all(last["links"][k]["p99"] == f"{summary['latency_ms'][k]['transport_p99']:.{2 if summary['latency_ms'][k]['transport_p99'] < 10 else 1}f}"
+                   for k in classes), "the panel's transport p99 are the summary's")
     return out
 
 
@@ -359,7 +382,7 @@ def main():
     ap.add_argument("--bin", required=True)
     ap.add_argument("--launch", required=True)
     ap.add_argument("--work", required=True)
-    ap.add_argument("--case", required=True, choices=["inprocess", "multiprocess", "replay"])
+    ap.add_argument("--case", required=True, choices=["inprocess", "multiprocess", "realtime", "replay"])
     args = ap.parse_args()
     if CHROMIUM is None:
         print("SKIP: chromium is not installed (scripts/setup.sh installs Debian's chromium)")
@@ -370,7 +393,7 @@ def main():
         if args.case == "replay":
             replay_case(args, browser)
         else:
-            live_case(args, browser, args.case == "multiprocess")
+            live_case(args, browser, args.case in ("multiprocess", "realtime"), realtime=args.case == "realtime")
         expect(not browser.errors, f"no console errors on the page: {browser.errors[:5]}")
     finally:
         browser.close()
