@@ -198,3 +198,28 @@ TEST(ShardTail, DecodesOnlyCompleteEntriesAndStartsOverOnANewFile) {
 
 }  // namespace
 }  // namespace hpp
+
+namespace hpp {
+namespace {
+
+TEST(LiveState, LinkTableGoesToEveryPageOnceAfterEachChange) {
+  const Scenario sc = ParseScenario(kScenario, "live.yaml");
+  LiveState s(sc);
+  LiveState::Cursor a, b;
+  EXPECT_FALSE(s.Delta(a).contains("links"));  // none yet
+  const nlohmann::json t1 = {{"grid->asset", {{"count", 10}, {"transport_p99", 0.4}}}};
+  s.SetLinkLatency(t1);
+  EXPECT_EQ(s.Delta(a)["links"], t1);
+  EXPECT_FALSE(s.Delta(a).contains("links"));  // unchanged: not sent again
+  s.SetLinkLatency(t1);                        // the same table again is no change
+  EXPECT_FALSE(s.Delta(a).contains("links"));
+  const nlohmann::json t2 = {{"grid->asset", {{"count", 25}, {"transport_p99", 0.5}}}};
+  s.SetLinkLatency(t2);
+  EXPECT_EQ(s.Delta(a)["links"], t2);
+  EXPECT_EQ(s.Delta(b)["links"], t2);  // a page that connects later gets the newest
+  s.Reset();                           // a replay starts over: the table is sent again
+  EXPECT_EQ(s.Delta(a)["links"], t2);
+}
+
+}  // namespace
+}  // namespace hpp

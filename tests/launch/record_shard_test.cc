@@ -172,3 +172,30 @@ TEST(RecordShard, WritersOfABusRecordWhatTheySend) {
 
 }  // namespace
 }  // namespace hpp
+
+namespace hpp {
+namespace {
+
+TEST(RecordShard, LinkStatsAreWrittenWholeByTheFlusher) {
+  const std::string shard = TempPath("links.shard"), links = TempPath("links.links.json");
+  fs::remove(links);
+  {
+    ShardWriter w(shard, {}, links);
+    EXPECT_TRUE(w.wants_link_stats());
+    w.SetLinkStats(R"({"grid->asset":{"n":1}})");
+    // The flusher runs every 200 ms: wait for the file (replaced atomically, so never partial).
+    for (int i = 0; i < 100 && !fs::exists(links); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    ASSERT_TRUE(fs::exists(links));
+    std::ifstream f(links);
+    EXPECT_EQ(std::string(std::istreambuf_iterator<char>(f), {}), R"({"grid->asset":{"n":1}})");
+    w.SetLinkStats(R"({"grid->asset":{"n":2}})");
+  }  // the destructor flushes the last one
+  std::ifstream f(links);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(f), {}), R"({"grid->asset":{"n":2}})");
+  EXPECT_FALSE(fs::exists(links + ".tmp"));
+  ShardWriter without(TempPath("plain.shard"));
+  EXPECT_FALSE(without.wants_link_stats());
+}
+
+}  // namespace
+}  // namespace hpp
