@@ -3,6 +3,7 @@
 target_sources(hpp_core PRIVATE
   polynomial.cc
   transfer_function.cc
+  balance.cc
   discretize.cc
   discrete_system.cc
   frob_filter.cc

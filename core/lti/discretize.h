@@ -14,6 +14,11 @@
 //   This is exact substitution: Cd (zI − Ad)^-1 Bd + Dd = G(k (z−1)/(z+1)). DC gain is kept
 //   (z = 1 ↔ s = 0), stable ↔ stable. Prewarp needs 0 < ω_p < π/T.
 // Both methods keep the order and the DC gain.
+// Numerics: both methods work on the balanced realisation (balance.h: x = D x̃ with D diagonal,
+//   powers of 2) and map Ad, Bd back exactly, so Discretize(StateSpace) returns the caller's
+//   coordinates; Discretize(TransferFunction) realises g as Balance(ToStateSpace(g)) and returns
+//   those coordinates. Tustin is refused when k·I − A is singular to working precision
+//   (σ_min <= n·ε·σ_max, singular values after balancing), i.e. when A has an eigenvalue at s = k.
 
 #include <complex>
 #include <string>
@@ -46,7 +51,8 @@ struct DiscreteStateSpace {
 };
 
 // prewarp_rad_s = 0 means no prewarp (k = 2/T); ignored by kZoh. Throws std::invalid_argument
-// for dt_s <= 0, a bad prewarp frequency or a malformed StateSpace.
+// for dt_s <= 0, a bad prewarp frequency, a malformed or non-finite StateSpace, or (Tustin) an
+// eigenvalue of A at s = k ("Tustin undefined, A has an eigenvalue at k = ...").
 DiscreteStateSpace Discretize(const StateSpace& ss, double dt_s, DiscretizationMethod method,
                               double prewarp_rad_s = 0.0);
 DiscreteStateSpace Discretize(const TransferFunction& g, double dt_s, DiscretizationMethod method,

@@ -4,6 +4,7 @@ hpp_add_gtest(lti_test
   SOURCES
     polynomial_test.cc
     transfer_function_test.cc
+    balance_test.cc
     discretize_test.cc
     discrete_system_test.cc
     frob_filter_test.cc

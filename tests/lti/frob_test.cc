@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "core/lti/frob_filter.h"
+#include "core/plant_control/nominal_models.h"
 #include "tests/lti/alloc_counter.h"
 
 namespace hpp {
@@ -141,6 +142,37 @@ TEST(FrobTest, MisoTwoInputsSeparatesDisturbance) {
     }  // both input responses explained by G_n
     if (k >= 299) {
       EXPECT_NEAR(est, d, 1e-6);
+    }
+  }
+}
+
+TEST(FrobTest, WppOrder5WithWtModelTracksStepDisturbance) {
+  // Algorithm 1's choice for the WPP (issue #13 leftover): n = 5, ω_c = 20 rad/s, T = 0.1 s,
+  // G_n = G_n,WT (C_A1·G_A,WT,red), Tustin. Q_5·G_n,WT used to be refused by Discretize. The
+  // plant is the same model (ZOH); from a bumpless start at u = 1, d = 0.2 steps at t = 2 s: the
+  // estimate is 0 before and d within 1e-6 from 5 s after the step (the error decays with the
+  // discrete poles of Q_5; the slowest, from the Butterworth pole at 20·e^{j·0.6π}, has
+  // |z| = |(k + s)/(k − s)| = 0.73 at k = 2/T = 20, so 0.73^50 = 1.2e-7).
+  const TransferFunction g = ReducedPlantModel(AssetKind::kWt);
+  FrobParams p;
+  p.order = 5;
+  p.omega_c_rad_s = 20.0;
+  p.period_s = 0.1;
+  p.nominal_models = {g};
+  const FrequencyResponseObserver dut(p);
+  Plant plant(g, p.period_s);
+  const double u = 1.0, d = 0.2;
+  plant.sys.ResetToSteadyState(plant.state, u);
+  FrobState state;
+  const std::array<double, 1> in{u};
+  dut.Reset(state, g.DcGain() * u, in);
+  for (int k = 0; k < 100; ++k) {
+    const double est = dut.Step(state, plant.Step(u) + (k >= 20 ? d : 0.0), in);
+    if (k < 20) {
+      EXPECT_NEAR(est, 0.0, 1e-9) << k;
+    }
+    if (k >= 70) {
+      EXPECT_NEAR(est, d, 1e-6) << k;
     }
   }
 }
