@@ -21,8 +21,10 @@
 //   zero at −10 and a pair at ≈ 387 rad/s, far above the Nyquist frequency π/T_s = 31.4 rad/s of
 //   a 0.1 s controller. Measured |G_n − G_n,red| <= 0.0025 for ω <= 31.4 rad/s (nominal δ).
 //   Why: with the exact order-6 G_n,WT, Q·G_n (order 9) and Q·G_yry (order 10) have companion
-//   matrices with ‖A‖ ≈ 1e14, and core/lti's Discretize rejects them ("Tustin undefined", LU
-//   rank test) — the full model cannot be discretised at all, so the controllers use this one.
+//   matrices with ‖A‖ ≈ 1e14, which core/lti's Discretize refused ("Tustin undefined", LU
+//   rank test) until it balanced the realisation first (core/lti/balance.h). It now
+//   discretises Q_n·G_n with the full model too (n = 1..6, tests/lti/discretize_test.cc); the
+//   controllers keep this one, whose dropped modes lie far above π/T_s.
 //   PV and ES reduced models are the exact ones (orders 2 and 3 are well conditioned).
 // Closed-loop plant model seen by the HPPC (eq. 10 with G_n = G, i.e. FROB ideal):
 //   G_yry(s) = C_p G_n / (1 + C_p G_n),  C_p(s) = (k_p s + k_i)/s,   G_yry(0) = 1 for k_i > 0.
