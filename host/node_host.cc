@@ -17,6 +17,7 @@
 #include "bus/stop_signal.h"
 #include "dds/dds_bus.h"
 #include "dds/domain_id.h"
+#include "host/lifecycle_timeouts.h"
 #include "host/record_shard.h"
 #include "host/rt_priority.h"
 #include "host/topology.h"
@@ -44,18 +45,11 @@ constexpr int kKilled = 100;
 int PlayDead(const std::string& name, const std::string& marker) {
   if (!marker.empty()) std::ofstream(marker) << "left DDS\n";
   spdlog::warn("{}: dead (scenario kill), left DDS: waiting for SIGKILL", name);
-  for (int i = 0; i < 3000 && !StopRequested(); ++i) std::this_thread::sleep_for(milliseconds(100));
+  const auto give_up = std::chrono::steady_clock::now() + kLifecycleTimeouts.killed_wait_for_sigkill;
+  while (std::chrono::steady_clock::now() < give_up && !StopRequested()) std::this_thread::sleep_for(milliseconds(100));
   if (StopRequested()) return 128 + StopSignal();
-  spdlog::error("{}: no SIGKILL within 300 s of leaving", name);
+  spdlog::error("{}: no SIGKILL within {} s of leaving", name, kLifecycleTimeouts.killed_wait_for_sigkill.count() / 1000);
   return 3;
-}
-
-// True when a node other than `self` is dead (between its kill and its rejoin) at time t.
-bool OthersDeadAt(const Topology& topo, std::uint32_t self, SimTime t) {
-  for (auto id : topo.node_ids) {
-    if (id != self && topo.ScheduleOf(id).IsAbsent(t)) return true;
-  }
-  return false;
 }
 
 // The node as RunLockstep ticks it: after every tick its samples go to the record shard.
@@ -74,26 +68,99 @@ class ShardedTicks final : public LockstepNode {
   ShardWriter* shard_;
 };
 
-int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNode& node,
-              const std::string& stats_out, const Topology::Rejoin* rejoin, ShardWriter* shard) {
+// One process life of the node in lockstep (FaultSchedule::LifeOf): from its first tick (a
+// restarted process: its rejoin tick) to its next kill or the run end. At the first tick >= each
+// restart time of another node it waits for that node's rejoin announcement and for discovery to
+// be whole again, so the new process misses nothing stamped at or after its restart time.
+// `exit` is set when RunHosted must return at once: kKilled at a scenario kill, 3 when a rejoin
+// failed.
+struct LifeResult {
+  LockstepRunResult run;
+  std::optional<int> exit;
+};
+
+LifeResult RunLockstepLife(LockstepNode& ticked, const EmulatorNode& node, Bus& bus, LifecycleMember& member,
+                           LockstepGate& gate, const Topology& topo, const ProcessOutage* rejoin, SimTime end) {
+  const LifecycleTimeouts& lt = kLifecycleTimeouts;
+  const FaultSchedule::Life life = topo.faults.LifeOf(node.id(), rejoin);
+  const SimTime stop = std::min(end, life.until);
+  LifeResult out;
+  LockstepRunResult& result = out.run;
+  SimTime at = life.from;
+  if (rejoin) {
+    // Announce the rejoin until the inputs of the first tick arrive: that proves every peer
+    // saw it and went on (the announcement does not rely on durability: peers discovered
+    // after a write would miss it).
+    const auto give_up = std::chrono::steady_clock::now() + lt.rejoin_wait;
+    std::uint64_t seen = bus.signal().count();
+    while (gate.Check(life.from)) {
+      member.AnnounceRejoin(*rejoin->restart_at);
+      if (std::chrono::steady_clock::now() >= give_up) {
+        spdlog::error("{}: no inputs for the rejoin tick {} within {} s", node.name(), life.from.ToString(),
+                      lt.rejoin_wait.count() / 1000);
+        out.exit = 3;
+        return out;
+      }
+      seen = bus.signal().WaitChange(seen, std::min(give_up, std::chrono::steady_clock::now() + lt.rejoin_announce_interval));
+    }
+  }
+  for (const ProcessOutage* other : life.barriers) {
+    const SimTime restart_at = *other->restart_at;
+    LockstepRunResult part = RunLockstepOnArrival(ticked, gate, restart_at, at);
+    result.ticks += part.ticks;
+    result.failure = part.failure;
+    result.stopped = part.stopped;
+    if (result.failure || result.stopped) break;
+    at = restart_at;
+    if (!member.WaitForRejoin(other->node_id, restart_at, lt.rejoin_wait)) {
+      spdlog::error("{}: '{}' did not rejoin", node.name(), other->node_name);
+      out.exit = 3;
+      return out;
+    }
+    // The new process's endpoints must be matched before this node writes past the restart
+    // time. Nodes that are dead right now never match, hence the bounded wait.
+    const bool others_dead = topo.faults.OthersDeadAt(other->node_id, restart_at);
+    if (!bus.WaitForMatched(others_dead ? lt.dead_peer_match_wait : lt.rejoin_match_wait) && !others_dead) {
+      spdlog::error("{}: '{}' rejoined but its endpoints were not matched within {} s", node.name(), other->node_name,
+                    lt.rejoin_match_wait.count() / 1000);
+      out.exit = 3;
+      return out;
+    }
+    spdlog::info("{}: '{}' rejoined (restart at {})", node.name(), other->node_name, restart_at.ToString());
+  }
+  if (!result.failure && !result.stopped) {
+    LockstepRunResult part = RunLockstepOnArrival(ticked, gate, stop, at);
+    result.ticks += part.ticks;
+    result.failure = part.failure;
+    result.stopped = part.stopped;
+  }
+  if (!result.stopped && !result.failure && stop < end) {
+    spdlog::warn("{}: dead from {} (scenario kill)", node.name(), stop.ToString());
+    if (!bus.WaitForAcknowledgments(lt.ack_wait)) {
+      spdlog::warn("{}: not every sample was acknowledged before the kill", node.name());
+    }
+    out.exit = kKilled;
+  }
+  return out;
+}
+
+int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNode& node, const std::string& stats_out,
+              const Topology& topo, const ProcessOutage* rejoin, ShardWriter* shard) {
+  const LifecycleTimeouts& lt = kLifecycleTimeouts;
   ShardedTicks ticked(node, shard);
-  const Topology topo(sc);
   // Rejoin announcements travel member to member: only scenarios with restarts pay for it.
-  LifecycleMember member(bus, node.id(), node.name(), !topo.rejoins.empty());
+  LifecycleMember member(bus, node.id(), node.name(), topo.faults.has_restarts());
   std::optional<LifecycleMaster> master;
   if (spec.lifecycle_master) master.emplace(bus, node.id());
 
-  // Start-up of N processes on a small machine takes about N x 0.5 CPU-s (participant creation
-  // and discovery, measured on 2 cores): the matching wait grows with the plant. 2 s per node:
-  // the 120-asset plant's 125 processes started in 46 to 115 s on the 2 cores shared with other
-  // users' builds (load average 25-110), and the first node started waits longest; 1 s per node
-  // (124 s) ran out in 1 of 6 such runs. The wait only ends early on success.
-  const milliseconds discovery_wait(std::max<std::int64_t>(60'000, 2'000 * static_cast<std::int64_t>(topo.node_ids.size())));
-  if (rejoin && OthersDeadAt(topo, node.id(), rejoin->restart_at)) {
+  const std::size_t nodes = topo.node_ids.size();
+  const milliseconds discovery_wait = lt.DiscoveryWait(nodes);
+  if (rejoin && topo.faults.OthersDeadAt(node.id(), *rejoin->restart_at)) {
     // Peers dead right now never match: wait a bounded time for the rest; the rejoin
     // announcement below then proves the data path.
-    if (!bus.WaitForMatched(milliseconds(10'000))) {
-      spdlog::warn("{}: rejoining with the endpoints of dead peers unmatched (10 s)", node.name());
+    if (!bus.WaitForMatched(lt.dead_peer_match_wait)) {
+      spdlog::warn("{}: rejoining with the endpoints of dead peers unmatched ({} s)", node.name(),
+                   lt.dead_peer_match_wait.count() / 1000);
     }
   } else if (!bus.WaitForMatched(discovery_wait)) {
     if (StopRequested()) return 128 + StopSignal();
@@ -103,17 +170,17 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
   }
   SimTime end = sc.timing.duration;
   if (master) {
-    if (!master->WaitForReady(topo.node_ids, 2 * discovery_wait)) return 3;
+    if (!master->WaitForReady(topo.node_ids, lt.ReadyWait(nodes))) return 3;
     master->Start(end);
   } else if (!rejoin) {
     member.AnnounceReady();
-    const auto run_end = member.WaitForStart(3 * discovery_wait);
+    const auto run_end = member.WaitForStart(lt.StartWait(nodes));
     if (!run_end) return 3;
     end = *run_end;
   } else {
     // A restarted process does not wait for START (long gone): the run end is the scenario's.
-    spdlog::info("{}: restarted at {}, rejoins at tick {}", node.name(), rejoin->restart_at.ToString(),
-                 rejoin->join_at.ToString());
+    spdlog::info("{}: restarted at {}, rejoins at tick {}", node.name(), rejoin->restart_at->ToString(),
+                 rejoin->back_at().ToString());
   }
   spdlog::info("{}: started, run end {}", node.name(), end.ToString());
   bus.SetRunEnd(end);  // lockstep readers reject samples stamped at or after the end
@@ -127,70 +194,12 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
     LockstepGate gate(bus.signal(), milliseconds(static_cast<std::int64_t>(sc.timing.grace_s * 1000)));
     for (const ReaderBase* r : node.gated_inputs()) gate.Watch(*r);
     const auto wall0 = std::chrono::steady_clock::now();
-    // Segments between the restarts of other nodes: at the first tick >= a restart time every
-    // node waits for that node's rejoin announcement and for discovery to be whole again, so
-    // the new process misses nothing stamped at or after its restart time (host/topology.h).
-    const SimTime from = rejoin ? rejoin->join_at : kZeroTime;
-    SimTime stop = end;
-    for (const auto& w : topo.ScheduleOf(node.id()).absent) {
-      if (w.from >= from) {
-        stop = std::min(stop, w.from);
-        break;
-      }
-    }
-    LockstepRunResult result;
-    SimTime at = from;
-    if (rejoin) {
-      // Announce the rejoin until the inputs of the first tick arrive: that proves every peer
-      // saw it and went on (the announcement does not rely on durability: peers discovered
-      // after a write would miss it).
-      const auto give_up = std::chrono::steady_clock::now() + milliseconds(180'000);
-      std::uint64_t seen = bus.signal().count();
-      while (gate.Check(rejoin->join_at)) {
-        member.AnnounceRejoin(rejoin->restart_at);
-        if (std::chrono::steady_clock::now() >= give_up) {
-          spdlog::error("{}: no inputs for the rejoin tick {} within 180 s", node.name(), rejoin->join_at.ToString());
-          return 3;
-        }
-        seen = bus.signal().WaitChange(seen, std::min(give_up, std::chrono::steady_clock::now() + milliseconds(500)));
-      }
-    }
-    for (const auto& other : topo.rejoins) {
-      if (other.node_id == node.id() || other.restart_at < from || other.restart_at >= stop) continue;
-      LockstepRunResult part = RunLockstepOnArrival(ticked, gate, other.restart_at, at);
-      result.ticks += part.ticks;
-      result.failure = part.failure;
-      result.stopped = part.stopped;
-      if (result.failure || result.stopped) break;
-      at = other.restart_at;
-      if (!member.WaitForRejoin(other.node_id, other.restart_at, milliseconds(180'000))) {
-        spdlog::error("{}: '{}' did not rejoin", node.name(), other.node_name);
-        return 3;
-      }
-      // The new process's endpoints must be matched before this node writes past the restart
-      // time. Nodes that are dead right now never match, hence the bounded wait.
-      const bool others_dead = OthersDeadAt(topo, other.node_id, other.restart_at);
-      if (!bus.WaitForMatched(milliseconds(others_dead ? 10'000 : 60'000)) && !others_dead) {
-        spdlog::error("{}: '{}' rejoined but its endpoints were not matched within 60 s", node.name(), other.node_name);
-        return 3;
-      }
-      spdlog::info("{}: '{}' rejoined (restart at {})", node.name(), other.node_name, other.restart_at.ToString());
-    }
-    if (!result.failure && !result.stopped) {
-      LockstepRunResult part = RunLockstepOnArrival(ticked, gate, stop, at);
-      result.ticks += part.ticks;
-      result.failure = part.failure;
-      result.stopped = part.stopped;
-    }
+    const LifeResult life = RunLockstepLife(ticked, node, bus, member, gate, topo, rejoin, end);
+    if (life.exit) return *life.exit;
+    const LockstepRunResult& result = life.run;
     if (result.stopped) {
       run_stats.stopped_by_signal = StopSignal();
       spdlog::warn("{}: stopped by signal {} after {} ticks", node.name(), StopSignal(), result.ticks);
-    } else if (!result.failure && stop < end) {
-      spdlog::warn("{}: dead from {} (scenario kill)", node.name(), stop.ToString());
-      if (!bus.WaitForAcknowledgments(milliseconds(120'000))) {
-        spdlog::warn("{}: not every sample was acknowledged before the kill", node.name());
-      }
-      return kKilled;
     }
     spdlog::info("{}: {} ticks in {:.3f} s wall, {} blocking waits", node.name(), result.ticks,
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(),
@@ -242,22 +251,22 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
   const auto ack0 = std::chrono::steady_clock::now();
   // Peers may lag behind: give them time to acknowledge everything (KEEP_ALL writers keep
   // unacknowledged samples only while this participant lives).
-  const bool acked = bus.WaitForAcknowledgments(milliseconds(120'000));
+  const bool acked = bus.WaitForAcknowledgments(lt.ack_wait);
   spdlog::info("{}: acknowledgments {} after {:.3f} s", node.name(), acked ? "complete" : "incomplete",
                std::chrono::duration<double>(std::chrono::steady_clock::now() - ack0).count());
   if (!acked) {
-    spdlog::warn("{}: not every sample was acknowledged within 120 s", node.name());
+    spdlog::warn("{}: not every sample was acknowledged within {} s", node.name(), lt.ack_wait.count() / 1000);
   }
   if (StopRequested()) return rc != 0 ? rc : 128 + StopSignal();  // the launcher ended the wait
   member.AnnounceDone(rc == 0 ? "" : "failed");
   // The DONE sample must reach the master before this participant goes away.
-  bus.WaitForAcknowledgments(milliseconds(5'000));
+  bus.WaitForAcknowledgments(lt.done_ack_wait);
   if (master) {
     std::vector<std::uint32_t> alive;  // nodes killed for good never say DONE
     for (auto id : topo.node_ids) {
-      if (std::find(topo.dead_at_end.begin(), topo.dead_at_end.end(), id) == topo.dead_at_end.end()) alive.push_back(id);
+      if (!topo.faults.KilledForGood(id)) alive.push_back(id);
     }
-    master->WaitForDone(alive, milliseconds(180'000));
+    master->WaitForDone(alive, lt.done_wait);
   }
   return rc;
 }
@@ -331,7 +340,7 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
   std::unique_ptr<DdsBus> bus;
   std::unique_ptr<EmulatorNode> node;
   std::optional<Topology> topology;
-  const Topology::Rejoin* rejoin = nullptr;
+  const ProcessOutage* rejoin = nullptr;
   try {
     sc.emplace(LoadScenario(scenario_path, overrides));
     const OperatingPoint start = InitialOperatingPoint(*sc);
@@ -354,14 +363,14 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
       bus->SetFirstSeq(first_seq);
     }
     node = spec.make_node(*sc, start, *bus);
+    topology.emplace(*sc);
     if (rejoin_at_s) {
-      topology.emplace(*sc);
-      rejoin = topology->RejoinAt(node->id(), SimTime::FromSeconds(*rejoin_at_s));
+      rejoin = topology->faults.RestartAt(node->id(), SimTime::FromSeconds(*rejoin_at_s));
       if (rejoin == nullptr) {
         throw ConfigError("--rejoin-at " + std::to_string(*rejoin_at_s) + ": the scenario has no restart of '" +
                           node->name() + "' at that time");
       }
-      node->PrepareRejoin(rejoin->join_at);
+      node->PrepareRejoin(rejoin->back_at());
     }
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "%s: %s\n", spec.executable.c_str(), e.what());
@@ -373,7 +382,7 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
     std::fprintf(stderr, "%s: %s\n", spec.executable.c_str(), e.what());
     return 3;
   }
-  int rc = RunHosted(*sc, spec, *bus, *node, stats_out, rejoin, shard.get());
+  int rc = RunHosted(*sc, spec, *bus, *node, stats_out, *topology, rejoin, shard.get());
   if (StopRequested() && rc != kKilled) rc = 128 + StopSignal();
   const std::string name = node->name();
   node.reset();  // endpoints before the bus

@@ -14,41 +14,18 @@ std::string MeterSampleTopic(std::uint32_t meter_id) {
          (meter_id == kHppId ? std::string("hpp") : std::string(PlantName(static_cast<PlantId>(meter_id - 1))));
 }
 
-Topology::Topology(const Scenario& sc) {
+Topology::Topology(const Scenario& sc) : node_ids(LifecycleNodeIds(sc)), faults(sc) {
   for (std::size_t p = 0; p < kPlantCount; ++p) {
     const auto id = static_cast<PlantId>(p);
-    if (!sc.plant(id).present()) continue;
-    plants.push_back(id);
-    node_ids.push_back(PlantEntityId(id));
+    if (sc.plant(id).present()) plants.push_back(id);
   }
   plant_count = static_cast<int>(plants.size());
-  for (const auto& a : sc.Assets()) {
-    node_ids.push_back(a.id);
-    ++asset_count;
-  }
-  node_ids.push_back(kHppcNodeId);
+  asset_count = static_cast<int>(sc.Assets().size());
   grid_schedule = {sc.timing.asset_period, kZeroTime};
   asset_schedule = {sc.timing.asset_period, kZeroTime};
   plant_schedule = {sc.timing.plant_period, kZeroTime};
   hppc_schedule = {sc.timing.hppc_period, kZeroTime};
-
-  const SimTime lag = std::max({sc.timing.asset_period, sc.timing.plant_period, sc.timing.hppc_period}) +
-                      sc.timing.base_step;
-  std::map<std::uint32_t, SimTime> killed;  // node -> kill time of its current outage
-  for (const ProcessFault& f : sc.process_faults) {  // in time order (the loader sorts them)
-    if (f.kind == ProcessFault::Kind::kKill) {
-      killed[f.node_id] = f.at;
-      continue;
-    }
-    const SimTime join = ScheduleOf(f.node_id).NextTickAtOrAfter(f.at + lag);
-    absent_[f.node_id].push_back({killed.at(f.node_id), join});
-    rejoins.push_back({f.node_id, f.node_name, killed.at(f.node_id), f.at, join});
-    killed.erase(f.node_id);
-  }
-  for (const auto& [node, at] : killed) {
-    absent_[node].push_back({at, kMaxSimTime});
-    dead_at_end.push_back(node);
-  }
+  for (const ProcessOutage& o : faults.outages()) absent_[o.node_id].push_back({o.killed_at, o.back_at()});
 
   for (const auto& a : sc.Assets()) {
     NodeSchedule report = asset_schedule;
@@ -82,13 +59,6 @@ NodeSchedule Topology::ScheduleOf(std::uint32_t node_id) const {
   }
   if (const auto it = absent_.find(node_id); it != absent_.end()) s.absent = it->second;
   return s;
-}
-
-const Topology::Rejoin* Topology::RejoinAt(std::uint32_t node_id, SimTime restart_at) const {
-  for (const auto& r : rejoins) {
-    if (r.node_id == node_id && r.restart_at == restart_at) return &r;
-  }
-  return nullptr;
 }
 
 BusConfig MakeBusConfig(const Scenario& sc) {

@@ -10,6 +10,7 @@
 
 #include "bus/bus.h"
 #include "bus/node_schedule.h"
+#include "core/scenario/fault_schedule.h"
 #include "core/scenario/scenario.h"
 
 namespace hpp {
@@ -27,20 +28,9 @@ struct Topology {
   NodeSchedule plant_schedule;
   NodeSchedule hppc_schedule;
 
-  // Process faults (scenario `kill` / `restart`, issue #7), the same for every node:
-  //   a node killed at t_k produces nothing at its ticks >= t_k; restarted at t_r, its new
-  //   process ignores inputs stamped < t_r and ticks again from its first tick
-  //   t_join >= t_r + rejoin_lag, rejoin_lag = the longest node period + one base step, so that
-  //   at t_join every producer has published at least once at or after t_r (the restarted node
-  //   starts from fresh inputs only, which keeps lockstep runs deterministic).
-  struct Rejoin {
-    std::uint32_t node_id = 0;
-    std::string node_name;
-    SimTime killed_at;
-    SimTime restart_at;
-    SimTime join_at;
-  };
-  std::vector<Rejoin> rejoins;
+  // Process faults (scenario `kill` / `restart`, issue #7), the same for every node: when each
+  // node is dead and when its restarted process rejoins (core/scenario/fault_schedule.h).
+  FaultSchedule faults;
   // Schedule of the node `node_id` with its absence windows (what receivers expect from it).
   NodeSchedule ScheduleOf(std::uint32_t node_id) const;
   // Ticks at which asset `asset_id` sends its measurement to its plant (SPEC R-S2: a plant
@@ -58,11 +48,6 @@ struct Topology {
     bool SendsAt(SimTime t) const { return report.IsTick(t) || (own.IsTick(t) && own.IsAbsent(t + own.period)); }
   };
   Reports AssetReportsOf(std::uint32_t asset_id) const { return {AssetReportScheduleOf(asset_id), ScheduleOf(asset_id)}; }
-
-  // Nodes that are dead at the end of the run (killed, never restarted).
-  std::vector<std::uint32_t> dead_at_end;
-  // The rejoin of `node_id` whose new process starts at t_r (nullptr if none).
-  const Rejoin* RejoinAt(std::uint32_t node_id, SimTime restart_at) const;
 
   // Remote readers per topic (routing below). The record does not travel over DDS (bus/record_sink.h):
   // diagnostics have no reader in a run (external tools may subscribe; nothing waits for them).

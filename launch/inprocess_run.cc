@@ -69,38 +69,40 @@ InProcessRunResult RunInProcess(const Scenario& sc, const std::string& out_dir,
   };
   for (auto& n : nodes) add(*n, kZeroTime);
 
-  // Process faults as the multi-process run has them (host/topology.h): a killed node ticks no
-  // more from its kill time; at its restart time a new node object (fresh state, fresh readers:
-  // it only ever sees samples written from then on) is built and ticks from its rejoin tick.
+  // Process faults as the multi-process run has them (core/scenario/fault_schedule.h): a killed
+  // node ticks no more from its kill time; at its restart time a new node object (fresh state,
+  // fresh readers: it only ever sees samples written from then on) is built and ticks from its
+  // rejoin tick.
   std::map<std::uint32_t, EmulatorNode*> live;
   for (auto& n : nodes) live[n->id()] = n.get();
   std::vector<std::unique_ptr<EmulatorNode>> reborn_nodes;  // killed objects stay too (their readers)
-  std::size_t next_fault = 0;
+  const std::vector<ProcessAction>& actions = topo.faults.actions();
+  std::size_t next_action = 0;
 
   InProcessRunResult result;
   const SimTime chunk = SimTime::FromWholeSeconds(10);
   for (SimTime t = kZeroTime; t < sc.timing.duration;) {
     SimTime next = std::min(t + chunk, sc.timing.duration);
-    if (next_fault < sc.process_faults.size()) next = std::min(next, sc.process_faults[next_fault].at);
+    if (next_action < actions.size()) next = std::min(next, actions[next_action].at);
     result.node_ticks += scheduler.Run(next);
     if (StopRequested()) {  // Ctrl-C or SIGTERM: keep the record up to here
       result.stopped_by_signal = StopSignal();
       break;
     }
-    while (next_fault < sc.process_faults.size() && sc.process_faults[next_fault].at <= next) {
-      const ProcessFault& f = sc.process_faults[next_fault++];
-      if (f.kind == ProcessFault::Kind::kKill) {
-        scheduler.Remove(*live.at(f.node_id));
-        live.erase(f.node_id);
+    while (next_action < actions.size() && actions[next_action].at <= next) {
+      const ProcessAction& a = actions[next_action++];
+      if (a.kind == ProcessAction::Kind::kKill) {
+        scheduler.Remove(*live.at(a.node_id));
+        live.erase(a.node_id);
         continue;
       }
-      const Topology::Rejoin* r = topo.RejoinAt(f.node_id, f.at);
-      bus.SetFirstSeq(static_cast<std::uint64_t>(topo.ScheduleOf(f.node_id).TickIndex(r->join_at)));
-      auto reborn = make(f.node_id);
+      const ProcessOutage& o = topo.faults.outage_of(a);
+      bus.SetFirstSeq(static_cast<std::uint64_t>(o.first_seq));
+      auto reborn = make(a.node_id);
       bus.SetFirstSeq(0);
-      reborn->PrepareRejoin(r->join_at);
-      add(*reborn, r->join_at);
-      live[f.node_id] = reborn.get();
+      reborn->PrepareRejoin(o.back_at());
+      add(*reborn, o.back_at());
+      live[a.node_id] = reborn.get();
       reborn_nodes.push_back(std::move(reborn));
     }
     t = next;

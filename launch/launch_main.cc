@@ -24,6 +24,7 @@
 #include "core/scenario/scenario.h"
 #include "dds/dds_bus.h"
 #include "dds/domain_id.h"
+#include "host/lifecycle_timeouts.h"
 #include "host/topology.h"
 #include "host/record_shard.h"
 #include "launch/inprocess_run.h"
@@ -144,24 +145,12 @@ std::string FirstToStopSending(const std::vector<std::string>& names, const std:
   return first;
 }
 
-// A scenario kill in lockstep: the node stops at its kill time, leaves DDS (so its peers drop its
-// endpoints at once) and writes its --left-marker file; the launcher sends SIGKILL after that
-// (or after kLeaveWait at the latest). In real time the SIGKILL comes at once.
-constexpr auto kLeaveWait = std::chrono::seconds(60);
-
-// A stopped node notices the stop within a wall second (bus/stop_signal.h) and then leaves DDS;
-// after this grace the supervisor sends SIGKILL.
-constexpr auto kStopGrace = std::chrono::milliseconds(10'000);
-
-// After the grid has finished its ticks, every node gets this long to end by itself; the ones
-// still there (typically waiting for acknowledgments from a peer that died) are stopped with
-// SIGTERM and listed, so that a run always ends in bounded time.
-constexpr auto kEndGrace = std::chrono::seconds(15);
-constexpr auto kEndGraceAfterDeath = std::chrono::seconds(3);
+// The launcher's waits (leave, stop and end graces, freeze grace): host/lifecycle_timeouts.h.
+const hpp::LifecycleTimeouts& kTimeouts = hpp::kLifecycleTimeouts;
 
 // Lockstep: a node stopped (SIGSTOP) longer than this is treated as dead (SIGKILL, then as a
 // crash). Half the input grace, so that the launcher acts before its peers give up waiting.
-double FreezeGraceS(const hpp::Scenario& sc) { return std::min(10.0, 0.5 * sc.timing.grace_s); }
+double FreezeGraceS(const hpp::Scenario& sc) { return std::min(kTimeouts.freeze_grace_max_s, 0.5 * sc.timing.grace_s); }
 
 // Unplanned faults turned into lockstep replays, at most this many per run.
 constexpr int kMaxReplays = 4;
@@ -257,30 +246,31 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
   }
   // The launcher is no DDS participant: progress comes from the grid's progress file.
 
-  // Process faults (scenario kill / restart, issue #7): the node stops by itself at its kill
-  // time (host/node_host.cc); the launcher sends SIGKILL once the run has reached that time and
-  // starts the new process after the lease wait, with --rejoin-at and --first-seq.
+  // Process faults (scenario kill / restart, issue #7; core/scenario/fault_schedule.h): the node
+  // stops by itself at its kill time (host/node_host.cc); the launcher sends SIGKILL once the run
+  // has reached that time and the node has left DDS, and starts the new process at the outage's
+  // launch time, with --rejoin-at and --first-seq.
   std::map<std::uint32_t, std::string> process_name{{hpp::kHppcNodeId, "hppc"}};
   for (hpp::PlantId p : topo.plants) process_name[hpp::PlantEntityId(p)] = hpp::PlantName(p);
   for (const auto& a : sc.Assets()) process_name[a.id] = a.name;
   struct PendingFault {
-    hpp::ProcessFault fault;
+    hpp::ProcessAction action;
     bool done = false;
   };
   std::vector<PendingFault> faults;
-  for (const auto& f : sc.process_faults) {
-    if (placement.Runs(process_name.at(f.node_id))) faults.push_back({f, false});  // split: our own nodes only
+  for (const auto& a : topo.faults.actions()) {
+    if (placement.Runs(process_name.at(a.node_id))) faults.push_back({a, false});  // split: our own nodes only
   }
   std::map<std::string, std::chrono::steady_clock::time_point> reaped_kill;  // name -> when its kill was reaped
   std::map<std::string, std::chrono::steady_clock::time_point> kill_due;     // name -> when its kill time came
   const bool lockstep = sc.timing.mode == hpp::TimeModeSpec::kLockstep;
   std::size_t expected_exits = specs.size();
-  for (const auto& pf : faults) expected_exits += pf.fault.kind == hpp::ProcessFault::Kind::kRestart ? 1 : 0;
+  for (const auto& pf : faults) expected_exits += pf.action.kind == hpp::ProcessAction::Kind::kRestart ? 1 : 0;
 
-  for (const auto& f : sc.process_faults) {
-    if (f.kind != hpp::ProcessFault::Kind::kKill) continue;
+  for (const auto& a : topo.faults.actions()) {
+    if (a.kind != hpp::ProcessAction::Kind::kKill) continue;
     for (auto& s : specs) {
-      if (s.name == process_name.at(f.node_id) &&
+      if (s.name == process_name.at(a.node_id) &&
           std::find(s.argv.begin(), s.argv.end(), "--left-marker") == s.argv.end()) {
         s.argv.insert(s.argv.end(), {"--left-marker", logs + "/" + s.name + ".left"});
       }
@@ -312,53 +302,49 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
   while (finished < expected_exits) {
     for (auto& pf : faults) {
       if (pf.done) continue;
-      const std::string& name = process_name.at(pf.fault.node_id);
+      const std::string& name = process_name.at(pf.action.node_id);
       if (dead_unplanned.count(name)) {  // real time: died before its scripted fault came
         pf.done = true;
         continue;
       }
-      if (pf.fault.kind == hpp::ProcessFault::Kind::kKill) {
-        if (sim_t + 1e-9 < pf.fault.at.seconds()) break;  // in time order: later faults wait too
+      if (pf.action.kind == hpp::ProcessAction::Kind::kKill) {
+        if (sim_t + 1e-9 < pf.action.at.seconds()) break;  // in time order: later faults wait too
         if (lockstep) {
           if (!kill_due.count(name)) kill_due[name] = std::chrono::steady_clock::now();
           const bool left = fs::exists(logs + "/" + name + ".left");
-          if (!left && std::chrono::steady_clock::now() < kill_due[name] + kLeaveWait) break;
+          if (!left && std::chrono::steady_clock::now() < kill_due[name] + kTimeouts.leave_wait) break;
           fs::remove(logs + "/" + name + ".left");
         }
         const pid_t pid = sup.Pid(name);
         sup.Kill(name, SIGKILL);
         spdlog::warn("scenario kill: '{}' (pid {}) at sim {:.3f} s (kill time {:.3f} s)", name, pid, sim_t,
-                     pf.fault.at.seconds());
-        outcome.process_faults.push_back({{"kind", "kill"}, {"node", name}, {"at_s", pf.fault.at.seconds()},
+                     pf.action.at.seconds());
+        outcome.process_faults.push_back({{"kind", "kill"}, {"node", name}, {"at_s", pf.action.at.seconds()},
                                           {"executed_at_sim_s", sim_t}, {"pid", pid}});
         pf.done = true;
         continue;
       }
       const auto reaped = reaped_kill.find(name);
-      // Start the new process once the run waits for it at the restart time: joining a quiet
-      // run (everybody at the rejoin barrier) instead of one in full flow. Joining in full flow
-      // slowed the transport down to a crawl now and then in our runs (Fast DDS 2.9, SHM).
-      if (reaped == reaped_kill.end() || sim_t + 1e-9 < (pf.fault.at - sc.timing.asset_period).seconds()) break;
-      const hpp::Topology::Rejoin* r = topo.RejoinAt(pf.fault.node_id, pf.fault.at);
+      // Start the new process once the run waits for it at the restart time (ProcessOutage::launch_at).
+      const hpp::ProcessOutage& o = topo.faults.outage_of(pf.action);
+      if (reaped == reaped_kill.end() || sim_t + 1e-9 < o.launch_at->seconds()) break;
       hpp::ProcessSpec again = sup_specs.at(name);
       for (std::size_t i = 0; i + 1 < again.argv.size(); ++i) {  // the new life writes a shard of its own
         if (again.argv[i] == "--record-shard") {
           again.argv[i + 1] = shard_dir + "/" + name + ".restart" + std::to_string(outcome.process_faults.size()) + ".shard";
         }
       }
-      const auto first_seq = topo.ScheduleOf(pf.fault.node_id).TickIndex(r->join_at);
-      // A participant id nobody holds (auto ids count up from 0): the new process must not reuse
-      // the ports of the one it replaces.
-      const int participant_id = 119 - static_cast<int>(outcome.process_faults.size());
-      again.argv.insert(again.argv.end(), {"--rejoin-at", std::to_string(pf.fault.at.seconds()), "--first-seq",
-                                           std::to_string(first_seq), "--participant-id",
+      // A participant id nobody holds: the new process must not reuse the ports of the one it replaces.
+      const int participant_id = hpp::LifecycleTimeouts::RestartParticipantId(outcome.process_faults.size());
+      again.argv.insert(again.argv.end(), {"--rejoin-at", std::to_string(pf.action.at.seconds()), "--first-seq",
+                                           std::to_string(o.first_seq), "--participant-id",
                                            std::to_string(participant_id)});
       shard_of[name] = again.argv[std::find(again.argv.begin(), again.argv.end(), "--record-shard") - again.argv.begin() + 1];
       const pid_t pid = sup.Start(again);
       spdlog::warn("scenario restart: '{}' (pid {}) restarts at {:.3f} s, rejoins at {:.3f} s", name, pid,
-                   pf.fault.at.seconds(), r->join_at.seconds());
-      outcome.process_faults.push_back({{"kind", "restart"}, {"node", name}, {"at_s", pf.fault.at.seconds()},
-                                        {"join_at_s", r->join_at.seconds()}, {"pid", pid}});
+                   pf.action.at.seconds(), o.back_at().seconds());
+      outcome.process_faults.push_back({{"kind", "restart"}, {"node", name}, {"at_s", pf.action.at.seconds()},
+                                        {"join_at_s", o.back_at().seconds()}, {"pid", pid}});
       reaped_kill.erase(reaped);
       pf.done = true;
     }
@@ -479,7 +465,7 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
         frozen_since.erase(since);
       }
     }
-    // End watchdog: nobody may keep the run from ending (kEndGrace).
+    // End watchdog: nobody may keep the run from ending (end_grace).
     if (!grid_done && fs::exists(logs + "/grid.stats.json")) grid_done = std::chrono::steady_clock::now();
     if (!grid_done && !local_progress.empty()) {  // split, without the grid: the first own node that ended
       for (const auto& s : specs) {
@@ -487,7 +473,7 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
       }
     }
     // A peer that died never acknowledges: with one, the others need not wait long.
-    const auto end_grace = dead_unplanned.empty() ? kEndGrace : kEndGraceAfterDeath;
+    const auto end_grace = dead_unplanned.empty() ? kTimeouts.end_grace : kTimeouts.end_grace_after_death;
     if (grid_done && std::chrono::steady_clock::now() - *grid_done > end_grace) {
       for (const auto& name : sup.Running()) {
         if (name == "discovery") continue;
@@ -498,8 +484,8 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
           ended_after_end[name] = std::chrono::steady_clock::now();
           outcome.stopped_after_end.push_back(name);
           sup.Kill(name, SIGTERM);
-        } else if (std::chrono::steady_clock::now() - asked->second > kStopGrace) {
-          spdlog::error("'{}' ignored SIGTERM for {} s: killed", name, kStopGrace.count() / 1000);
+        } else if (std::chrono::steady_clock::now() - asked->second > kTimeouts.stop_grace) {
+          spdlog::error("'{}' ignored SIGTERM for {} s: killed", name, kTimeouts.stop_grace.count() / 1000);
           sup.Kill(name, SIGKILL);
         }
       }
@@ -514,7 +500,7 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
     if (!outcome.ok) spdlog::error("{}", outcome.failure);
     // Every node stops at its next tick on SIGTERM (bus/stop_signal.h), flushes its shard,
     // writes its statistics and leaves DDS; the record is merged from what they wrote.
-    sup.StopAll(kStopGrace);
+    sup.StopAll(kTimeouts.stop_grace);
   }
   for (const auto& r : sup.History()) {
     outcome.processes.push_back({{"name", r.name}, {"pid", r.pid}, {"exit_code", r.exit_code}, {"signal", r.signal},

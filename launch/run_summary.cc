@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "core/metrics/event_metrics.h"
+#include "core/scenario/fault_schedule.h"
 
 namespace hpp {
 namespace {
@@ -190,18 +191,15 @@ namespace {
 // ---- Compute: the record's metrics into RunMetrics -----------------------------------------
 
 // Process faults (scenario kill / restart): when each node was dead.
+// The restarted ones in restart order, then the ones that last to the end in kill order.
 std::vector<NodeOutage> NodeOutages(const Scenario& sc) {
-  const Topology topo(sc);
+  const FaultSchedule faults(sc);
   std::vector<NodeOutage> out;
-  for (const auto& r : topo.rejoins) {
-    out.push_back({r.node_name, r.killed_at.seconds(), r.restart_at.seconds(), r.join_at.seconds()});
+  for (const ProcessOutage* o : faults.Restarts()) {
+    out.push_back({o->node_name, o->killed_at.seconds(), o->restart_at->seconds(), o->join_at->seconds()});
   }
-  for (const auto& f : sc.process_faults) {
-    if (f.kind != ProcessFault::Kind::kKill) continue;
-    if (std::find(topo.dead_at_end.begin(), topo.dead_at_end.end(), f.node_id) == topo.dead_at_end.end()) continue;
-    bool later_kill = false;  // only its last kill leaves it dead
-    for (const auto& g : sc.process_faults) later_kill = later_kill || (g.node_id == f.node_id && g.at > f.at);
-    if (!later_kill) out.push_back({f.node_name, f.at.seconds(), std::nullopt, std::nullopt});
+  for (const ProcessOutage& o : faults.outages()) {
+    if (!o.restarted()) out.push_back({o.node_name, o.killed_at.seconds(), std::nullopt, std::nullopt});
   }
   return out;
 }

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "core/physics/random.h"
+#include "core/scenario/fault_schedule.h"
 
 namespace hpp {
 namespace {
@@ -902,29 +903,17 @@ const std::vector<std::pair<std::string, EventReader>>& EventReaders() {
   return table;
 }
 
-// Kill/restart: per node, alternate kill, restart, kill ... in time order.
+// Kill/restart: per node, alternate kill, restart, kill ... in time order, each kill at or after
+// the rejoin of the node's previous restart. The rules are the fault schedule's
+// (core/scenario/fault_schedule.h); an error is located at its event.
 void CheckProcessFaults(std::vector<std::pair<ProcessFault, ConfigNode>> process_faults, Scenario& sc) {
   std::stable_sort(process_faults.begin(), process_faults.end(),
                    [](const auto& a, const auto& b) { return a.first.at < b.first.at; });
-  std::map<std::uint32_t, SimTime> killed_at;  // nodes down now
-  for (const auto& [pf, e] : process_faults) {
-    const auto it = killed_at.find(pf.node_id);
-    if (pf.kind == ProcessFault::Kind::kKill) {
-      if (it != killed_at.end()) {
-        e.Fail("node", "'" + pf.node_name + "' is killed again at " + SecondsText(pf.at) + " (killed at " +
-                           SecondsText(it->second) + " with no restart in between)");
-      }
-      killed_at[pf.node_id] = pf.at;
-    } else {
-      if (it == killed_at.end()) {
-        e.Fail("node", "restart of '" + pf.node_name + "' at " + SecondsText(pf.at) + " needs an earlier kill of it");
-      }
-      if (!(pf.at > it->second)) {
-        e.Fail("at_s", "restart of '" + pf.node_name + "' must come after its kill (" + SecondsText(it->second) + ")");
-      }
-      killed_at.erase(it);
-    }
-    sc.process_faults.push_back(pf);
+  for (const auto& [pf, e] : process_faults) sc.process_faults.push_back(pf);
+  try {
+    FaultSchedule check(sc.timing, sc.process_faults, LifecycleNodeIds(sc));
+  } catch (const FaultScheduleError& err) {
+    process_faults.at(err.fault_index()).second.Fail(err.field(), err.detail());
   }
 }
 
