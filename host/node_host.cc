@@ -48,7 +48,8 @@ int PlayDead(const std::string& name, const std::string& marker) {
   const auto give_up = std::chrono::steady_clock::now() + kLifecycleTimeouts.killed_wait_for_sigkill;
   while (std::chrono::steady_clock::now() < give_up && !StopRequested()) std::this_thread::sleep_for(milliseconds(100));
   if (StopRequested()) return 128 + StopSignal();
-  spdlog::error("{}: no SIGKILL within {} s of leaving", name, kLifecycleTimeouts.killed_wait_for_sigkill.count() / 1000);
+  spdlog::error("{}: no SIGKILL within {} s of leaving", name,
+                kLifecycleTimeouts.killed_wait_for_sigkill.count() / 1000);
   return 3;
 }
 
@@ -101,7 +102,8 @@ LifeResult RunLockstepLife(LockstepNode& ticked, const EmulatorNode& node, Bus& 
         out.exit = 3;
         return out;
       }
-      seen = bus.signal().WaitChange(seen, std::min(give_up, std::chrono::steady_clock::now() + lt.rejoin_announce_interval));
+      const auto next = std::chrono::steady_clock::now() + lt.rejoin_announce_interval;
+      seen = bus.signal().WaitChange(seen, std::min(give_up, next));
     }
   }
   for (const ProcessOutage* other : life.barriers) {

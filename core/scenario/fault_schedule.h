@@ -91,7 +91,8 @@ class FaultSchedule {
   // FaultScheduleError for: a node not in `nodes` (when `nodes` is given), a time outside
   // [0, duration), a kill of a node that is dead, a restart of a node that is alive, a restart
   // not after its kill, and a kill before the rejoin tick of the node's previous restart.
-  FaultSchedule(const TimingSpec& timing, std::vector<ProcessFault> faults, const std::vector<std::uint32_t>& nodes = {});
+  FaultSchedule(const TimingSpec& timing, std::vector<ProcessFault> faults,
+                const std::vector<std::uint32_t>& nodes = {});
 
   // Longest node period + one base step (see the top of this file).
   static SimTime RejoinLag(const TimingSpec& timing);

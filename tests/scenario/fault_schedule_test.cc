@@ -239,7 +239,8 @@ TEST(FaultScheduleTest, TheArchitectureDoesNotMoveTheFaults) {
   // assets run without reserves), so kills and restarts are scheduled the same.
   const std::string events = "  - {at_s: 10, kind: kill, node: ess}\n  - {at_s: 30, kind: restart, node: ess}\n";
   const FaultSchedule distributed(WithEvents(events));
-  const FaultSchedule centralized(WithEvents(events, "hpp: {p_ref_mw: 10, frob: {omega_c_rad_s: 10}, architecture: centralized}\n"));
+  const FaultSchedule centralized(
+      WithEvents(events, "hpp: {p_ref_mw: 10, frob: {omega_c_rad_s: 10}, architecture: centralized}\n"));
   EXPECT_EQ(Rows(centralized), Rows(distributed));
   EXPECT_THAT(Rows(centralized), ElementsAre(ActionRow{10'000, A::kKill, kEss, "ess", 0},
                                              ActionRow{30'000, A::kRestart, kEss, "ess", 0}));
@@ -305,7 +306,8 @@ std::string ScheduleError(const std::vector<ProcessFault>& faults, const std::ve
 }
 
 TEST(FaultScheduleTest, RefusesFaultListsThatCannotBeRun) {
-  EXPECT_EQ(ScheduleError({Fault(1'000, kRestart, kWt01, "wt01")}), "0 node: restart of 'wt01' at 1 s needs an earlier kill of it");
+  EXPECT_EQ(ScheduleError({Fault(1'000, kRestart, kWt01, "wt01")}),
+            "0 node: restart of 'wt01' at 1 s needs an earlier kill of it");
   EXPECT_EQ(ScheduleError({Fault(1'000, kKill, 1007, "wt07")}, {kWpp, kWt01, kHppcNodeId}),
             "0 node: unknown node 'wt07' (id 1007): not a node of this run that can be killed or restarted");
   EXPECT_THAT(ScheduleError({Fault(1'000, kKill, kGridNodeId, "grid")}, {kWpp, kWt01, kHppcNodeId}),
