@@ -219,6 +219,8 @@ TEST(FaultScheduleTest, KillRestartKill) {
 TEST(FaultScheduleTest, RestartNearTheEndRejoinsAfterIt) {
   // 99.95 s + 210 ms -> the first plant tick 100.2 s lies after the run end (100 s): the
   // launcher still starts the new process, which ticks no more; nobody counts it dead at the end.
+  // (Over DDS such a process then waits for the inputs of its rejoin tick, which never come, and
+  // the launcher's end watchdog stops it and the grid: `stopped_after_end`, record complete.)
   const FaultSchedule s(WithEvents("  - {at_s: 90, kind: kill, node: ess}\n  - {at_s: 99.95, kind: restart, node: ess}\n"));
   EXPECT_THAT(Rows(s), ElementsAre(ActionRow{90'000, A::kKill, kEss, "ess", 0},
                                    ActionRow{99'950, A::kRestart, kEss, "ess", 0}));
