@@ -97,6 +97,15 @@ FaultSchedule::FaultSchedule(const TimingSpec& timing, std::vector<ProcessFault>
     const SimTime period = NodePeriodOf(timing, f.node_id);
     o.restart_at = f.at;
     o.join_at = NextTickAtOrAfter(period, f.at + lag);
+    if (*o.join_at >= timing.duration) {
+      // The new process would never tick; over DDS it would wait for the inputs of its rejoin
+      // tick, which nobody sends, until the launcher's end watchdog stops it.
+      throw FaultScheduleError(i, "at_s", "restart of '" + f.node_name + "' at " + Seconds(f.at) +
+                                              ": its process would rejoin at " + Seconds(*o.join_at) +
+                                              " (its restart + the rejoin lag " + Seconds(lag) +
+                                              ", at its next tick), at or after the run end " +
+                                              Seconds(timing.duration) + "; restart it earlier or drop the restart");
+    }
     o.first_seq = o.join_at->DivFloor(period);
     o.launch_at = f.at - timing.asset_period;
     back[f.node_id] = *o.join_at;

@@ -216,23 +216,21 @@ TEST(FaultScheduleTest, KillRestartKill) {
   EXPECT_TRUE(second.ends_killed);
 }
 
-TEST(FaultScheduleTest, RestartNearTheEndRejoinsAfterIt) {
-  // 99.95 s + 210 ms -> the first plant tick 100.2 s lies after the run end (100 s): the
-  // launcher still starts the new process, which ticks no more; nobody counts it dead at the end.
-  // (Over DDS such a process then waits for the inputs of its rejoin tick, which never come, and
-  // the launcher's end watchdog stops it and the grid: `stopped_after_end`, record complete.)
-  const FaultSchedule s(WithEvents("  - {at_s: 90, kind: kill, node: ess}\n  - {at_s: 99.95, kind: restart, node: ess}\n"));
-  EXPECT_THAT(Rows(s), ElementsAre(ActionRow{90'000, A::kKill, kEss, "ess", 0},
-                                   ActionRow{99'950, A::kRestart, kEss, "ess", 0}));
+TEST(FaultScheduleTest, ARestartThatWouldRejoinAfterTheEndIsRefused) {
+  // 99.95 s + 210 ms -> the first plant tick 100.2 s lies after the run end (100 s): the new
+  // process would never tick (over DDS it waited for the inputs of its rejoin tick until the
+  // launcher's end watchdog stopped it and the grid). A restart at 99.65 s rejoins in time:
+  // 99.65 + 0.21 = 99.86 s, the ESS's next 100 ms tick 99.9 s.
+  EXPECT_THAT(LoadError("  - {at_s: 90, kind: kill, node: ess}\n  - {at_s: 99.95, kind: restart, node: ess}\n"),
+              HasSubstr("events[1].at_s: restart of 'ess' at 99.95 s: its process would rejoin at 100.2 s (its "
+                        "restart + the rejoin lag 0.21 s, at its next tick), at or after the run end 100 s"));
+  const FaultSchedule s(WithEvents("  - {at_s: 90, kind: kill, node: ess}\n  - {at_s: 99.65, kind: restart, node: ess}\n"));
   const ProcessOutage& o = s.outages()[0];
-  EXPECT_EQ(*o.join_at, Ms(100'200));
-  EXPECT_EQ(*o.launch_at, Ms(99'930));
-  EXPECT_TRUE(s.DeadAt(kEss, Ms(99'990)));
+  EXPECT_EQ(*o.join_at, Ms(99'900));
   EXPECT_FALSE(s.KilledForGood(kEss));
   const FaultSchedule::Life after = s.LifeOf(kEss, &o);
-  EXPECT_EQ(after.from, Ms(100'200));
+  EXPECT_EQ(after.from, Ms(99'900));
   EXPECT_EQ(after.until, Ms(100'000));
-  EXPECT_FALSE(after.ends_killed);
   EXPECT_THAT(Ids(s.LifeOf(kWt01).barriers), ElementsAre(kEss));
 }
 
