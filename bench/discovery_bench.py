@@ -17,7 +17,8 @@ repetition. Per run it reads:
   cpu_s     user + system CPU of hpp_launch and everything it reaped, whole run.
 It prints one row per scenario and mode: node processes, runs that reached START / runs, medians
 (and ranges) of start_s, wall_s and cpu_s, the worst spread_s, and the load average when the
-runs began. A run that exits non-zero is reported with its exit code and the end of its stderr.
+runs began. A run that exits non-zero is reported with its exit code and the end of its stderr, and its
+run folder is kept (the others are removed).
 Exit code 0 if every run exited 0, 1 otherwise, 2 on bad usage. Standard library only.
 """
 import argparse
@@ -120,7 +121,9 @@ def main():
                 if r["rc"] != 0:
                     ok = False
                     print("    " + r["stderr"].strip().replace("\n", "\n    "), flush=True)
-                shutil.rmtree(out_dir, ignore_errors=True)
+                    print(f"    run folder kept: {out_dir}", flush=True)
+                else:
+                    shutil.rmtree(out_dir, ignore_errors=True)
     with open(os.path.join(work, "bench.json"), "w") as f:
         json.dump(results, f, indent=1)
 
