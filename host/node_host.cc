@@ -107,6 +107,10 @@ LifeResult RunLockstepLife(LockstepNode& ticked, const EmulatorNode& node, Bus& 
     const auto give_up = std::chrono::steady_clock::now() + lt.rejoin_wait;
     std::uint64_t seen = bus.signal().count();
     while (gate.Check(life.from)) {
+      if (StopRequested()) {  // SIGINT/SIGTERM (e.g. the launcher's end watchdog): stop at once
+        result.stopped = true;
+        return out;
+      }
       member.AnnounceRejoin(*rejoin->restart_at);
       if (std::chrono::steady_clock::now() >= give_up) {
         spdlog::error("{}: no inputs for the rejoin tick {} within {} s", node.name(), life.from.ToString(),
