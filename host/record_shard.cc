@@ -84,6 +84,17 @@ void Append(std::string& out, const T& sample, std::int64_t wall_ns) {
   out.append(buf.data(), len);
 }
 
+// Writes `text` to `path` through a temporary file renamed over it, so a reader never sees a
+// partial file. False if it could not be written or renamed.
+bool ReplaceFile(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "w");
+  if (f == nullptr) return false;
+  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  if (std::fclose(f) != 0 || !ok) return false;
+  return std::rename(tmp.c_str(), path.c_str()) == 0;
+}
+
 }  // namespace
 
 ShardWriter::ShardWriter(std::string path, std::string progress_path, std::string links_path)
@@ -141,23 +152,14 @@ void ShardWriter::SetLinkStats(std::string json) {
 
 void ShardWriter::WriteLinksLocked() {
   if (links_path_.empty() || !links_dirty_) return;
-  const std::string tmp = links_path_ + ".tmp";
-  if (std::FILE* f = std::fopen(tmp.c_str(), "w")) {
-    const bool ok = std::fwrite(links_json_.data(), 1, links_json_.size(), f) == links_json_.size();
-    if (std::fclose(f) == 0 && ok) std::rename(tmp.c_str(), links_path_.c_str());
-  }
+  ReplaceFile(links_path_, links_json_);
   links_dirty_ = false;
 }
 
+
 void ShardWriter::WriteProgressLocked() {
   if (!progress_path_.empty() && highest_stamp_ns_ != progress_written_ns_) {
-    const std::string tmp = progress_path_ + ".tmp";
-    if (std::FILE* f = std::fopen(tmp.c_str(), "w")) {
-      std::fprintf(f, "%lld\n", static_cast<long long>(highest_stamp_ns_));
-      std::fclose(f);
-      std::rename(tmp.c_str(), progress_path_.c_str());
-      progress_written_ns_ = highest_stamp_ns_;
-    }
+    if (ReplaceFile(progress_path_, std::to_string(highest_stamp_ns_) + "\n")) progress_written_ns_ = highest_stamp_ns_;
   }
 }
 

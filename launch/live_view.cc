@@ -36,8 +36,7 @@ std::map<std::string, LinkClassStats> ReadLinkStats(const std::string& shard_dir
   BusStats all;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(shard_dir, ec)) {
-    const std::string name = e.path().filename().string();
-    if (name.size() < 11 || name.compare(name.size() - 11, 11, ".links.json") != 0) continue;
+    if (!e.path().filename().string().ends_with(".links.json")) continue;
     try {
       std::ifstream f(e.path());
       const nlohmann::json links = nlohmann::json::parse(f);
