@@ -265,8 +265,11 @@ def live_case(args, browser, multiprocess, realtime=False):
         cmd += ["--realtime", "--set", "duration_s=20", "--set", "events=[{at_s: 8, kind: load_step, pu: 0.05}]",
                 "--domain", "172"]
     elif multiprocess:
-        # 60 s with the load step at 20 s: long enough to watch, short enough for the label.
-        cmd += ["--set", "duration_s=60", "--set", "events=[{at_s: 20, kind: load_step, pu: 0.05}]", "--domain", "171"]
+        # 150 s with the load step at 20 s: long enough to watch (and for the nodes' link stats,
+        # renewed once a wall second, to change several times on the page), short enough for
+        # the label. At 60 s the ticks took under 3 s of wall clock and, on a loaded machine,
+        # the panel could be read only once before the end.
+        cmd += ["--set", "duration_s=150", "--set", "events=[{at_s: 20, kind: load_step, pu: 0.05}]", "--domain", "171"]
     else:
         cmd += ["--inprocess"]
     log_path = os.path.join(args.work, name + ".log")
