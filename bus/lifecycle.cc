@@ -49,7 +49,10 @@ void LifecycleMember::Send(msg::LifecycleKind kind, const std::string& text, Sim
 }
 
 void LifecycleMember::Sort(const msg::Lifecycle& m) {
-  if (m.kind() == msg::LIFECYCLE_START) run_end_ = SimTime::FromNanoseconds(m.run_end_ns());
+  if (m.kind() == msg::LIFECYCLE_START) {
+    run_end_ = SimTime::FromNanoseconds(m.run_end_ns());
+    start_wall_ns_ = m.wall_send_ns();
+  }
   if (m.kind() == msg::LIFECYCLE_READY && m.text() == "rejoin") rejoins_.emplace(m.id(), m.stamp_ns());
 }
 

@@ -41,6 +41,9 @@ class LifecycleMember {
   void AnnounceReady();
   // The run end from START, or nullopt (logged) on timeout.
   std::optional<SimTime> WaitForStart(std::chrono::milliseconds timeout);
+  // Wall clock (system clock, ns since the epoch) at which the master sent START; set with the
+  // run end by WaitForStart. A restarted process in real time takes its tick slots from it.
+  std::optional<std::int64_t> start_wall_ns() const { return start_wall_ns_; }
   void AnnounceDone(const std::string& text = "");
   // A restarted node's process, once its endpoints are matched: READY stamped `restart_at`
   // with text "rejoin" (issue #7).
@@ -52,6 +55,7 @@ class LifecycleMember {
   void Send(msg::LifecycleKind kind, const std::string& text, SimTime stamp = kZeroTime);
   void Sort(const msg::Lifecycle& m);
   std::optional<SimTime> run_end_;
+  std::optional<std::int64_t> start_wall_ns_;
   std::set<std::pair<std::uint32_t, std::int64_t>> rejoins_;  // (node, restart stamp) seen
   Bus& bus_;
   std::uint32_t id_;

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -24,16 +25,22 @@ void PeriodicLoopParams::Validate() const {
 PeriodicLoop::PeriodicLoop(PeriodicLoopParams params) : params_(params) { params_.Validate(); }
 
 PeriodicLoopStats PeriodicLoop::Run(SimTime end, const std::function<bool(SimTime)>& tick) const {
+  return Run(kZeroTime, end, std::chrono::steady_clock::now(), tick);
+}
+
+PeriodicLoopStats PeriodicLoop::Run(SimTime from, SimTime end, std::chrono::steady_clock::time_point origin,
+                                    const std::function<bool(SimTime)>& tick) const {
   using Clock = std::chrono::steady_clock;
   PeriodicLoopStats stats;
-  const auto start = Clock::now();
+  const auto start = origin;
   auto slot = [&](std::int64_t k) {
     const double wall_ns = static_cast<double>(params_.period.ns()) * static_cast<double>(k) / params_.speed_factor;
     return start + std::chrono::nanoseconds(static_cast<std::int64_t>(wall_ns));
   };
-  auto last_log = start - std::chrono::seconds(1);
+  auto last_log = Clock::now() - std::chrono::seconds(1);
   std::int64_t unlogged = 0;
-  for (std::int64_t k = 0; params_.period * k < end; ++k) {
+  const std::int64_t first = std::max<std::int64_t>(0, (from.ns() + params_.period.ns() - 1) / params_.period.ns());
+  for (std::int64_t k = first; params_.period * k < end; ++k) {
     const auto w = slot(k);
     std::this_thread::sleep_until(w);
     const auto late = std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - w).count();

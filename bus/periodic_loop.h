@@ -6,6 +6,7 @@
 // w_{k+1} is an overrun: it is counted, logged (throttled: at most once per wall second), and
 // the loop goes on at once with the next tick (sim time never skips, the loop catches up).
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 
@@ -30,8 +31,13 @@ struct PeriodicLoopStats {
 class PeriodicLoop {
  public:
   explicit PeriodicLoop(PeriodicLoopParams params);
-  // Calls tick(t_k) for t_k < end; the callback returns false to stop early.
+  // Calls tick(t_k) for t_k < end; the callback returns false to stop early. w_0 is now.
   PeriodicLoopStats Run(SimTime end, const std::function<bool(SimTime)>& tick) const;
+  // A loop that joins a running clock (a restarted process in real time): tick 0 was due at
+  // `origin`, and the ticks t_k in [from, end) are run. Ticks whose slots have passed already run
+  // at once, one after the other, and count as overruns (sim time never skips).
+  PeriodicLoopStats Run(SimTime from, SimTime end, std::chrono::steady_clock::time_point origin,
+                        const std::function<bool(SimTime)>& tick) const;
 
  private:
   PeriodicLoopParams params_;

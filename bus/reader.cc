@@ -119,7 +119,7 @@ std::uint64_t ReaderBase::skipped_count() const {
 }
 
 SampleCheck ReaderBase::AdmitLocked(std::uint32_t key, std::int64_t stamp_ns, std::uint64_t seq, SampleCheck content,
-                                    bool stamp_is_tick_time) {
+                                    bool stamp_is_tick_time, std::uint64_t writer) {
   if (!expected_.empty() &&
       std::none_of(expected_.begin(), expected_.end(), [key](const auto& e) { return e.first == key; })) {
     ++arrived_;  // a key nobody of this run produces on this input: never delivered, no progress
@@ -142,11 +142,15 @@ SampleCheck ReaderBase::AdmitLocked(std::uint32_t key, std::int64_t stamp_ns, st
   }
   if (context_.mode == TimeMode::kRealTime) {
     // Real time: a gap in a key's sequence numbers is a sample the transport never delivered
-    // (a KEEP_LAST history overwritten under load); counted, never waited for.
-    auto [it, first] = last_seq_.try_emplace(key, seq);
-    if (!first) {
-      if (seq > it->second + 1) missed_ += seq - it->second - 1;
-      if (seq > it->second) it->second = seq;
+    // (a KEEP_LAST history overwritten under load); counted, never waited for. A sample of
+    // another writer (the process of a restarted producer) starts a new stream: the gap is the
+    // producer's outage, not a loss.
+    auto [it, first] = last_seq_.try_emplace(key, LastSeq{writer, seq});
+    if (!first && it->second.writer != writer) {
+      it->second = {writer, seq};
+    } else if (!first) {
+      if (seq > it->second.seq + 1) missed_ += seq - it->second.seq - 1;
+      if (seq > it->second.seq) it->second.seq = seq;
     }
   }
   NoteArrivalLocked(key, stamp_ns);  // progress even when the content is bad (see reader.h)

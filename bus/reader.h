@@ -129,8 +129,10 @@ class ReaderBase {
   const LatencyHistogram& injected_delay_histogram() const { return injected_; }
   const LatencyHistogram& transport_histogram() const { return transport_; }
 
-  // Transport side: a copy of one sample of the reader's type (any thread).
-  virtual void PushRaw(const void* sample, std::int64_t wall_arrival_ns) = 0;
+  // Transport side: a copy of one sample of the reader's type (any thread). `writer` names the
+  // writer that sent it (0: unknown); in real time a gap in a key's seq numbers counts as missed
+  // only within one writer's stream, so a restarted producer (a new writer) starts a new one.
+  virtual void PushRaw(const void* sample, std::int64_t wall_arrival_ns, std::uint64_t writer = 0) = 0;
 
  protected:
   void NoteArrivalLocked(std::uint32_t key, std::int64_t stamp_ns);
@@ -141,7 +143,7 @@ class ReaderBase {
   // as progress nor reaches the node (skipped_count).
   bool SkipLocked(std::uint32_t key, std::int64_t stamp_ns);
   SampleCheck AdmitLocked(std::uint32_t key, std::int64_t stamp_ns, std::uint64_t seq, SampleCheck content,
-                          bool stamp_is_tick_time);
+                          bool stamp_is_tick_time, std::uint64_t writer);
   void NoteRejectedLocked(std::uint32_t key, std::int64_t stamp_ns, std::uint64_t seq, const SampleCheck& check);
 
   std::string topic_;
@@ -156,7 +158,11 @@ class ReaderBase {
   std::unordered_map<std::uint32_t, std::int64_t> highest_;
   std::uint64_t arrived_ = 0;
   std::uint64_t missed_ = 0;                               // guarded by mutex_
-  std::unordered_map<std::uint32_t, std::uint64_t> last_seq_;  // real time; guarded by mutex_
+  struct LastSeq {
+    std::uint64_t writer = 0;
+    std::uint64_t seq = 0;
+  };
+  std::unordered_map<std::uint32_t, LastSeq> last_seq_;  // real time, per key; guarded by mutex_
   std::uint64_t dropped_ = 0;
   std::atomic<std::uint64_t> deadline_missed_{0};
   std::atomic<std::uint64_t> filtered_out_{0};
@@ -181,7 +187,7 @@ class Reader final : public ReaderBase {
 
   using ReaderBase::ReaderBase;
 
-  void PushRaw(const void* sample, std::int64_t wall_arrival_ns) override {
+  void PushRaw(const void* sample, std::int64_t wall_arrival_ns, std::uint64_t writer = 0) override {
     const T& s = *static_cast<const T*>(sample);
     if (!Accepts(s.id())) {
       filtered_out_.fetch_add(1);
@@ -191,7 +197,7 @@ class Reader final : public ReaderBase {
     {
       std::lock_guard lock(mutex_);
       if (SkipLocked(s.id(), s.stamp_ns())) return;
-      const SampleCheck verdict = AdmitLocked(s.id(), s.stamp_ns(), s.seq(), content, kStampIsTickTime<T>);
+      const SampleCheck verdict = AdmitLocked(s.id(), s.stamp_ns(), s.seq(), content, kStampIsTickTime<T>, writer);
       inbox_.push_back({s, SteadyNowNs(), wall_arrival_ns, verdict.ok()});
     }
     if (context_.signal != nullptr) context_.signal->Notify();

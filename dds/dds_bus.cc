@@ -98,6 +98,15 @@ class DdsRawWriter final : public RawWriter {
   const std::string& topic_;
 };
 
+// The writer of a sample as a number for the bus reader (bus/reader.h PushRaw): FNV-1a over the
+// 16 bytes of its GUID, never 0 (0 means unknown).
+std::uint64_t WriterNumber(const fdds::InstanceHandle_t& publication) {
+  const eprosima::fastrtps::rtps::octet* bytes = publication.value;
+  std::uint64_t h = 14695981039346656037ull;
+  for (int i = 0; i < 16; ++i) h = (h ^ bytes[i]) * 1099511628211ull;
+  return h == 0 ? 1 : h;
+}
+
 // Copies every valid sample into the bus reader's mailbox (no node state touched here). Takes
 // everything available in one loaned batch: taking sample by sample (take_next_sample) cost a
 // scan of the reader history per sample, which made a recorder (every topic) fall behind.
@@ -112,7 +121,7 @@ class ForwardingListener final : public fdds::DataReaderListener {
     while (reader->take(data, infos) == ReturnCode_t::RETCODE_OK) {
       const std::int64_t now = WallNowNs();
       for (fdds::LoanableCollection::size_type i = 0; i < infos.length(); ++i) {
-        if (infos[i].valid_data) target_->PushRaw(&data[i], now);
+        if (infos[i].valid_data) target_->PushRaw(&data[i], now, WriterNumber(infos[i].publication_handle));
       }
       reader->return_loan(data, infos);
     }

@@ -70,11 +70,17 @@ struct LifecycleTimeouts {
 
   // ---- the launcher (launch/launch_main.cc) ----
 
-  // Lockstep kill: the node stops at its kill time, acknowledges its samples (up to ack_wait,
+  // Scenario kill (lockstep and real time): the node stops at its kill time, acknowledges its samples (up to ack_wait,
   // normally far less) and leaves DDS, writing its --left-marker; the launcher sends SIGKILL
   // once the marker is there, or after this long in any case, so that a node stuck on the way
   // out cannot hold the run.
   Ms leave_wait{60'000};
+  // Real time: a restarted process is started this long (wall clock) before its restart time,
+  // but never before its old process was reaped, so that it has created its participant, been
+  // matched and received inputs by its rejoin tick. A new process of the small plant matched in
+  // about 1-2 s here; 5 s leaves room for a loaded machine. A process that is late anyway runs
+  // its missed ticks at once (overruns) and keeps its slots after that.
+  Ms realtime_restart_lead{5'000};
   // A node asked to stop (SIGTERM) notices within a wall second (bus/stop_signal.h), then leaves
   // DDS; after this grace it gets SIGKILL.
   Ms stop_grace{10'000};

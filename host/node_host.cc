@@ -36,7 +36,7 @@ void WriteStatsFile(const std::string& path, const NodeRunStats& stats) {
   if (!f) spdlog::error("cannot write the statistics file {}", path);
 }
 
-// A node killed by the scenario (lockstep) stops at its kill time: RunHosted returns kKilled
+// A node killed by the scenario stops at its kill time (lockstep and real time): RunHosted returns kKilled
 // after every sample it wrote was acknowledged, RunNodeMain then deletes its endpoints and DDS
 // participant (so its peers drop it at once: no ghost readers that would hold their writers'
 // history until a lease ran out), touches --left-marker and waits for the launcher's SIGKILL.
@@ -195,6 +195,14 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
     const auto run_end = member.WaitForStart(lt.StartWait(nodes));
     if (!run_end) return 3;
     end = *run_end;
+  } else if (sc.timing.mode == TimeModeSpec::kRealTime) {
+    // A restarted process in real time reads the START it missed (the lifecycle topic is
+    // transient-local): the run end, and the wall time of tick 0 that its ticks keep pace with.
+    const auto run_end = member.WaitForStart(lt.StartWait(nodes));
+    if (!run_end) return 3;
+    end = *run_end;
+    spdlog::info("{}: restarted at {}, rejoins at tick {} (real time)", node.name(), rejoin->restart_at->ToString(),
+                 rejoin->back_at().ToString());
   } else {
     // A restarted process does not wait for START (long gone): the run end is the scenario's.
     spdlog::info("{}: restarted at {}, rejoins at tick {}", node.name(), rejoin->restart_at->ToString(),
@@ -232,11 +240,32 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
       rc = 3;
     }
   } else {
+    // Real time: this process life runs from its first tick (a restarted process: its rejoin
+    // tick, on the clock of the run's START) to its next scenario kill or the run end.
+    const FaultSchedule::Life life = topo.faults.LifeOf(node.id(), rejoin);
+    const SimTime stop = std::min(end, life.until);
+    auto origin = std::chrono::steady_clock::now();
+    if (rejoin) {
+      const std::int64_t since_start_ns = WallNowNs() - member.start_wall_ns().value_or(WallNowNs());
+      origin -= std::chrono::nanoseconds(since_start_ns);
+      const double late_s = 1e-9 * static_cast<double>(since_start_ns) * sc.timing.speed - life.from.seconds();
+      if (late_s > 0) {
+        spdlog::warn("{}: rejoin tick {} passed {:.3f} s (sim) before this process was ready: its ticks catch up",
+                     node.name(), life.from.ToString(), late_s);
+      }
+    }
     const PeriodicLoop loop({node.schedule().period, sc.timing.speed});
-    const PeriodicLoopStats stats = loop.Run(end, [&](SimTime t) {
+    const PeriodicLoopStats stats = loop.Run(life.from, stop, origin, [&](SimTime t) {
       ticked.Tick(t);
       return !StopRequested();
     });
+    if (!StopRequested() && stop < end) {
+      spdlog::warn("{}: dead from {} (scenario kill)", node.name(), stop.ToString());
+      if (!bus.WaitForAcknowledgments(lt.ack_wait)) {
+        spdlog::warn("{}: not every sample was acknowledged before the kill", node.name());
+      }
+      return kKilled;
+    }
     if (StopRequested()) {
       run_stats.stopped_by_signal = StopSignal();
       rc = 128 + StopSignal();
@@ -379,7 +408,6 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
       bus->SetRecordSink(shard.get());
     }
     if (rejoin_at_s) {
-      if (sc->timing.mode != TimeModeSpec::kLockstep) throw ConfigError("--rejoin-at: restarts run in lockstep mode only");
       bus->IgnoreInputsBefore(SimTime::FromSeconds(*rejoin_at_s));
       bus->SetFirstSeq(first_seq);
     }

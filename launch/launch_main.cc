@@ -310,12 +310,10 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
       }
       if (pf.action.kind == hpp::ProcessAction::Kind::kKill) {
         if (sim_t + 1e-9 < pf.action.at.seconds()) break;  // in time order: later faults wait too
-        if (lockstep) {
-          if (!kill_due.count(name)) kill_due[name] = std::chrono::steady_clock::now();
-          const bool left = fs::exists(logs + "/" + name + ".left");
-          if (!left && std::chrono::steady_clock::now() < kill_due[name] + kTimeouts.leave_wait) break;
-          fs::remove(logs + "/" + name + ".left");
-        }
+        if (!kill_due.count(name)) kill_due[name] = std::chrono::steady_clock::now();
+        const bool left = fs::exists(logs + "/" + name + ".left");
+        if (!left && std::chrono::steady_clock::now() < kill_due[name] + kTimeouts.leave_wait) break;
+        fs::remove(logs + "/" + name + ".left");
         const pid_t pid = sup.Pid(name);
         sup.Kill(name, SIGKILL);
         spdlog::warn("scenario kill: '{}' (pid {}) at sim {:.3f} s (kill time {:.3f} s)", name, pid, sim_t,
@@ -326,9 +324,13 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
         continue;
       }
       const auto reaped = reaped_kill.find(name);
-      // Start the new process once the run waits for it at the restart time (ProcessOutage::launch_at).
+      // Start the new process once the run waits for it at the restart time (lockstep:
+      // ProcessOutage::launch_at), or in real time realtime_restart_lead ahead of it.
       const hpp::ProcessOutage& o = topo.faults.outage_of(pf.action);
-      if (reaped == reaped_kill.end() || sim_t + 1e-9 < o.launch_at->seconds()) break;
+      const double launch_at_s =
+          lockstep ? o.launch_at->seconds()
+                   : pf.action.at.seconds() - sc.timing.speed * 1e-3 * static_cast<double>(kTimeouts.realtime_restart_lead.count());
+      if (reaped == reaped_kill.end() || sim_t + 1e-9 < launch_at_s) break;
       hpp::ProcessSpec again = sup_specs.at(name);
       for (std::size_t i = 0; i + 1 < again.argv.size(); ++i) {  // the new life writes a shard of its own
         if (again.argv[i] == "--record-shard") {
@@ -659,12 +661,6 @@ int main(int argc, char** argv) {
     sc.emplace(hpp::LoadScenario(scenario_path, overrides));
     if (inprocess && sc->timing.mode == hpp::TimeModeSpec::kRealTime) {
       throw hpp::ConfigError("--inprocess runs in lockstep only (drop --realtime / time.mode)");
-    }
-    for (const auto& f : sc->process_faults) {
-      if (f.kind == hpp::ProcessFault::Kind::kRestart && sc->timing.mode == hpp::TimeModeSpec::kRealTime) {
-        throw hpp::ConfigError("events: restart of '" + f.node_name +
-                               "': restarts run in lockstep mode only (a kill works in both modes)");
-      }
     }
     if (domain) hpp::ResolveDomainId(domain);
     if (rt_priority_arg == "auto") {

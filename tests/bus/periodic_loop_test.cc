@@ -49,6 +49,28 @@ TEST(PeriodicLoop, CallbackCanStopTheLoop) {
   EXPECT_EQ(stats.ticks, 5);
 }
 
+// A restarted process joins a clock that started before it: its ticks keep the slots of that
+// clock, and the ticks whose slots passed while it started up run at once, counted as overruns.
+TEST(PeriodicLoop, JoiningARunningClockKeepsItsSlotsAndCatchesUpWhatPassed) {
+  PeriodicLoop dut({SimTime::FromMilliseconds(10), 1.0});
+  const auto origin = std::chrono::steady_clock::now() - std::chrono::milliseconds(95);  // tick 9 was due 5 ms ago
+  std::vector<SimTime> ticks;
+  std::vector<double> started_ms;  // after the origin
+  const auto stats = dut.Run(SimTime::FromMilliseconds(73), SimTime::FromMilliseconds(150), origin, [&](SimTime t) {
+    ticks.push_back(t);
+    started_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - origin).count());
+    return true;
+  });
+  // Ticks 80..140 ms: the first tick on the grid at or after `from`, none skipped.
+  ASSERT_EQ(ticks.size(), 7u);
+  for (std::size_t k = 0; k < ticks.size(); ++k) EXPECT_EQ(ticks[k], SimTime::FromMilliseconds(80 + 10 * static_cast<std::int64_t>(k)));
+  // 80 and 90 ms were past: they run at once and overrun; 100 ms onwards start no earlier than
+  // their slot on the origin's clock.
+  EXPECT_GE(stats.overruns, 1);
+  for (std::size_t k = 2; k < ticks.size(); ++k) EXPECT_GE(started_ms[k], 80.0 + 10.0 * static_cast<double>(k));
+  EXPECT_GE(stats.max_start_late_ns, 14'000'000) << "tick 80 ms started at least 15 ms after its slot";
+}
+
 TEST(PeriodicLoop, BadParametersThrowNamingTheField) {
   EXPECT_THAT([] { PeriodicLoop({kZeroTime, 1.0}); },
               ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("period")));

@@ -273,3 +273,36 @@ TEST(ReaderValidation, SequenceGapsCountAsMissedInRealTimeOnly) {
 
 }  // namespace
 }  // namespace hpp
+
+namespace hpp {
+namespace {
+
+// Real time: the process of a restarted producer is another writer; the gap between the seq
+// numbers of the old process and those of the new one is the producer's outage, not a loss.
+// A gap within the new writer's stream counts again.
+TEST(ReaderValidation, ARestartedWriterStartsANewSequenceStream) {
+  BusConfig c = LockstepConfig();
+  c.mode = TimeMode::kRealTime;
+  InProcessBus bus(c);
+  auto dut = bus.CreateReader<msg::GridFrequency>(kTopicGridFrequency, "grid->asset");
+  const auto push = [&](std::uint64_t seq, std::uint64_t writer) {
+    msg::GridFrequency m;
+    m.id(7);
+    m.f_hz(50.0);
+    m.stamp_ns(10'000'000LL * static_cast<std::int64_t>(seq));
+    m.seq(seq);
+    dut->PushRaw(&m, WallNowNs(), writer);
+  };
+  push(0, 11);
+  push(1, 11);
+  push(2, 11);     // the first process dies after seq 2
+  push(500, 22);   // its restarted process: seq continues on the tick grid
+  push(501, 22);
+  EXPECT_EQ(dut->missed_count(), 0u) << "an outage between two writers is no transport loss";
+  push(504, 22);   // 502, 503 lost within the new stream
+  EXPECT_EQ(dut->missed_count(), 2u);
+  EXPECT_EQ(dut->arrived_count(), 6u);
+}
+
+}  // namespace
+}  // namespace hpp

@@ -20,13 +20,14 @@ foreach(case delay_comparison robust_params robust_delay robust_malfunction dela
   set_tests_properties(e2e.study_${case} PROPERTIES LABELS e2e TIMEOUT 1200)
 endforeach()
 # Fault injection (issue #7): kills and restarts over DDS, link faults, determinism with faults.
-foreach(case kill_ess kill_hppc outage loss determinism)
+foreach(case kill_ess kill_hppc outage loss determinism realtime_restart)
   add_test(NAME e2e.fault_${case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fault_test.py --bin ${CMAKE_BINARY_DIR}/bin
                    --launch ${PROJECT_SOURCE_DIR}/launch --work ${CMAKE_CURRENT_BINARY_DIR}/work --case ${case})
   set_tests_properties(e2e.fault_${case} PROPERTIES LABELS e2e TIMEOUT 900)
 endforeach()
-set_tests_properties(e2e.fault_kill_ess e2e.fault_kill_hppc e2e.fault_determinism PROPERTIES RUN_SERIAL TRUE)
+set_tests_properties(e2e.fault_kill_ess e2e.fault_kill_hppc e2e.fault_determinism e2e.fault_realtime_restart
+                     PROPERTIES RUN_SERIAL TRUE)
 # Long runs, left out of the default `ctest -LE long` (scripts/run_tests.sh; --all runs them):
 # fault determinism and the HPPC kill (~25-45 s each, serial) and three paper studies. The default
 # keeps multiprocess_identical, stress, the unplanned faults and fault_kill_ess/outage/loss.

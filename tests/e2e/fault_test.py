@@ -12,6 +12,8 @@ Cases:
   loss              30 % random loss on plant->asset: the HPP response stays with the lossless one
   determinism       one scenario with kills, restarts and link faults: two multi-process runs
                     and an in-process run give identical records
+  realtime_restart  scenario kills and restarts of a turbine and of the ESS controller in real
+                    time: record complete, nothing missed, rejoin at the scheduled tick, bumpless
 Tolerances are stated in each check. Standard library only.
 """
 import os
@@ -158,6 +160,43 @@ def case_determinism(args):
         expect(rt.summary(r)["complete"], f"{os.path.basename(r)}: record complete")
     expect(rt.compare_records(runs[0], runs[1]) == [], "two multi-process runs with faults: identical records")
     expect(rt.compare_records(runs[0], runs[2]) == [], "multi-process and in-process with faults: identical records")
+
+
+def case_realtime_restart(args):
+    """Scenario kills and restarts in real time: the ESS plant controller (19 s -> 30 s) and the
+    turbine wt02 (12 s -> 26 s), 45 s of wall clock."""
+    events = ["{at_s: 12, kind: kill, node: wt02}", "{at_s: 26, kind: restart, node: wt02}",
+              "{at_s: 19, kind: kill, node: ess}", "{at_s: 30, kind: restart, node: ess}"]
+    out = run(args, "realtime_restart", events, extra=["--realtime", "--set", "duration_s=45"], inprocess=False)
+    s = rt.summary(out)
+    missed = s["missed_in_transport"]["total"]
+    expect(s["complete"] and s["lost_samples"] == 0 and missed == 0,
+           f"real time with restarts: record complete, lost {s['lost_samples']}, missed in transport {missed}")
+    faults = {f["node"]: f for f in s["process_faults"]}
+    # Rejoin ticks of the fault schedule: restart + longest node period (0.1 s) + base step, on
+    # the node's own tick grid (ESS 0.1 s, wt02 0.02 s).
+    expect(abs(faults["ess"]["rejoined_at_s"] - 30.2) < 1e-9 and abs(faults["wt02"]["rejoined_at_s"] - 26.12) < 1e-9,
+           f"summary.json lists both outages with their rejoin ticks: {s['process_faults']}")
+    kinds = sorted((f["node"].lower(), f["kind"]) for f in s["process_faults_executed"])
+    expect(kinds == [("ess", "kill"), ("ess", "restart"), ("wt02", "kill"), ("wt02", "restart")],
+           f"the launcher executed both kills and both restarts: {kinds}")
+    # The restarted turbine's samples: none while it is dead, then from its rejoin tick on, with
+    # seq numbers that go on along its tick grid (seq = stamp / 20 ms).
+    wt02 = sorted((r["stamp_ns"], r["seq"]) for r in rt.read_topic(out, "asset_measurement") if r["id"] == 1002)
+    dead = [t for t, _ in wt02 if 12 * S <= t < 26.12 * S - 1000]
+    expect(not dead, f"no wt02 sample while it is dead ({len(dead)} found)")
+    first = next((t, q) for t, q in wt02 if t >= 26 * S)
+    expect(first == (26_120_000_000, 1306), f"wt02's new process starts at its rejoin tick, seq on the tick grid: {first}")
+    expect(sum(1 for t, _ in wt02 if t >= 26 * S) == round((45 - 26.12) / 0.02),
+           "wt02 ticks at every slot from its rejoin to the end")
+    # The restarted ESS controller: no command while dead, then bumpless (see kill_case).
+    refs = sums(out, "asset_reference", "p_ref_mw", ess)
+    expect(not [t for t in refs if 19 * S <= t < 30.2 * S - 1000], "no ESS asset reference while the ESS is dead")
+    before = max(t for t in refs if t < 19 * S)
+    after = min(t for t in refs if t >= 30 * S)
+    bump = abs(refs[after] - refs[before])
+    expect(after == 30_200_000_000, f"the new ESS controller commands first at its rejoin tick ({after / S:.3f} s)")
+    expect(bump <= 0.01, f"bumpless restart in real time: first command differs by {bump:.2e} MW from the held one")
 
 
 if __name__ == "__main__":
