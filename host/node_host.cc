@@ -173,7 +173,9 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
 
   const std::size_t nodes = topo.node_ids.size();
   const milliseconds discovery_wait = lt.DiscoveryWait(nodes);
-  if (rejoin && topo.faults.OthersDeadAt(node.id(), *rejoin->restart_at)) {
+  // In real time nothing waits for a restarted process, and a peer that died unplanned (not in
+  // this scenario's schedule) never matches: a bounded wait, then on.
+  if (rejoin && (topo.faults.OthersDeadAt(node.id(), *rejoin->restart_at) || sc.timing.mode == TimeModeSpec::kRealTime)) {
     // Peers dead right now never match: wait a bounded time for the rest; the rejoin
     // announcement below then proves the data path.
     if (!bus.WaitForMatched(lt.dead_peer_match_wait)) {

@@ -115,10 +115,55 @@ hpp::Scenario ReplaceResolvedScenario(const std::string& path, const std::string
   }
 }
 
+// Real time, supervision.restart: on_crash: the restart of a node that died unplanned at
+// `died_at` (its `restarts_before`-th), restart_delay_s x restart_backoff^restarts_before later.
+// `yaml` (the scenario with the crashes so far) gets the crash as a kill and the restart, and
+// is written to logs/<node>.crash<n>.yaml for the new process, whose fault schedule then holds
+// its rejoin tick; the other nodes need none in real time. nullopt, with the reason in
+// f.effect, when the limit is reached or the restart cannot be scheduled (e.g. its rejoin tick
+// lies at or after the run end).
+struct PlannedCrashRestart {
+  std::string scenario_file;
+  hpp::SimTime restart_at;
+  hpp::ProcessOutage outage;
+};
+std::optional<PlannedCrashRestart> PlanCrashRestart(const hpp::Scenario& sc, std::string& yaml, const std::string& node,
+                                                    std::uint32_t node_id, hpp::SimTime died_at, int restarts_before,
+                                                    const std::string& logs, hpp::UnplannedFault& f) {
+  const auto& sv = sc.supervision;
+  if (restarts_before >= sv.max_restarts) {
+    f.effect += "; not restarted: supervision.max_restarts (" + std::to_string(sv.max_restarts) + ") reached";
+    return std::nullopt;
+  }
+  const hpp::SimTime restart_at = sv.RestartAt(died_at, restarts_before, sc.timing.base_step);
+  try {
+    const std::string amended = hpp::AddRestartEvent(hpp::AddKillEvent(yaml, node, died_at), node, restart_at);
+    const std::string file = logs + "/" + node + ".crash" + std::to_string(restarts_before + 1) + ".yaml";
+    std::ofstream(file) << "# The run's scenario with the unplanned death of '" << node << "' at " << died_at.ToString()
+                        << " as a kill and its restart (supervision.restart: on_crash)\n"
+                        << amended << "\n";
+    const hpp::Scenario with_restart = hpp::LoadScenario(file, {});
+    const hpp::FaultSchedule faults(with_restart);
+    const hpp::ProcessOutage* o = faults.RestartAt(node_id, restart_at);
+    if (o == nullptr) throw std::runtime_error("no restart in the amended scenario");
+    yaml = amended;
+    f.dead_for_the_rest = false;
+    f.effect += "; restarts at " + restart_at.ToString() + ", rejoins at " + o->back_at().ToString() +
+                " (supervision: on_crash)";
+    return PlannedCrashRestart{file, restart_at, *o};
+  } catch (const std::exception& e) {
+    f.effect += std::string("; not restarted: ") + e.what();
+    return std::nullopt;
+  }
+}
+
 struct MultiProcessOutcome {
   bool ok = true;
   std::string failure;
   nlohmann::json processes = nlohmann::json::array();
+  // Real time with supervision.restart: on_crash restarts: the scenario with every crash as a
+  // kill and its restart (the record is checked against it); empty when there were none.
+  std::string crash_yaml;
   std::vector<std::pair<std::string, std::string>> stats_files;  // (node, --stats-out path)
   nlohmann::json process_faults = nlohmann::json::array();       // what the launcher did
   std::vector<std::string> shutdown_aborts;                      // nodes that aborted after their run
@@ -297,6 +342,40 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
       std::this_thread::sleep_for(50ms);
     }
   }
+  // The new process of a restarted node: a shard of its own, the restart time, where its writers'
+  // seq numbers go on, and an RTPS participant id nobody holds (the new process must not reuse
+  // the ports of the one it replaces). `life_scenario`: the scenario with the restart (real-time
+  // crash restarts), empty for the run's own.
+  const auto start_again = [&](const std::string& name, const std::string& life_scenario, hpp::SimTime restart_at,
+                               const hpp::ProcessOutage& o) {
+    hpp::ProcessSpec again = sup_specs.at(name);
+    for (std::size_t i = 0; i + 1 < again.argv.size(); ++i) {
+      if (again.argv[i] == "--record-shard") {
+        again.argv[i + 1] = shard_dir + "/" + name + ".restart" + std::to_string(outcome.process_faults.size()) + ".shard";
+        shard_of[name] = again.argv[i + 1];
+      }
+      if (again.argv[i] == "--scenario" && !life_scenario.empty()) again.argv[i + 1] = life_scenario;
+    }
+    const int participant_id = hpp::LifecycleTimeouts::RestartParticipantId(outcome.process_faults.size());
+    again.argv.insert(again.argv.end(), {"--rejoin-at", std::to_string(restart_at.seconds()), "--first-seq",
+                                         std::to_string(o.first_seq), "--participant-id", std::to_string(participant_id)});
+    const pid_t pid = sup.Start(again);
+    outcome.process_faults.push_back({{"kind", "restart"}, {"node", name}, {"at_s", restart_at.seconds()},
+                                      {"join_at_s", o.back_at().seconds()}, {"pid", pid}});
+  };
+  // Real time: a restarted process starts realtime_restart_lead (wall) ahead of its restart time.
+  const double realtime_lead_sim_s =
+      lockstep ? 0.0 : sc.timing.speed * 1e-3 * static_cast<double>(kTimeouts.realtime_restart_lead.count());
+  struct CrashRestart {
+    std::string name;
+    std::string scenario_file;  // the scenario with the crash as a kill and the restart
+    hpp::SimTime restart_at;
+    hpp::ProcessOutage outage;
+  };
+  std::vector<CrashRestart> crash_restarts;  // real time, supervision.restart: on_crash
+  std::map<std::string, int> crash_restarts_of;
+  std::string crash_yaml = sc.resolved_yaml;  // real time: the scenario with the crashes so far
+  bool any_unplanned_death = false;           // real time: a dead peer never acknowledges
   std::size_t finished = 0;
   double sim_t = 0.0;
   const auto t0 = std::chrono::steady_clock::now();
@@ -327,29 +406,25 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
       // Start the new process once the run waits for it at the restart time (lockstep:
       // ProcessOutage::launch_at), or in real time realtime_restart_lead ahead of it.
       const hpp::ProcessOutage& o = topo.faults.outage_of(pf.action);
-      const double launch_at_s =
-          lockstep ? o.launch_at->seconds()
-                   : pf.action.at.seconds() - sc.timing.speed * 1e-3 * static_cast<double>(kTimeouts.realtime_restart_lead.count());
+      const double launch_at_s = lockstep ? o.launch_at->seconds() : pf.action.at.seconds() - realtime_lead_sim_s;
       if (reaped == reaped_kill.end() || sim_t + 1e-9 < launch_at_s) break;
-      hpp::ProcessSpec again = sup_specs.at(name);
-      for (std::size_t i = 0; i + 1 < again.argv.size(); ++i) {  // the new life writes a shard of its own
-        if (again.argv[i] == "--record-shard") {
-          again.argv[i + 1] = shard_dir + "/" + name + ".restart" + std::to_string(outcome.process_faults.size()) + ".shard";
-        }
-      }
-      // A participant id nobody holds: the new process must not reuse the ports of the one it replaces.
-      const int participant_id = hpp::LifecycleTimeouts::RestartParticipantId(outcome.process_faults.size());
-      again.argv.insert(again.argv.end(), {"--rejoin-at", std::to_string(pf.action.at.seconds()), "--first-seq",
-                                           std::to_string(o.first_seq), "--participant-id",
-                                           std::to_string(participant_id)});
-      shard_of[name] = again.argv[std::find(again.argv.begin(), again.argv.end(), "--record-shard") - again.argv.begin() + 1];
-      const pid_t pid = sup.Start(again);
-      spdlog::warn("scenario restart: '{}' (pid {}) restarts at {:.3f} s, rejoins at {:.3f} s", name, pid,
-                   pf.action.at.seconds(), o.back_at().seconds());
-      outcome.process_faults.push_back({{"kind", "restart"}, {"node", name}, {"at_s", pf.action.at.seconds()},
-                                        {"join_at_s", o.back_at().seconds()}, {"pid", pid}});
+      start_again(name, "", pf.action.at, o);
+      spdlog::warn("scenario restart: '{}' restarts at {:.3f} s, rejoins at {:.3f} s", name, pf.action.at.seconds(),
+                   o.back_at().seconds());
       reaped_kill.erase(reaped);
       pf.done = true;
+    }
+    // Real time, supervision.restart: on_crash: the new process of a node that died unplanned.
+    for (auto it = crash_restarts.begin(); it != crash_restarts.end();) {
+      if (sim_t + 1e-9 < it->restart_at.seconds() - realtime_lead_sim_s) {
+        ++it;
+        continue;
+      }
+      start_again(it->name, it->scenario_file, it->restart_at, it->outage);
+      spdlog::warn("supervision on_crash: '{}' restarts at {:.3f} s, rejoins at {:.3f} s", it->name,
+                   it->restart_at.seconds(), it->outage.back_at().seconds());
+      dead_unplanned.erase(it->name);
+      it = crash_restarts.erase(it);
     }
     if (hpp::StopRequested()) {
       outcome.ok = false;
@@ -400,6 +475,14 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
           f.effect = "real time: the run goes on without it from " + f.died_at->ToString();
           f.dead_for_the_rest = true;
           dead_unplanned.insert(e.name);
+          any_unplanned_death = true;
+          if (sc.supervision.restart == hpp::SupervisionSpec::Restart::kOnCrash) {
+            if (auto r = PlanCrashRestart(sc, crash_yaml, e.name, id, *f.died_at, crash_restarts_of[e.name], logs, f)) {
+              crash_restarts.push_back({e.name, r->scenario_file, r->restart_at, r->outage});
+              ++crash_restarts_of[e.name];
+              ++expected_exits;
+            }
+          }
         }
         spdlog::warn("unplanned fault: '{}' (pid {}) {} at sim {:.3f} s; {}", f.node, f.pid, f.how, sim_t, f.effect);
         outcome.unplanned.push_back(f);
@@ -476,7 +559,7 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
       }
     }
     // A peer that died never acknowledges: with one, the others need not wait long.
-    const auto end_grace = dead_unplanned.empty() ? kTimeouts.end_grace : kTimeouts.end_grace_after_death;
+    const auto end_grace = any_unplanned_death ? kTimeouts.end_grace_after_death : kTimeouts.end_grace;
     if (grid_done && std::chrono::steady_clock::now() - *grid_done > end_grace) {
       for (const auto& name : sup.Running()) {
         if (name == "discovery") continue;
@@ -509,6 +592,7 @@ MultiProcessOutcome RunMultiProcess(const hpp::Scenario& sc, const std::string& 
     outcome.processes.push_back({{"name", r.name}, {"pid", r.pid}, {"exit_code", r.exit_code}, {"signal", r.signal},
                                  {"log", r.log_path}});
   }
+  if (!crash_restarts_of.empty()) outcome.crash_yaml = crash_yaml;
   return outcome;
 }
 
@@ -811,7 +895,7 @@ int main(int argc, char** argv) {
         std::string amended = hpp::AddKillEvent(sc->resolved_yaml, f.node, *f.died_at);
         replay_notes += "# The kill event of '" + f.node + "' at " + f.died_at->ToString() +
                         " is an unplanned fault of the run (" + f.how + "), replayed; see summary.json\n";
-        const hpp::SimTime restart_at = *f.died_at + hpp::SimTime::FromSeconds(sc->supervision.restart_delay_s);
+        const hpp::SimTime restart_at = sc->supervision.RestartAt(*f.died_at, restarts_of[f.node], sc->timing.base_step);
         if (sc->supervision.restart == hpp::SupervisionSpec::Restart::kOnCrash && restart_at < sc->timing.duration &&
             restarts_of[f.node] < sc->supervision.max_restarts) {
           ++restarts_of[f.node];
@@ -840,11 +924,15 @@ int main(int argc, char** argv) {
     if (sc->timing.mode == hpp::TimeModeSpec::kRealTime) {
       // Real time: the nodes that died stay dead; the record is checked against the scenario
       // with their kills (so their missing samples after the death are no loss of the record).
-      std::string yaml = sc->resolved_yaml, notes;
+      std::string yaml = outcome.crash_yaml.empty() ? sc->resolved_yaml : outcome.crash_yaml, notes;
       for (const auto& f : unplanned) {
-        if (!f.dead_for_the_rest) continue;
-        yaml = hpp::AddKillEvent(yaml, f.node, *f.died_at);
-        notes += "# A kill event of '" + f.node + "' is an unplanned fault of the run (" + f.how + ")\n";
+        if (f.dead_for_the_rest) {
+          yaml = hpp::AddKillEvent(yaml, f.node, *f.died_at);
+          notes += "# A kill event of '" + f.node + "' is an unplanned fault of the run (" + f.how + ")\n";
+        } else if (f.died_at && f.effect.find("on_crash") != std::string::npos) {
+          notes += "# The kill and restart events of '" + f.node + "' at " + f.died_at->ToString() +
+                   " are an unplanned fault of the run (" + f.how + ") and supervision.restart: on_crash\n";
+        }
       }
       if (!notes.empty()) {
         try {

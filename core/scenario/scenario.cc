@@ -652,10 +652,8 @@ void ReadSupervisionSection(const ConfigNode& root, Scenario& sc) {
   sv.restart = v->Choice("restart", "never", {"never", "on_crash"}) == "on_crash" ? SupervisionSpec::Restart::kOnCrash
                                                                                  : SupervisionSpec::Restart::kNever;
   sv.restart_delay_s = v->Number("restart_delay_s", sv.restart_delay_s, Range::Positive());
+  sv.restart_backoff = v->Number("restart_backoff", sv.restart_backoff, Range::Closed(1.0, 100.0));
   sv.max_restarts = static_cast<int>(v->Integer("max_restarts", sv.max_restarts, 1, 100));
-  if (sv.restart == SupervisionSpec::Restart::kOnCrash && sc.timing.mode == TimeModeSpec::kRealTime) {
-    v->Fail("restart", "on_crash restarts run in lockstep mode only (time.mode is realtime)");
-  }
 }
 
 void ReadGridSection(const ConfigNode& root, Scenario& sc) {
@@ -998,6 +996,12 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   ConfigNode root = ConfigNode::LoadFile(path);
   for (const auto& o : overrides) root.ApplyOverride(o);
   return ReadScenario(root, path);
+}
+
+SimTime SupervisionSpec::RestartAt(SimTime died_at, int restarts_before, SimTime base_step) const {
+  const double delay_ns = restart_delay_s * std::pow(restart_backoff, restarts_before) * 1e9;
+  const auto steps = static_cast<std::int64_t>(std::ceil(delay_ns / static_cast<double>(base_step.ns()) - 1e-9));
+  return died_at + base_step * steps;
 }
 
 }  // namespace hpp

@@ -258,13 +258,20 @@ struct AssetInfo {
 };
 
 // What the launcher does when a node process dies unplanned (issue #12; launch/unplanned_faults.h).
-// Lockstep only: restarts are scenario restarts, and lockstep runs replay an unplanned death as
-// a scenario kill; with on_crash the replay also restarts the node restart_delay_s later.
+// Restarts are scenario restarts: a lockstep run is replayed with the death as a scenario kill
+// and, with on_crash, a restart; in real time the new process is started with that restart
+// while the run goes on.
 struct SupervisionSpec {
   enum class Restart { kNever, kOnCrash };
   Restart restart = Restart::kNever;
-  double restart_delay_s = 1.0;  // simulated seconds from the death to the restart, > 0
+  double restart_delay_s = 1.0;  // simulated seconds from the death to the first restart, > 0
+  double restart_backoff = 1.0;  // each further restart of a node waits this factor longer, >= 1
   int max_restarts = 3;          // per node and run, >= 1
+
+  // The restart time after a death at `died_at` when the node was restarted `restarts_before`
+  // times already: restart_delay_s x restart_backoff^restarts_before later, rounded up to the
+  // base step.
+  SimTime RestartAt(SimTime died_at, int restarts_before, SimTime base_step) const;
 };
 
 struct Scenario {

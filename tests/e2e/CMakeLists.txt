@@ -35,8 +35,8 @@ set_tests_properties(e2e.fault_determinism e2e.fault_kill_hppc e2e.study_delay_c
                      e2e.study_robust_malfunction PROPERTIES LABELS "e2e;long")
 # Faults nobody scripted (issue #12): crashes and freezes in lockstep and real time, Ctrl-C,
 # SIGTERM, a run folder in use, real time at 10x.
-foreach(case lockstep_crash lockstep_restart lockstep_freeze realtime_crash realtime_freeze sigint_launcher sigterm_inprocess
-             folder_in_use realtime_fast)
+foreach(case lockstep_crash lockstep_restart lockstep_freeze realtime_crash realtime_restart realtime_freeze
+             sigint_launcher sigterm_inprocess folder_in_use realtime_fast)
   add_test(NAME e2e.unplanned_${case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/unplanned_test.py --bin ${CMAKE_BINARY_DIR}/bin
                    --launch ${PROJECT_SOURCE_DIR}/launch --work ${CMAKE_CURRENT_BINARY_DIR}/work --case ${case})
@@ -45,7 +45,8 @@ endforeach()
 # Every case with DDS processes runs alone: next to another 13-process run on 2 cores, start-up
 # and acknowledgment waits were seen to run out (load average 14), which is not what they test.
 set_tests_properties(e2e.unplanned_lockstep_crash e2e.unplanned_lockstep_restart e2e.unplanned_lockstep_freeze
-                     e2e.unplanned_realtime_crash e2e.unplanned_realtime_freeze e2e.unplanned_realtime_fast
+                     e2e.unplanned_realtime_crash e2e.unplanned_realtime_restart e2e.unplanned_realtime_freeze
+                     e2e.unplanned_realtime_fast
                      e2e.unplanned_sigint_launcher PROPERTIES RUN_SERIAL TRUE)
 # The live view in headless chromium (issue #14): live in process and over DDS, and hpp_view's
 # replay. Label "browser" (each well under a minute); exit 77 (skipped) without chromium.

@@ -10,6 +10,8 @@ Cases:
   lockstep_freeze   SIGSTOP of an asset past the freeze grace: killed by the launcher, then as above
   realtime_crash    SIGKILL of the WPP plant controller in real time: the run goes on, its assets
                     keep running on their last reference, the run ends in bounded time (exit 5)
+  realtime_restart  the same with supervision.restart: on_crash on a battery: it comes back 2 s
+                    later (sim) while the run goes on, record complete
   realtime_freeze   SIGSTOP of an asset for 3 s in real time: listed as a freeze (exit 5)
   sigint_launcher   Ctrl-C to hpp_launch: every node stops at its next tick and writes its
                     statistics, the record so far is kept, exit 130, no process or /dev/shm file left
@@ -172,6 +174,32 @@ def case_realtime_crash(args):
     expect(max(r["t_s"] for r in refs) < f["died_at_s"], "no WPP reference after the death")
     expect(min(max(r["t_s"] for r in meas if r["id"] == i) for i in (1001, 1002, 1003)) > 59.9,
            "the WPP's turbines ran to the end on their last reference")
+    nothing_left(p.pid, s)
+
+
+def case_realtime_restart(args):
+    """supervision.restart: on_crash in real time: the run goes on, the node comes back 2 s later
+    (sim) at its rejoin tick, and the record is complete against the crash as a kill + restart."""
+    extra = RT_SHORT + ["--set", "supervision={restart: on_crash, restart_delay_s: 2}"]
+    p, out, stderr, s, wall = hit(args, extra, "--id 3002 ", 10, signal.SIGKILL, timeout_s=300)
+    expect(p.returncode == 5, f"the run completes with an unplanned fault: exit 5 (got {p.returncode}) {stderr[-300:]}")
+    expect(wall < 90, f"the run ended in bounded time ({wall:.1f} s for 30 s of real time)")
+    f = only_fault(s, "es02", "crash")
+    expect("on_crash" in f["effect"], f"the effect says it was restarted: {f['effect']}")
+    missed = s["missed_in_transport"]["total"]
+    expect(s["complete"] and s["lost_samples"] == 0 and missed == 0,
+           f"record complete against the crash as kill + restart, nothing missed in transport ({missed})")
+    kinds = [e["kind"] for e in s["process_faults_executed"] if e["node"] == "es02"]
+    expect(kinds == ["restart"], f"the launcher restarted es02 while the run went on ({kinds})")
+    outage = [o for o in s["process_faults"] if o["node"] == "es02"]
+    # Rejoin tick: restart + the longest node period (0.1 s) + one base step, on the 20 ms grid.
+    expect(len(outage) == 1 and abs(outage[0]["restart_at_s"] - (f["died_at_s"] + 2.0)) < 1e-6 and
+           abs(outage[0]["rejoined_at_s"] - (f["died_at_s"] + 2.12)) < 1e-6,
+           f"summary.json lists the outage from the death to the rejoin tick: {outage}")
+    m = sorted(r["t_s"] for r in rt.read_topic(out, "asset_measurement") if r["id"] == 3002)
+    gap = [(a, b) for a, b in zip(m, m[1:]) if b - a > 0.03]
+    expect(len(gap) == 1 and abs(gap[0][1] - outage[0]["rejoined_at_s"]) < 1e-6 and m[-1] > 59.9,
+           f"es02 is silent from its death to its rejoin tick, then runs to the end (gap {gap})")
     nothing_left(p.pid, s)
 
 
