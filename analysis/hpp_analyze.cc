@@ -3,7 +3,7 @@
 //
 // For each analysed loop (plant controllers of the WPP, SPP, ESS; the HPPC over the plants'
 // closed loops) the tool takes the PI gains, FROB settings and nominal models the nodes really
-// use for the scenario (host/controller_config.h), then
+// use for the scenario (core/scenario/controller_config.h), then
 //   1. runs Algorithm 1 (filter order n and ω_c, with the reason),
 //   2. evaluates G_yry, G_Pdy, G_ny, L (eqs. 10-12, 20) for no FROB, the --orders and the
 //      scenario's own filter, on a log grid, and checks the nominal closed-loop poles,
@@ -56,7 +56,7 @@
 #include "core/plant_control/hpp_controller.h"
 #include "core/plant_control/nominal_models.h"
 #include "core/scenario/scenario.h"
-#include "host/controller_config.h"
+#include "core/scenario/controller_config.h"
 #include "launch/process_supervisor.h"
 
 #include <fmt/format.h>

@@ -2,30 +2,13 @@
 
 #include <cmath>
 
+#include "core/config/config_node.h"
 #include "core/physics/random.h"
+#include "core/scenario/controller_config.h"
 #include "host/fc_messages.h"
 
 namespace hpp {
 namespace {
-
-AssetControllerParams ControllerParams(const Scenario& sc, const AssetOperatingPoint& op) {
-  AssetControllerParams p = sc.plant(op.info.plant).assets.controller;
-  p.fc.f_nominal_hz = sc.grid.power_system.f_nominal_hz;
-  p.fc.p_rated_mw = op.info.rated_mw;
-  p.fc.ffr_rearm_s = sc.fc.ffr_rearm_s;
-  p.fc.fcr_full_activation_hz = sc.fc.fcr_full_activation_hz;
-  p.fc.reserve_up = {op.reserve_up.ffr_mw, op.reserve_up.fcr_mw, op.reserve_up.frr_mw};
-  p.fc.reserve_down = {op.reserve_down.ffr_mw, op.reserve_down.fcr_mw, op.reserve_down.frr_mw};
-  p.fc.t_ffr = sc.fc.ffr_timing();
-  p.fc.ffr_deadband_hz = sc.fc.ffr_deadband_hz;
-  p.fc.fcr_deadband_hz = sc.fc.fcr_deadband_hz;
-  // Centralized mode: FFR and FCR live in the HPPC, the assets only follow setpoints.
-  if (sc.hpp.architecture == Architecture::kCentralized) {
-    p.fc.reserve_up = {};
-    p.fc.reserve_down = {};
-  }
-  return p;
-}
 
 msg::AssetStatus StatusOf(const AssetControllerOutput& c, const AssetDeviceOutput& d) {
   if (c.limited) return msg::ASSET_STATUS_LIMITED;
@@ -37,33 +20,61 @@ msg::AssetStatus StatusOf(const AssetControllerOutput& c, const AssetDeviceOutpu
 
 }  // namespace
 
-AssetNode::AssetNode(const Scenario& sc, const OperatingPoint& start, std::uint32_t asset_id, Bus& bus)
-    : scenario_(sc),
-      topology_(sc),
-      info_(start.asset(asset_id).info),
-      schedule_{sc.timing.asset_period, kZeroTime},
-      substep_(sc.timing.physics_substep),
-      device_(info_.kind, sc.AssetSpecOf(asset_id)),
-      controller_(ControllerParams(sc, start.asset(asset_id))),
-      pll_(sc.grid.pll),
-      f_grid_hz_(sc.grid.power_system.f_nominal_hz),
+AssetNodeParams MakeAssetNodeParams(const Scenario& sc, const OperatingPoint& start, std::uint32_t asset_id,
+                                    const std::string& kind) {
+  const AssetOperatingPoint* op = nullptr;
+  for (const auto& a : start.assets) {
+    if (a.info.id == asset_id) op = &a;
+  }
+  if (op == nullptr) throw ConfigError("asset " + std::to_string(asset_id) + ": no such asset in this scenario");
+  if (!kind.empty() && kind != ToString(op->info.kind)) {
+    throw ConfigError("--kind " + kind + " does not match asset " + std::to_string(asset_id) + " (a " +
+                      ToString(op->info.kind) + " in this scenario)");
+  }
+  AssetNodeParams p{Topology(sc)};
+  p.info = op->info;
+  p.schedule = {sc.timing.asset_period, kZeroTime};
+  p.physics_substep = sc.timing.physics_substep;
+  if (!p.schedule.period.IsMultipleOf(p.physics_substep)) {
+    throw ConfigError("time.physics_substep_s: must divide time.asset_period_s exactly");
+  }
+  p.device = sc.AssetSpecOf(asset_id);
+  p.controller = AssetControllerParamsFor(sc, *op);
+  try {
+    p.controller.Validate();
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError("asset " + p.info.name + " (" + std::to_string(asset_id) + "): " + e.what());
+  }
+  p.pll = sc.grid.pll;
+  p.pll_seed = DeriveSeed(sc.seed, asset_id);
+  p.f_nominal_hz = sc.grid.power_system.f_nominal_hz;
+  p.setpoint_mw = op->p_setpoint_mw;
+  p.faults = sc.FaultsOfAsset(asset_id);
+  return p;
+}
+
+AssetNode::AssetNode(AssetNodeParams params, Bus& bus)
+    : p_(std::move(params)),
+      device_(p_.info.kind, p_.device),
+      controller_(p_.controller),
+      pll_(p_.pll),
+      f_grid_hz_(p_.f_nominal_hz),
       f_local_hz_(f_grid_hz_),
-      setpoint_mw_(start.asset(asset_id).p_setpoint_mw),
-      faults_(sc.FaultsOfAsset(asset_id)),
-      output_(bus.CreateWriter<msg::AssetMeasurement>(kTopicAssetOutput, Peers(topology_.readers_of_asset_output()))),
-      measurement_(bus.CreateWriter<msg::AssetMeasurement>(AssetMeasurementTopic(info_.plant),
-                                                           NotRecorded(Peers(topology_.readers_of_asset_measurement())))),
-      reports_(topology_.AssetReportsOf(asset_id)),
+      setpoint_mw_(p_.setpoint_mw),
+      output_(bus.CreateWriter<msg::AssetMeasurement>(kTopicAssetOutput, Peers(p_.topology.readers_of_asset_output()))),
+      measurement_(bus.CreateWriter<msg::AssetMeasurement>(
+          AssetMeasurementTopic(p_.info.plant), NotRecorded(Peers(p_.topology.readers_of_asset_measurement())))),
+      reports_(p_.topology.AssetReportsOf(p_.info.id)),
       diagnostics_(bus.CreateWriter<msg::AssetDiagnostics>(
-          kTopicAssetDiagnostics, Diagnostics(topology_.readers_of_asset_diagnostics()))) {
+          kTopicAssetDiagnostics, Diagnostics(p_.topology.readers_of_asset_diagnostics()))) {
   grid_frequency_ = bus.CreateReader<msg::GridFrequency>(kTopicGridFrequency, "grid->asset", Peers(1));
-  grid_frequency_->ExpectProducer(kHppId, topology_.grid_schedule);
-  reference_ = bus.CreateReader<msg::AssetReference>(AssetReferenceTopic(info_.id), "plant->asset", Peers(1));
-  reference_->ExpectProducer(info_.id, topology_.ScheduleOf(PlantEntityId(info_.plant)));
+  grid_frequency_->ExpectProducer(kHppId, p_.topology.grid_schedule);
+  reference_ = bus.CreateReader<msg::AssetReference>(AssetReferenceTopic(p_.info.id), "plant->asset", Peers(1));
+  reference_->ExpectProducer(p_.info.id, p_.topology.ScheduleOf(PlantEntityId(p_.info.plant)));
 
   device_.Initialise(setpoint_mw_);
   controller_.Reset(controller_state_, setpoint_mw_);
-  pll_state_ = pll_.InitialState(f_grid_hz_, DeriveSeed(sc.seed, info_.id));
+  pll_state_ = pll_.InitialState(f_grid_hz_, p_.pll_seed);
   last_.p_order_mw = setpoint_mw_;
   last_.p_setpoint_part_mw = setpoint_mw_;
 }
@@ -97,7 +108,7 @@ void AssetNode::ApplyReference(const msg::AssetReference& ref) {
 void AssetNode::ApplyFaults(SimTime t) {
   bool malfunction = false;
   bool trip = false;
-  for (const auto& f : faults_) {
+  for (const auto& f : p_.faults) {
     if (!f.ActiveAt(t)) continue;
     malfunction = malfunction || f.kind() == FaultKind::kFcMalfunction;
     trip = trip || f.kind() == FaultKind::kAssetTrip;
@@ -120,14 +131,14 @@ void AssetNode::ApplyFaults(SimTime t) {
 void AssetNode::Tick(SimTime t) {
   // 1. Inputs visible now, faults due now.
   if (const auto* f = LatestOf(grid_frequency_->Take(t), kHppId)) f_grid_hz_ = f->f_hz();
-  if (const auto* ref = LatestOf(reference_->Take(t), info_.id)) ApplyReference(*ref);
-  if (!faults_.empty()) ApplyFaults(t);
+  if (const auto* ref = LatestOf(reference_->Take(t), p_.info.id)) ApplyReference(*ref);
+  if (!p_.faults.empty()) ApplyFaults(t);
   const bool tripped = device_.tripped();
 
   // 2. Outputs of time t.
   const AssetDeviceOutput& dev = device_.output();
   msg::AssetMeasurement m;
-  m.id(info_.id);
+  m.id(p_.info.id);
   m.p_mw(dev.p_mw);
   m.p_available_mw(dev.p_available_mw);
   m.p_min_mw(dev.p_min_mw);
@@ -140,7 +151,7 @@ void AssetNode::Tick(SimTime t) {
   if (reports_.SendsAt(t)) measurement_.Write(m, t);
 
   msg::AssetDiagnostics d;
-  d.id(info_.id);
+  d.id(p_.info.id);
   d.p_d_mw(last_.p_d_mw);
   d.p_ffr_mw(last_.p_ffr_mw);
   d.p_fcr_mw(last_.p_fcr_mw);
@@ -148,10 +159,11 @@ void AssetNode::Tick(SimTime t) {
   diagnostics_.Write(d, t);
 
   // 3. Physics over [t, t + period).
-  const double dt_s = substep_.seconds();
-  const std::int64_t n = schedule_.period.ns() / substep_.ns();
+  const SimTime substep = p_.physics_substep;
+  const double dt_s = substep.seconds();
+  const std::int64_t n = p_.schedule.period.ns() / substep.ns();
   for (std::int64_t k = 0; k < n; ++k) {
-    const double t_s = (t + substep_ * k).seconds();
+    const double t_s = (t + substep * k).seconds();
     const double f_local = pll_.Step(pll_state_, f_grid_hz_, dt_s);
     f_local_hz_ = f_local;
     if (tripped) continue;  // disconnected: controller and device frozen, output 0

@@ -20,6 +20,10 @@
 //                   power 0, status TRIPPED, P_d 0, controller frozen; at until_s it reconnects
 //                   (device from zero order, setpoint path reset to 0, FFR re-armed).
 // Wind and irradiance drops are in the device's environment series (Scenario::AssetSpecOf).
+//
+// Lifecycle: MakeAssetNodeParams reads and checks everything the node needs from the scenario
+// (configure; ConfigError on bad input); the constructor creates the node's endpoints on the bus
+// and its initial state (activate); Tick reads only the params, the node's state and its inputs.
 
 #include <memory>
 #include <string>
@@ -36,13 +40,35 @@
 
 namespace hpp {
 
+// Everything an asset node takes from the scenario and the operating point, resolved once.
+struct AssetNodeParams {
+  explicit AssetNodeParams(Topology t) : topology(std::move(t)) {}
+
+  Topology topology;
+  AssetInfo info;
+  NodeSchedule schedule;             // the asset period from t = 0
+  SimTime physics_substep;           // divides schedule.period
+  AssetGroupSpec device;             // the device with this asset's environment series
+  AssetControllerParams controller;  // start FC settings for the architecture (controller_config.h)
+  FrequencyMeterParams pll;
+  std::uint64_t pll_seed = 0;
+  double f_nominal_hz = 50.0;
+  double setpoint_mw = 0.0;          // P* at t = 0
+  std::vector<FaultSpec> faults;     // this asset's malfunctions and trips
+};
+
+// Throws ConfigError for an asset id that is not in the scenario, a --kind that does not match
+// it (`kind` empty: any), or controller parameters its blocks refuse.
+AssetNodeParams MakeAssetNodeParams(const Scenario& scenario, const OperatingPoint& start, std::uint32_t asset_id,
+                                    const std::string& kind = "");
+
 class AssetNode final : public EmulatorNode {
  public:
-  AssetNode(const Scenario& scenario, const OperatingPoint& start, std::uint32_t asset_id, Bus& bus);
+  AssetNode(AssetNodeParams params, Bus& bus);
 
-  std::string name() const override { return info_.name; }
-  std::uint32_t id() const override { return info_.id; }
-  NodeSchedule schedule() const override { return schedule_; }
+  std::string name() const override { return p_.info.name; }
+  std::uint32_t id() const override { return p_.info.id; }
+  NodeSchedule schedule() const override { return p_.schedule; }
   std::vector<const ReaderBase*> gated_inputs() const override;
   void Tick(SimTime t) override;
 
@@ -51,11 +77,7 @@ class AssetNode final : public EmulatorNode {
   void ApplyReference(const msg::AssetReference& ref);
   void ApplyFaults(SimTime t);
 
-  const Scenario& scenario_;
-  const Topology topology_;
-  AssetInfo info_;
-  NodeSchedule schedule_;
-  SimTime substep_;
+  const AssetNodeParams p_;
   AssetDevice device_;
   AssetController controller_;
   AssetControllerState controller_state_;
@@ -66,7 +88,6 @@ class AssetNode final : public EmulatorNode {
   double setpoint_mw_;
   bool new_setpoint_ = false;
   AssetControllerOutput last_;
-  std::vector<FaultSpec> faults_;  // this asset's malfunctions and trips
 
   std::shared_ptr<Reader<msg::GridFrequency>> grid_frequency_;
   std::shared_ptr<Reader<msg::AssetReference>> reference_;

@@ -1,6 +1,5 @@
 // asset_node: one asset controller (WT, PV or ES) with its device physics, as its own process.
 #include <cstdint>
-#include <stdexcept>
 #include <string>
 
 #include "asset_node/asset_node.h"
@@ -21,12 +20,7 @@ int main(int argc, char** argv) {
   };
   spec.make_node = [&](const hpp::Scenario& sc, const hpp::OperatingPoint& op, hpp::Bus& bus)
       -> std::unique_ptr<hpp::EmulatorNode> {
-    const hpp::AssetOperatingPoint& a = op.asset(id);  // throws for an unknown id
-    if (!kind.empty() && kind != hpp::ToString(a.info.kind)) {
-      throw std::invalid_argument("--kind " + kind + " does not match asset " + std::to_string(id) +
-                                  " (a " + hpp::ToString(a.info.kind) + " in this scenario)");
-    }
-    return std::make_unique<hpp::AssetNode>(sc, op, id, bus);
+    return std::make_unique<hpp::AssetNode>(hpp::MakeAssetNodeParams(sc, op, id, kind), bus);
   };
   return hpp::RunNodeMain(argc, argv, spec);
 }

@@ -3,44 +3,51 @@
 #include "core/physics/random.h"
 
 namespace hpp {
-namespace {
-
-PowerSystemParams WithEvents(const Scenario& sc) {
-  PowerSystemParams p = sc.grid.power_system;
-  p.events = sc.GridEvents();
-  return p;
-}
-
-PocMeterParams MeterParams(const Scenario& sc, double rating_mw) {
-  PocMeterParams p = sc.grid.meter;
-  p.rating_mw = rating_mw;
-  return p;
-}
-
-}  // namespace
-
-GridNode::GridNode(const Scenario& sc, const OperatingPoint& start, Bus& bus)
-    : scenario_(sc),
-      topology_(sc),
-      power_system_(WithEvents(sc)),
-      state_(power_system_.InitialState(start.p_hpp_mw)),
-      frequency_out_(bus.CreateWriter<msg::GridFrequency>(kTopicGridFrequency,
-                                                          Peers(topology_.readers_of_grid_frequency()))),
-      operator_out_(bus.CreateWriter<msg::OperatorCommand>(kTopicOperatorCommand,
-                                                           Peers(topology_.readers_of_operator()))) {
-  assets_in_ = bus.CreateReader<msg::AssetMeasurement>(kTopicAssetOutput, "asset->grid", Peers(topology_.asset_count));
-  for (const auto& a : start.assets) {
-    assets_in_->ExpectProducer(a.info.id, topology_.ScheduleOf(a.info.id));
-    asset_p_mw_[a.info.id] = a.p_setpoint_mw;
-  }
-  auto add_meter = [&](std::uint32_t id, double rating_mw) {
-    PocMeter meter(MeterParams(sc, rating_mw));
-    PocMeterState st = meter.InitialState(DeriveSeed(sc.seed, 0x6d657465720000ULL + id));
-    meters_.push_back({id, meter, st, sc.FaultsOfMeter(id), 0.0, 0.0, false,
-                       bus.CreateWriter<msg::MeterSample>(MeterSampleTopic(id), Peers(topology_.readers_of_meter()))});
+GridNodeParams MakeGridNodeParams(const Scenario& sc, const OperatingPoint& start) {
+  GridNodeParams p{Topology(sc)};
+  p.power_system = sc.grid.power_system;
+  p.power_system.events = sc.GridEvents();
+  p.p_hpp_start_mw = start.p_hpp_mw;
+  for (const auto& a : start.assets) p.asset_start_mw.emplace_back(a.info.id, a.p_setpoint_mw);
+  const auto add_meter = [&](std::uint32_t id, double rating_mw) {
+    GridNodeParams::Meter m;
+    m.id = id;
+    m.params = sc.grid.meter;
+    m.params.rating_mw = rating_mw;
+    m.seed = DeriveSeed(sc.seed, 0x6d657465720000ULL + id);
+    m.faults = sc.FaultsOfMeter(id);
+    p.meters.push_back(std::move(m));
   };
   add_meter(kHppId, sc.hpp.rating_mw);
-  for (PlantId p : topology_.plants) add_meter(PlantEntityId(p), sc.PlantRatingMw(p));
+  for (PlantId plant : p.topology.plants) add_meter(PlantEntityId(plant), sc.PlantRatingMw(plant));
+  for (const EventSpec& e : sc.events) {
+    if (e.kind == EventKind::kAgcOn || e.kind == EventKind::kAgcOff || e.kind == EventKind::kFrrSet) {
+      p.operator_events.push_back(e);
+    }
+  }
+  return p;
+}
+
+GridNode::GridNode(GridNodeParams params, Bus& bus)
+    : p_(std::move(params)),
+      power_system_(p_.power_system),
+      state_(power_system_.InitialState(p_.p_hpp_start_mw)),
+      frequency_out_(bus.CreateWriter<msg::GridFrequency>(kTopicGridFrequency,
+                                                          Peers(p_.topology.readers_of_grid_frequency()))),
+      operator_out_(bus.CreateWriter<msg::OperatorCommand>(kTopicOperatorCommand,
+                                                           Peers(p_.topology.readers_of_operator()))) {
+  const Topology& topo = p_.topology;
+  assets_in_ = bus.CreateReader<msg::AssetMeasurement>(kTopicAssetOutput, "asset->grid", Peers(topo.asset_count));
+  for (const auto& [id, p_mw] : p_.asset_start_mw) {
+    assets_in_->ExpectProducer(id, topo.ScheduleOf(id));
+    asset_p_mw_[id] = p_mw;
+  }
+  for (const GridNodeParams::Meter& m : p_.meters) {
+    PocMeter meter(m.params);
+    PocMeterState st = meter.InitialState(m.seed);
+    meters_.push_back({m.id, meter, st, m.faults, 0.0, 0.0, false,
+                       bus.CreateWriter<msg::MeterSample>(MeterSampleTopic(m.id), Peers(topo.readers_of_meter()))});
+  }
 }
 
 void GridNode::Tick(SimTime t) {
@@ -48,7 +55,7 @@ void GridNode::Tick(SimTime t) {
   for (const auto& item : assets_in_->Take(t)) asset_p_mw_[item.sample.id()] = item.sample.p_mw();
 
   // Operator events due by t (the AGC itself is a scheduled event of the power system).
-  for (const auto& e : scenario_.events) {
+  for (const auto& e : p_.operator_events) {
     if (e.at > t) continue;
     if (e.kind == EventKind::kAgcOn) agc_on_ = true;
     if (e.kind == EventKind::kAgcOff) agc_on_ = false;
@@ -65,7 +72,7 @@ void GridNode::Tick(SimTime t) {
     sums[0] += p;
     sums[id / 1000u] += p;
   }
-  const double dt_s = topology_.grid_schedule.period.seconds();
+  const double dt_s = p_.topology.grid_schedule.period.seconds();
   for (auto& m : meters_) {
     msg::MeterSample s;
     s.id(m.id);
@@ -102,7 +109,7 @@ void GridNode::Tick(SimTime t) {
   frequency_out_.Write(f, t);
 
   // 3. Physics over [t, t + period).
-  power_system_.Step(state_, PowerSystemInput{sums[0]}, topology_.grid_schedule.period);
+  power_system_.Step(state_, PowerSystemInput{sums[0]}, p_.topology.grid_schedule.period);
 }
 
 }  // namespace hpp

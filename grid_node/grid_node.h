@@ -15,11 +15,16 @@
 // tick >= at_s to the first tick >= until_s: meter_freeze repeats the last published sample (p and
 // f; the noise stream keeps running underneath), meter_bias adds (p_bias_mw, f_bias_hz). A frozen
 // meter ignores biases; when it thaws it publishes live values again.
+//
+// Lifecycle: MakeGridNodeParams reads everything the node needs from the scenario (configure);
+// the constructor creates the endpoints and the initial state (activate); Tick reads only the
+// params, the node's state and its inputs.
 
 #include <array>
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bus/bus.h"
@@ -32,13 +37,33 @@
 
 namespace hpp {
 
+// Everything the grid node takes from the scenario and the operating point, resolved once.
+struct GridNodeParams {
+  explicit GridNodeParams(Topology t) : topology(std::move(t)) {}
+
+  struct Meter {
+    std::uint32_t id = 0;           // kHppId or a plant id
+    PocMeterParams params;          // with the rating of the HPP or the plant
+    std::uint64_t seed = 0;         // of its noise stream
+    std::vector<FaultSpec> faults;  // freeze / bias of this meter
+  };
+  Topology topology;
+  PowerSystemParams power_system;   // with the scenario's power-system events
+  double p_hpp_start_mw = 0.0;
+  std::vector<std::pair<std::uint32_t, double>> asset_start_mw;  // (id, P at t = 0), id order
+  std::vector<Meter> meters;                                     // HPP first, then present plants
+  std::vector<EventSpec> operator_events;  // agc_on, agc_off, frr_set, in scenario order
+};
+
+GridNodeParams MakeGridNodeParams(const Scenario& scenario, const OperatingPoint& start);
+
 class GridNode final : public EmulatorNode {
  public:
-  GridNode(const Scenario& scenario, const OperatingPoint& start, Bus& bus);
+  GridNode(GridNodeParams params, Bus& bus);
 
   std::string name() const override { return "grid"; }
   std::uint32_t id() const override { return kGridNodeId; }
-  NodeSchedule schedule() const override { return topology_.grid_schedule; }
+  NodeSchedule schedule() const override { return p_.topology.grid_schedule; }
   std::vector<const ReaderBase*> gated_inputs() const override { return {assets_in_.get()}; }
   void Tick(SimTime t) override;
 
@@ -54,8 +79,7 @@ class GridNode final : public EmulatorNode {
     Writer<msg::MeterSample> out;   // its own topic (host/topology.h, routing)
   };
 
-  const Scenario& scenario_;
-  Topology topology_;
+  const GridNodeParams p_;
   PowerSystem power_system_;
   PowerSystemState state_;
   std::map<std::uint32_t, double> asset_p_mw_;  // latest terminal power per asset

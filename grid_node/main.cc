@@ -11,6 +11,6 @@ int main(int argc, char** argv) {
       "the HPP, system-operator events (load step, AGC start, P_FRR_set); lockstep time master.";
   spec.lifecycle_master = true;
   spec.make_node = [](const hpp::Scenario& sc, const hpp::OperatingPoint& op, hpp::Bus& bus)
-      -> std::unique_ptr<hpp::EmulatorNode> { return std::make_unique<hpp::GridNode>(sc, op, bus); };
+      -> std::unique_ptr<hpp::EmulatorNode> { return std::make_unique<hpp::GridNode>(hpp::MakeGridNodeParams(sc, op), bus); };
   return hpp::RunNodeMain(argc, argv, spec);
 }

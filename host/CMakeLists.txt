@@ -1,5 +1,5 @@
 # Hosting of nodes: topology, node base class, the common main of node executables (over DDS).
-add_library(hpp_host STATIC topology.cc controller_config.cc record_shard.cc rt_priority.cc)
+add_library(hpp_host STATIC topology.cc record_shard.cc rt_priority.cc)
 target_include_directories(hpp_host PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hpp_host PUBLIC hpp_scenario hpp_bus hpp_msgs PRIVATE spdlog::spdlog hpp_warnings)
 

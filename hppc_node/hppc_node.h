@@ -20,9 +20,16 @@
 // FC offsets travel through the plant's reference). ŷ_d,model = Σ over the plants. Blind to
 // malfunctions by construction, as the plant-level estimator. It is computed (and written to the
 // diagnostics) for every strategy; only model_based feeds it back.
+//
+// Lifecycle: MakeHppcNodeParams reads and checks everything the node needs from the scenario
+// (configure; ConfigError on bad input); the constructor creates the endpoints and the initial
+// state (activate); Tick reads only the params, the node's state and its inputs.
 
-#include <map>
 #include <array>
+#include <map>
+#include <optional>
+#include <utility>
+#include <vector>
 #include <memory>
 #include <string>
 
@@ -36,13 +43,40 @@
 
 namespace hpp {
 
+// Everything the HPPC node takes from the scenario and the operating point, resolved once.
+struct HppcNodeParams {
+  explicit HppcNodeParams(Topology t) : topology(std::move(t)) {}
+
+  Topology topology;
+  HppControllerParams controller;  // centralized FC or not: controller_config.h
+  double f_nominal_hz = 50.0;
+  double p_ref_mw = 0.0;           // P*_HPP (hpp.p_ref_mw)
+  Reserve request_up;              // reserves requested at the HPP PoC
+  Reserve request_down;
+  // Per plant, the FC settings the HPPC sends it (FFR timing, deadbands, the FCR droop from f_n,
+  // the plant rating and the FCR full activation), as the aggregate FC of its model-based
+  // estimate; the reserves are those of each reference.
+  std::array<AssetFcSettings, kPlantCount> plant_fc{};
+  // Per plant (kPlantCount, PlantId order), the response from FC power to the PoC the estimate
+  // passes through (see above).
+  std::vector<TransferFunction> estimator_model;
+  // At t = 0.
+  double y0_mw = 0.0;
+  PlantCapabilities capability{};
+  std::array<double, kPlantCount> p_ref_start_mw{};
+  std::array<std::pair<Reserve, Reserve>, kPlantCount> reserves_start{};  // (up, down) per plant
+};
+
+// Throws ConfigError for controller parameters its blocks refuse.
+HppcNodeParams MakeHppcNodeParams(const Scenario& scenario, const OperatingPoint& start);
+
 class HppcNode final : public EmulatorNode {
  public:
-  HppcNode(const Scenario& scenario, const OperatingPoint& start, Bus& bus);
+  HppcNode(HppcNodeParams params, Bus& bus);
 
   std::string name() const override { return "hppc"; }
   std::uint32_t id() const override { return kHppcNodeId; }
-  NodeSchedule schedule() const override { return topology_.hppc_schedule; }
+  NodeSchedule schedule() const override { return p_.topology.hppc_schedule; }
   std::vector<const ReaderBase*> gated_inputs() const override;
   void Tick(SimTime t) override;
   // Restarted HPPC: at its first tick it starts bumplessly from the references the plants report
@@ -50,19 +84,17 @@ class HppcNode final : public EmulatorNode {
   void PrepareRejoin(SimTime join_at) override;
 
  private:
-  // The aggregate FC of plant p with the reserves the HPPC sends it (see the header comment).
-  AssetFcSettings PlantFcSettings(PlantId p, const Reserve& up, const Reserve& down) const;
+  // The model-based estimate of plant p with the reserves the HPPC sends it (see the header comment).
   ModelBasedEstimatorParams EstimatorParams(PlantId p, const Reserve& up, const Reserve& down) const;
 
-  const Scenario& scenario_;
-  Topology topology_;
+  const HppcNodeParams p_;
   HppController controller_;
   HppControllerState state_;
   PlantCapabilities capability_{};
   std::array<double, kPlantCount> held_ref_mw_{};  // per plant, as its measurement reports
   bool rejoin_pending_ = false;
   double y_m_mw_ = 0.0;
-  double f_hz_ = 50.0;
+  double f_hz_;
   bool agc_on_ = false;
   double p_frr_set_mw_ = 0.0;
   // Model-based estimate per present plant, and the reserves its settings were built from.

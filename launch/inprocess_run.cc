@@ -48,10 +48,12 @@ InProcessRunResult RunInProcess(const Scenario& sc, const std::string& out_dir,
 
   std::vector<std::unique_ptr<EmulatorNode>> nodes;
   const auto make = [&](std::uint32_t id) -> std::unique_ptr<EmulatorNode> {
-    if (id == kGridNodeId) return std::make_unique<GridNode>(sc, start, bus);
-    if (id == kHppcNodeId) return std::make_unique<HppcNode>(sc, start, bus);
-    if (id >= 1 && id <= kPlantCount) return std::make_unique<PlantNode>(sc, start, static_cast<PlantId>(id - 1), bus);
-    return std::make_unique<AssetNode>(sc, start, id, bus);
+    if (id == kGridNodeId) return std::make_unique<GridNode>(MakeGridNodeParams(sc, start), bus);
+    if (id == kHppcNodeId) return std::make_unique<HppcNode>(MakeHppcNodeParams(sc, start), bus);
+    if (id >= 1 && id <= kPlantCount) {
+      return std::make_unique<PlantNode>(MakePlantNodeParams(sc, start, static_cast<PlantId>(id - 1)), bus);
+    }
+    return std::make_unique<AssetNode>(MakeAssetNodeParams(sc, start, id), bus);
   };
   nodes.push_back(make(kGridNodeId));
   nodes.push_back(make(kHppcNodeId));

@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   spec.make_node = [&](const hpp::Scenario& sc, const hpp::OperatingPoint& op, hpp::Bus& bus)
       -> std::unique_ptr<hpp::EmulatorNode> {
     const hpp::PlantId id = plant == "WPP" ? hpp::PlantId::kWpp : plant == "SPP" ? hpp::PlantId::kSpp : hpp::PlantId::kEss;
-    return std::make_unique<hpp::PlantNode>(sc, op, id, bus);
+    return std::make_unique<hpp::PlantNode>(hpp::MakePlantNodeParams(sc, op, id), bus);
   };
   return hpp::RunNodeMain(argc, argv, spec);
 }

@@ -1,7 +1,9 @@
 #include "plant_node/plant_node.h"
 
 #include "core/control/fcr_droop.h"
-#include "host/controller_config.h"
+#include "core/config/config_node.h"
+#include "core/plant_control/nominal_models.h"
+#include "core/scenario/controller_config.h"
 #include "host/fc_messages.h"
 
 namespace hpp {
@@ -49,40 +51,58 @@ msg::PlantReference InitialPlantReference(const Scenario& sc, const OperatingPoi
   return r;
 }
 
-PlantNode::PlantNode(const Scenario& sc, const OperatingPoint& start, PlantId plant, Bus& bus)
-    : scenario_(sc),
-      plant_(plant),
-      topology_(sc),
-      assets_(sc.AssetsOf(plant)),
-      controller_(PlantControllerParamsFor(sc, plant)),
-      reference_(InitialPlantReference(sc, start, plant)),
+PlantNodeParams MakePlantNodeParams(const Scenario& sc, const OperatingPoint& start, PlantId plant) {
+  PlantNodeParams p{Topology(sc)};
+  p.plant = plant;
+  p.assets = sc.AssetsOf(plant);
+  if (p.assets.empty()) throw ConfigError(std::string("plants.") + PlantName(plant) + ": the plant has no assets");
+  p.controller = PlantControllerParamsFor(sc, plant);
+  try {
+    p.controller.Validate();
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string("plants.") + PlantName(plant) + ": " + e.what());
+  }
+  p.assets_run_fc = FcInAssets(sc);
+  p.asset_fc.f_nominal_hz = sc.grid.power_system.f_nominal_hz;
+  p.asset_fc.ffr_rearm_s = sc.fc.ffr_rearm_s;
+  p.asset_fc.fcr_full_activation_hz = sc.fc.fcr_full_activation_hz;
+  p.estimator.period_s = sc.timing.plant_period.seconds();
+  p.estimator.asset_model = ReducedAssetModel(AssetKindOf(plant));
+  p.initial_reference = InitialPlantReference(sc, start, plant);
+  for (const AssetInfo& a : p.assets) {
+    const AssetOperatingPoint& op = start.asset(a.id);
+    p.capability.push_back({op.p_available_mw, -op.p_min_mw});
+    p.y0_mw += op.p_setpoint_mw;
+  }
+  return p;
+}
+
+PlantNode::PlantNode(PlantNodeParams params, Bus& bus)
+    : p_(std::move(params)),
+      controller_(p_.controller),
+      reference_(p_.initial_reference),
+      f_poc_hz_(p_.asset_fc.f_nominal_hz),
+      capability_(p_.capability),
       measurement_out_(bus.CreateWriter<msg::PlantMeasurement>(kTopicPlantMeasurement,
-                                                               Peers(topology_.readers_of_plant_measurement()))),
-      diagnostics_out_(bus.CreateWriter<msg::PlantDiagnostics>(kTopicPlantDiagnostics,
-                                                               Diagnostics(topology_.readers_of_plant_diagnostics()))) {
-  if (assets_.empty()) throw std::invalid_argument(std::string("plant ") + PlantName(plant) + " has no assets");
-  for (const AssetInfo& a : assets_) {
-    asset_reference_out_.push_back(bus.CreateWriter<msg::AssetReference>(
-        AssetReferenceTopic(a.id), Peers(topology_.readers_of_asset_reference())));
+                                                               Peers(p_.topology.readers_of_plant_measurement()))),
+      diagnostics_out_(bus.CreateWriter<msg::PlantDiagnostics>(
+          kTopicPlantDiagnostics, Diagnostics(p_.topology.readers_of_plant_diagnostics()))) {
+  const Topology& topo = p_.topology;
+  for (const AssetInfo& a : p_.assets) {
+    asset_reference_out_.push_back(
+        bus.CreateWriter<msg::AssetReference>(AssetReferenceTopic(a.id), Peers(topo.readers_of_asset_reference())));
   }
   meter_in_ = bus.CreateReader<msg::MeterSample>(MeterSampleTopic(id()), "meter->plant", Peers(1));
-  meter_in_->ExpectProducer(id(), topology_.grid_schedule);
-  assets_in_ = bus.CreateReader<msg::AssetMeasurement>(AssetMeasurementTopic(plant), "asset->plant",
-                                                       Peers(static_cast<int>(assets_.size())));
-  reference_in_ = bus.CreateReader<msg::PlantReference>(PlantReferenceTopic(plant), "hppc->plant", Peers(1));
-  reference_in_->ExpectProducer(id(), topology_.ScheduleOf(kHppcNodeId));
+  meter_in_->ExpectProducer(id(), topo.grid_schedule);
+  assets_in_ = bus.CreateReader<msg::AssetMeasurement>(AssetMeasurementTopic(p_.plant), "asset->plant",
+                                                       Peers(static_cast<int>(p_.assets.size())));
+  reference_in_ = bus.CreateReader<msg::PlantReference>(PlantReferenceTopic(p_.plant), "hppc->plant", Peers(1));
+  reference_in_->ExpectProducer(id(), topo.ScheduleOf(kHppcNodeId));
+  for (const AssetInfo& a : p_.assets) assets_in_->ExpectProducer(a.id, topo.AssetReportScheduleOf(a.id));
 
-  double y0 = 0.0;
-  for (const AssetInfo& a : assets_) {
-    assets_in_->ExpectProducer(a.id, topology_.AssetReportScheduleOf(a.id));
-    const AssetOperatingPoint& op = start.asset(a.id);
-    capability_.push_back({op.p_available_mw, -op.p_min_mw});
-    y0 += op.p_setpoint_mw;
-  }
-  dispatch_.resize(assets_.size());
-  held_setpoint_mw_.assign(assets_.size(), 0.0);
-  y_m_mw_ = y0;
-  f_poc_hz_ = sc.grid.power_system.f_nominal_hz;
+  dispatch_.resize(p_.assets.size());
+  held_setpoint_mw_.assign(p_.assets.size(), 0.0);
+  y_m_mw_ = p_.y0_mw;
 
   // The model-based estimator (#2) knows the FC settings the plant sends (never the assets'
   // malfunction flags).
@@ -90,32 +110,25 @@ PlantNode::PlantNode(const Scenario& sc, const OperatingPoint& start, PlantId pl
                        capability_, dispatch_);
   estimator_.emplace(EstimatorParams());
   estimator_->Reset(estimator_state_);
-  controller_.Reset(state_, y0, y0);
+  controller_.Reset(state_, p_.y0_mw, p_.y0_mw);
 }
 
 ModelBasedEstimatorParams PlantNode::EstimatorParams() const {
-  ModelBasedEstimatorParams p;
-  p.period_s = scenario_.timing.plant_period.seconds();
-  p.asset_model = ReducedAssetModel(AssetKindOf(plant_));
-  for (std::size_t i = 0; i < assets_.size(); ++i) p.asset_fc.push_back(SettingsForAsset(i));
+  ModelBasedEstimatorParams p = p_.estimator;
+  for (std::size_t i = 0; i < p_.assets.size(); ++i) p.asset_fc.push_back(SettingsForAsset(i));
   return p;
 }
 
 AssetFcSettings PlantNode::SettingsForAsset(std::size_t i) const {
-  AssetFcSettings s;
-  s.f_nominal_hz = scenario_.grid.power_system.f_nominal_hz;
-  s.p_rated_mw = assets_[i].rated_mw;
-  s.ffr_rearm_s = scenario_.fc.ffr_rearm_s;
-  s.fcr_full_activation_hz = scenario_.fc.fcr_full_activation_hz;
-  s.reserve_up = dispatch_[i].reserve_up;
-  s.reserve_down = dispatch_[i].reserve_down;
+  AssetFcSettings s = p_.asset_fc;
+  s.p_rated_mw = p_.assets[i].rated_mw;
+  if (p_.assets_run_fc) {
+    s.reserve_up = dispatch_[i].reserve_up;
+    s.reserve_down = dispatch_[i].reserve_down;
+  }
   s.t_ffr = FromMsg(reference_.t_ffr());
   s.ffr_deadband_hz = reference_.db_ffr_hz();
   s.fcr_deadband_hz = reference_.db_fcr_hz();
-  if (scenario_.hpp.architecture == Architecture::kCentralized) {
-    s.reserve_up = {};
-    s.reserve_down = {};
-  }
   return s;
 }
 
@@ -135,8 +148,8 @@ void PlantNode::Tick(SimTime t) {
     f_poc_hz_ = m->f_hz();
   }
   const auto& measurements = assets_in_->Take(t);
-  for (std::size_t i = 0; i < assets_.size(); ++i) {
-    if (const auto* a = LatestOf(measurements, assets_[i].id)) {
+  for (std::size_t i = 0; i < p_.assets.size(); ++i) {
+    if (const auto* a = LatestOf(measurements, p_.assets[i].id)) {
       capability_[i] = {a->p_available_mw(), -a->p_min_mw()};
       held_setpoint_mw_[i] = a->p_setpoint_mw();
     }
@@ -157,7 +170,7 @@ void PlantNode::Tick(SimTime t) {
   }
 
   // 2. Controller.
-  const double dt_s = topology_.plant_schedule.period.seconds();
+  const double dt_s = p_.topology.plant_schedule.period.seconds();
   const ModelBasedEstimate est = estimator_->Step(estimator_state_, f_poc_hz_, dt_s);
   PlantControllerInput in;
   in.p_ref_mw = reference_.p_ref_mw();
@@ -173,21 +186,21 @@ void PlantNode::Tick(SimTime t) {
   // 3. Dispatch to the assets.
   DispatchProportional(out.u_mw, FromMsg(reference_.reserve_up()), FromMsg(reference_.reserve_down()),
                        capability_, dispatch_);
-  const double f_n = scenario_.grid.power_system.f_nominal_hz;
-  for (std::size_t i = 0; i < assets_.size(); ++i) {
+  const double f_n = p_.asset_fc.f_nominal_hz;
+  const bool fc = p_.assets_run_fc;
+  for (std::size_t i = 0; i < p_.assets.size(); ++i) {
     const AssetDispatch& d = dispatch_[i];
     msg::AssetReference r;
-    r.id(assets_[i].id);
+    r.id(p_.assets[i].id);
     r.p_ref_mw(d.p_setpoint_mw);
-    const bool central = scenario_.hpp.architecture == Architecture::kCentralized;
-    r.reserve_up(ToMsg(central ? Reserve{} : d.reserve_up));
-    r.reserve_down(ToMsg(central ? Reserve{} : d.reserve_down));
+    r.reserve_up(ToMsg(fc ? d.reserve_up : Reserve{}));
+    r.reserve_down(ToMsg(fc ? d.reserve_down : Reserve{}));
     r.t_ffr(reference_.t_ffr());
     r.db_ffr_hz(reference_.db_ffr_hz());
     r.db_fcr_hz(reference_.db_fcr_hz());
-    r.r_fcr_pu(!central && d.reserve_up.fcr_mw > 0.0
-                   ? FcrDroop::DroopForFullActivation(f_n, reference_.db_fcr_hz(), assets_[i].rated_mw,
-                                                      d.reserve_up.fcr_mw, scenario_.fc.fcr_full_activation_hz)
+    r.r_fcr_pu(fc && d.reserve_up.fcr_mw > 0.0
+                   ? FcrDroop::DroopForFullActivation(f_n, reference_.db_fcr_hz(), p_.assets[i].rated_mw,
+                                                      d.reserve_up.fcr_mw, p_.asset_fc.fcr_full_activation_hz)
                    : 0.0);
     asset_reference_out_[i].Write(r, t);
   }

@@ -13,6 +13,10 @@
 //      fc.fcr_full_activation_hz;
 //   4. report to the HPPC (plant->hppc) and publish its diagnostics for the recorder.
 // Without new HPPC references it holds the last ones.
+//
+// Lifecycle: MakePlantNodeParams reads and checks everything the node needs from the scenario
+// (configure; ConfigError on bad input); the constructor creates the endpoints and the initial
+// state (activate); Tick reads only the params, the node's state and its inputs.
 
 #include <memory>
 #include <optional>
@@ -30,13 +34,36 @@
 
 namespace hpp {
 
+// Everything a plant node takes from the scenario and the operating point, resolved once.
+struct PlantNodeParams {
+  explicit PlantNodeParams(Topology t) : topology(std::move(t)) {}
+
+  Topology topology;
+  PlantId plant = PlantId::kWpp;
+  std::vector<AssetInfo> assets;      // at least one
+  PlantControllerParams controller;   // strategy for the architecture (controller_config.h)
+  // Distributed: the assets run FFR/FCR, and their references carry the reserves and an FCR
+  // droop. Centralized: neither (the HPPC's FC acts through the reference's offset).
+  bool assets_run_fc = true;
+  // The FC constants of the assets (f_n, FFR re-arm, FCR full activation) the references and
+  // the model-based estimator use; p_rated, reserves, timing and deadbands are set per asset.
+  AssetFcSettings asset_fc;
+  ModelBasedEstimatorParams estimator;  // period and asset model; asset_fc filled per dispatch
+  msg::PlantReference initial_reference;  // InitialPlantReference
+  std::vector<PowerCapability> capability;  // per asset at t = 0
+  double y0_mw = 0.0;                       // Σ asset setpoints at t = 0
+};
+
+// Throws ConfigError for a plant without assets or controller parameters its blocks refuse.
+PlantNodeParams MakePlantNodeParams(const Scenario& scenario, const OperatingPoint& start, PlantId plant);
+
 class PlantNode final : public EmulatorNode {
  public:
-  PlantNode(const Scenario& scenario, const OperatingPoint& start, PlantId plant, Bus& bus);
+  PlantNode(PlantNodeParams params, Bus& bus);
 
-  std::string name() const override { return PlantName(plant_); }
-  std::uint32_t id() const override { return PlantEntityId(plant_); }
-  NodeSchedule schedule() const override { return topology_.plant_schedule; }
+  std::string name() const override { return PlantName(p_.plant); }
+  std::uint32_t id() const override { return PlantEntityId(p_.plant); }
+  NodeSchedule schedule() const override { return p_.topology.plant_schedule; }
   std::vector<const ReaderBase*> gated_inputs() const override;
   void Tick(SimTime t) override;
   // Restarted plant controller: at its first tick it starts bumplessly from what it measures
@@ -49,17 +76,14 @@ class PlantNode final : public EmulatorNode {
   ModelBasedEstimatorParams EstimatorParams() const;
   AssetFcSettings SettingsForAsset(std::size_t i) const;
 
-  const Scenario& scenario_;
-  PlantId plant_;
-  Topology topology_;
-  std::vector<AssetInfo> assets_;
+  const PlantNodeParams p_;
   PlantController controller_;
   PlantControllerState state_;
   std::optional<ModelBasedEstimator> estimator_;  // built once the first dispatch is known
   ModelBasedEstimatorState estimator_state_;
   msg::PlantReference reference_;                 // latest from the HPPC
   double y_m_mw_ = 0.0;
-  double f_poc_hz_ = 50.0;
+  double f_poc_hz_;
   std::vector<PowerCapability> capability_;
   std::vector<double> held_setpoint_mw_;  // per asset, as its measurement reports
   bool rejoin_pending_ = false;

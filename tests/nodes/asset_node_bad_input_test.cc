@@ -20,7 +20,7 @@ TEST(AssetNodeBadInput, NanSetpointsAndFrequenciesAreRejectedAndTheLastValidValu
   auto ref_out = bus.CreateWriter<msg::AssetReference>(AssetReferenceTopic(3001));
   auto f_out = bus.CreateWriter<msg::GridFrequency>(kTopicGridFrequency);
   auto meas_in = bus.CreateReader<msg::AssetMeasurement>(AssetMeasurementTopic(PlantId::kEss), "recorder");
-  AssetNode dut(sc, op, 3001, bus);
+  AssetNode dut(MakeAssetNodeParams(sc, op, 3001), bus);
   const AssetOperatingPoint& a = op.asset(3001);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();

@@ -20,7 +20,7 @@ TEST(AssetNodeTest, FollowsReferenceAndAnswersFrequency) {
   auto f_out = bus.CreateWriter<msg::GridFrequency>(kTopicGridFrequency);
   auto meas_in = bus.CreateReader<msg::AssetMeasurement>(AssetMeasurementTopic(PlantId::kEss), "asset->plant");
   auto diag_in = bus.CreateReader<msg::AssetDiagnostics>(kTopicAssetDiagnostics, "recorder");
-  AssetNode dut(sc, op, 3001, bus);
+  AssetNode dut(MakeAssetNodeParams(sc, op, 3001), bus);
   const AssetOperatingPoint& a = op.asset(3001);
   double f_hz = 50.0;
   double p_last = 0.0, p_d_last = 0.0;

@@ -42,7 +42,7 @@ struct AssetRig {
         f_out(bus.CreateWriter<msg::GridFrequency>(kTopicGridFrequency)),
         meas_in(bus, "asset->plant"),
         diag_in(bus.CreateReader<msg::AssetDiagnostics>(kTopicAssetDiagnostics, "recorder")) {
-    for (const auto& a : sc.Assets()) nodes.push_back(std::make_unique<AssetNode>(sc, op, a.id, bus));
+    for (const auto& a : sc.Assets()) nodes.push_back(std::make_unique<AssetNode>(MakeAssetNodeParams(sc, op, a.id), bus));
   }
   // One 20 ms tick at t.
   void Tick(SimTime t, double f_hz, double offset_mw = 0.0) {

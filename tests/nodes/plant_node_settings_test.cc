@@ -41,7 +41,7 @@ std::map<std::int64_t, double> EstimateOf(const TimingRun& run) {
   auto ref_out = bus.CreateWriter<msg::PlantReference>(PlantReferenceTopic(plant));
   auto meter_out = bus.CreateWriter<msg::MeterSample>(MeterSampleTopic(PlantEntityId(plant)));
   auto diag_in = bus.CreateReader<msg::PlantDiagnostics>(kTopicPlantDiagnostics, "recorder");
-  PlantNode dut(sc, op, plant, bus);
+  PlantNode dut(MakePlantNodeParams(sc, op, plant), bus);
   const msg::PlantReference base = InitialPlantReference(sc, op, plant);
   EXPECT_GT(base.reserve_up().ffr_mw(), 0.0);  // the ESS holds the FFR reserve (else nothing to see)
   std::map<std::int64_t, double> y;

@@ -1,6 +1,12 @@
-#include "host/controller_config.h"
+#include "core/scenario/controller_config.h"
+
+#include <string>
+
+#include "core/config/config_node.h"
 
 namespace hpp {
+
+bool FcInAssets(const Scenario& sc) { return sc.hpp.architecture == Architecture::kDistributed; }
 
 TransferFunction PlantNominalModel(const Scenario& sc, PlantId plant) {
   NominalAssetParams nominal;
@@ -14,7 +20,8 @@ PlantControllerParams PlantControllerParamsFor(const Scenario& sc, PlantId plant
   const PlantSpec& ps = sc.plant(plant);
   PlantControllerParams p;
   p.period_s = sc.timing.plant_period.seconds();
-  p.strategy = sc.hpp.architecture == Architecture::kCentralized ? CompensationStrategy::kNone : ps.strategy;
+  // Centralized: the HPPC's FC offsets arrive in the reference; there is no asset FC to compensate.
+  p.strategy = FcInAssets(sc) ? ps.strategy : CompensationStrategy::kNone;
   p.nominal_model = PlantNominalModel(sc, plant);
   if (ps.pi.kp) {
     p.auto_tune = false;
@@ -27,7 +34,7 @@ PlantControllerParams PlantControllerParamsFor(const Scenario& sc, PlantId plant
     t.phase_margin_deg = ps.pi.phase_margin_deg;
     t.definition = BandwidthDefinition::kCrossover;
     const PiTuningResult r = TunePi(p.nominal_model, t);
-    if (!r.feasible) throw std::invalid_argument(std::string("plants.") + PlantName(plant) + ".pi: " + r.message);
+    if (!r.feasible) throw ConfigError(std::string("plants.") + PlantName(plant) + ".pi: " + r.message);
     p.auto_tune = false;
     p.kp = r.kp;
     p.ki = r.ki;
@@ -61,7 +68,7 @@ HppControllerParams HppControllerParamsFor(const Scenario& sc) {
   p.frob_method = sc.hpp.frob.method;
   p.dispatch = sc.hpp.dispatch;
   p.frr_full_activation_s = sc.hpp.frr_full_activation_s;
-  p.centralized = sc.hpp.architecture == Architecture::kCentralized;
+  p.centralized = !FcInAssets(sc);
   AssetFcSettings& fc = p.centralized_fc;
   fc.f_nominal_hz = sc.grid.power_system.f_nominal_hz;
   fc.p_rated_mw = sc.hpp.rating_mw;
@@ -72,6 +79,26 @@ HppControllerParams HppControllerParamsFor(const Scenario& sc) {
   fc.t_ffr = sc.fc.ffr_timing();
   fc.ffr_deadband_hz = sc.fc.ffr_deadband_hz;
   fc.fcr_deadband_hz = sc.fc.fcr_deadband_hz;
+  return p;
+}
+
+AssetControllerParams AssetControllerParamsFor(const Scenario& sc, const AssetOperatingPoint& op) {
+  AssetControllerParams p = sc.plant(op.info.plant).assets.controller;
+  p.fc.f_nominal_hz = sc.grid.power_system.f_nominal_hz;
+  p.fc.p_rated_mw = op.info.rated_mw;
+  p.fc.ffr_rearm_s = sc.fc.ffr_rearm_s;
+  p.fc.fcr_full_activation_hz = sc.fc.fcr_full_activation_hz;
+  // Centralized: FFR and FCR live in the HPPC, the assets only follow setpoints.
+  if (FcInAssets(sc)) {
+    p.fc.reserve_up = {op.reserve_up.ffr_mw, op.reserve_up.fcr_mw, op.reserve_up.frr_mw};
+    p.fc.reserve_down = {op.reserve_down.ffr_mw, op.reserve_down.fcr_mw, op.reserve_down.frr_mw};
+  } else {
+    p.fc.reserve_up = {};
+    p.fc.reserve_down = {};
+  }
+  p.fc.t_ffr = sc.fc.ffr_timing();
+  p.fc.ffr_deadband_hz = sc.fc.ffr_deadband_hz;
+  p.fc.fcr_deadband_hz = sc.fc.fcr_deadband_hz;
   return p;
 }
 
