@@ -178,7 +178,7 @@ std::map<std::uint32_t, std::vector<msg::MeterSample>> MeterSeries(const Scenari
   InProcessBus bus(MakeBusConfig(sc));
   std::vector<std::shared_ptr<Reader<msg::MeterSample>>> ins;
   for (std::uint32_t id : {kHppId, 1u, 2u, 3u}) ins.push_back(bus.CreateReader<msg::MeterSample>(MeterSampleTopic(id), "meter->hppc"));
-  GridNode dut(sc, op, bus);
+  GridNode dut(MakeGridNodeParams(sc, op), bus);
   std::map<std::uint32_t, std::vector<msg::MeterSample>> out;
   for (int k = 0; k < ticks; ++k) {
     const SimTime t = Ms(20 * k);
@@ -304,7 +304,7 @@ TEST(NodeFaultsTest, PlantHoldsTheLastHppcReferenceDuringAnOutage) {
   InProcessBus bus(MakeBusConfig(sc));
   auto ref_out = bus.CreateWriter<msg::PlantReference>(PlantReferenceTopic(PlantId::kEss));
   auto diag_in = bus.CreateReader<msg::PlantDiagnostics>(kTopicPlantDiagnostics, "recorder");
-  PlantNode dut(sc, op, PlantId::kEss, bus);
+  PlantNode dut(MakePlantNodeParams(sc, op, PlantId::kEss), bus);
   const msg::PlantReference base = InitialPlantReference(sc, op, PlantId::kEss);
   std::map<std::int64_t, double> p_ref_at;  // tick ms -> reference the controller used
   for (int k = 0; k < 50; ++k) {  // 5 s at 100 ms
