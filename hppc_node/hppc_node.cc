@@ -16,6 +16,10 @@ HppcNodeParams MakeHppcNodeParams(const Scenario& sc, const OperatingPoint& star
   } catch (const std::invalid_argument& e) {
     throw ConfigError(std::string("hpp: ") + e.what());
   }
+  if (p.controller.auto_tune) {  // the controller tunes again, the same way; here it fails as configuration
+    const PiTuningResult r = TunedHppGains(p.controller.plant_models[static_cast<std::size_t>(PlantId::kEss)], p.controller.tuning_targets);
+    if (!r.feasible) throw ConfigError("hpp.pi: no feasible PI gains for the targets: " + r.message);
+  }
   p.f_nominal_hz = sc.grid.power_system.f_nominal_hz;
   p.p_ref_mw = sc.hpp.p_ref_mw;
   p.request_up = sc.hpp.reserve_up;

@@ -67,7 +67,7 @@ struct HppcNodeParams {
   std::array<std::pair<Reserve, Reserve>, kPlantCount> reserves_start{};  // (up, down) per plant
 };
 
-// Throws ConfigError for controller parameters its blocks refuse.
+// Throws ConfigError for controller parameters its blocks refuse or PI targets (hpp.pi) no gains meet.
 HppcNodeParams MakeHppcNodeParams(const Scenario& scenario, const OperatingPoint& start);
 
 class HppcNode final : public EmulatorNode {

@@ -132,6 +132,27 @@ AssetFcSettings PlantNode::SettingsForAsset(std::size_t i) const {
   return s;
 }
 
+void PlantNode::SendAssetReferences(SimTime t) {
+  const double f_n = p_.asset_fc.f_nominal_hz;
+  const bool fc = p_.assets_run_fc;
+  for (std::size_t i = 0; i < p_.assets.size(); ++i) {
+    const AssetDispatch& d = dispatch_[i];
+    msg::AssetReference r;
+    r.id(p_.assets[i].id);
+    r.p_ref_mw(d.p_setpoint_mw);
+    r.reserve_up(ToMsg(fc ? d.reserve_up : Reserve{}));
+    r.reserve_down(ToMsg(fc ? d.reserve_down : Reserve{}));
+    r.t_ffr(reference_.t_ffr());
+    r.db_ffr_hz(reference_.db_ffr_hz());
+    r.db_fcr_hz(reference_.db_fcr_hz());
+    r.r_fcr_pu(fc && d.reserve_up.fcr_mw > 0.0
+                   ? FcrDroop::DroopForFullActivation(f_n, reference_.db_fcr_hz(), p_.assets[i].rated_mw,
+                                                      d.reserve_up.fcr_mw, p_.asset_fc.fcr_full_activation_hz)
+                   : 0.0);
+    asset_reference_out_[i].Write(r, t);
+  }
+}
+
 void PlantNode::PrepareRejoin(SimTime join_at) {
   (void)join_at;
   rejoin_pending_ = true;
@@ -186,24 +207,7 @@ void PlantNode::Tick(SimTime t) {
   // 3. Dispatch to the assets.
   DispatchProportional(out.u_mw, FromMsg(reference_.reserve_up()), FromMsg(reference_.reserve_down()),
                        capability_, dispatch_);
-  const double f_n = p_.asset_fc.f_nominal_hz;
-  const bool fc = p_.assets_run_fc;
-  for (std::size_t i = 0; i < p_.assets.size(); ++i) {
-    const AssetDispatch& d = dispatch_[i];
-    msg::AssetReference r;
-    r.id(p_.assets[i].id);
-    r.p_ref_mw(d.p_setpoint_mw);
-    r.reserve_up(ToMsg(fc ? d.reserve_up : Reserve{}));
-    r.reserve_down(ToMsg(fc ? d.reserve_down : Reserve{}));
-    r.t_ffr(reference_.t_ffr());
-    r.db_ffr_hz(reference_.db_ffr_hz());
-    r.db_fcr_hz(reference_.db_fcr_hz());
-    r.r_fcr_pu(fc && d.reserve_up.fcr_mw > 0.0
-                   ? FcrDroop::DroopForFullActivation(f_n, reference_.db_fcr_hz(), p_.assets[i].rated_mw,
-                                                      d.reserve_up.fcr_mw, p_.asset_fc.fcr_full_activation_hz)
-                   : 0.0);
-    asset_reference_out_[i].Write(r, t);
-  }
+  SendAssetReferences(t);
   if (settings_changed) {
     // New FC settings reach the model-based estimator too (restart its FFR shots unarmed-safe).
     estimator_.emplace(EstimatorParams());

@@ -75,6 +75,8 @@ class PlantNode final : public EmulatorNode {
  private:
   ModelBasedEstimatorParams EstimatorParams() const;
   AssetFcSettings SettingsForAsset(std::size_t i) const;
+  // Each asset's reference from dispatch_ and reference_ (paper eqs. 4-6), written at t.
+  void SendAssetReferences(SimTime t);
 
   const PlantNodeParams p_;
   PlantController controller_;

@@ -154,6 +154,19 @@ TEST(NodeParams, BadValuesAreConfigErrorsNamingTheNodeAndTheField) {
                 HasSubstr("plants.ESS: PlantControllerParams: kp must be >= 0, got -1"));
   }
   {
+    // A crossover far beyond what a PI with 150° phase margin reaches on the plant's lags.
+    Scenario sc = Small();
+    sc.plant(PlantId::kEss).pi.crossover_hz = 50.0;
+    EXPECT_THAT(ConfigErrorOf([&] { MakePlantNodeParams(sc, InitialOperatingPoint(sc), PlantId::kEss); }),
+                HasSubstr("plants.ESS.pi: "));
+  }
+  {
+    Scenario sc = Small();
+    sc.hpp.pi.crossover_hz = 50.0;
+    EXPECT_THAT(ConfigErrorOf([&] { MakeHppcNodeParams(sc, InitialOperatingPoint(sc)); }),
+                HasSubstr("hpp.pi: no feasible PI gains for the targets: "));
+  }
+  {
     Scenario sc = Small();
     sc.hpp.frr_full_activation_s = 0.0;
     EXPECT_THAT(ConfigErrorOf([&] { MakeHppcNodeParams(sc, InitialOperatingPoint(sc)); }),
