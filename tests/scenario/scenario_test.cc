@@ -75,17 +75,34 @@ TEST(ScenarioTest, OverridesApplyAndReachTheStruct) {
   EXPECT_THAT(dut.resolved_yaml, HasSubstr("count: 5"));
 }
 
-TEST(ScenarioTest, SupervisionIsReadAndOnCrashIsLockstepOnly) {
+TEST(ScenarioTest, SupervisionIsReadInBothModes) {
   const Scenario sc = ParseScenario(kMinimal + "supervision: {restart: on_crash, restart_delay_s: 2.5, max_restarts: 2}\n", "s.yaml");
   EXPECT_EQ(sc.supervision.restart, SupervisionSpec::Restart::kOnCrash);
   EXPECT_DOUBLE_EQ(sc.supervision.restart_delay_s, 2.5);
   EXPECT_EQ(sc.supervision.max_restarts, 2);
   EXPECT_EQ(ParseScenario(kMinimal, "s.yaml").supervision.restart, SupervisionSpec::Restart::kNever);
-  EXPECT_THAT(ErrorOf(kMinimal + "time: {mode: realtime}\nsupervision: {restart: on_crash}\n"),
-              HasSubstr("supervision.restart: on_crash restarts run in lockstep mode only"));
+  const Scenario rt = ParseScenario(kMinimal + "time: {mode: realtime}\nsupervision: {restart: on_crash, restart_backoff: 2}\n", "s.yaml");
+  EXPECT_EQ(rt.supervision.restart, SupervisionSpec::Restart::kOnCrash);
+  EXPECT_DOUBLE_EQ(rt.supervision.restart_backoff, 2.0);
+  EXPECT_THAT(ErrorOf(kMinimal + "supervision: {restart_backoff: 0.5}\n"), HasSubstr("supervision.restart_backoff"));
   EXPECT_THAT(ErrorOf(kMinimal + "supervision: {restart: always}\n"), HasSubstr("supervision.restart"));
   EXPECT_THAT(ErrorOf(kMinimal + "supervision: {restart_delay_s: 0}\n"), HasSubstr("supervision.restart_delay_s"));
   EXPECT_THAT(ErrorOf(kMinimal + "supervision: {max_restarts: 0}\n"), HasSubstr("supervision.max_restarts"));
+}
+
+// Restart n (0-based) of a node comes restart_delay_s x restart_backoff^n after its death,
+// rounded up to the base step.
+TEST(ScenarioTest, RestartTimesGrowByTheBackoffFactor) {
+  SupervisionSpec sv;
+  sv.restart_delay_s = 1.0;
+  sv.restart_backoff = 2.0;
+  const SimTime died = SimTime::FromMilliseconds(10'420);
+  EXPECT_EQ(sv.RestartAt(died, 0, kDefaultBaseStep), SimTime::FromMilliseconds(11'420));
+  EXPECT_EQ(sv.RestartAt(died, 1, kDefaultBaseStep), SimTime::FromMilliseconds(12'420));
+  EXPECT_EQ(sv.RestartAt(died, 3, kDefaultBaseStep), SimTime::FromMilliseconds(18'420));
+  sv.restart_delay_s = 0.0333;  // 33.3 ms: the next 10 ms step
+  sv.restart_backoff = 1.0;
+  EXPECT_EQ(sv.RestartAt(died, 2, kDefaultBaseStep), SimTime::FromMilliseconds(10'460));
 }
 
 TEST(ScenarioTest, TypoedKeyIsRefusedWithLineAndHint) {
