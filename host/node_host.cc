@@ -162,144 +162,150 @@ LifeResult RunLockstepLife(LockstepNode& ticked, const EmulatorNode& node, Bus& 
   return out;
 }
 
-int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNode& node, const std::string& stats_out,
-              const Topology& topo, const ProcessOutage* rejoin, ShardWriter* shard) {
-  const LifecycleTimeouts& lt = kLifecycleTimeouts;
-  ShardedTicks ticked(node, bus, shard);
-  // Rejoin announcements travel member to member: only scenarios with restarts pay for it.
-  LifecycleMember member(bus, node.id(), node.name(), topo.faults.has_restarts());
-  std::optional<LifecycleMaster> master;
-  if (spec.lifecycle_master) master.emplace(bus, node.id());
+// How a process life's ticks ended: `rc` is the exit code so far (0: the run end reached);
+// `leave_now`: return `rc` at once, without statistics or DONE (a scenario kill: kKilled; a
+// failed rejoin or start: 3).
+struct TickOutcome {
+  int rc = 0;
+  bool leave_now = false;
+};
 
+// Discovery and the start handshake: the run end from START (the master sends it), or the
+// scenario's for a restarted lockstep process (START is long gone). `leave_now` when the run
+// cannot start.
+TickOutcome JoinRun(const Scenario& sc, Bus& bus, const EmulatorNode& node, LifecycleMember& member,
+                    LifecycleMaster* master, const Topology& topo, const ProcessOutage* rejoin, SimTime& end) {
+  const LifecycleTimeouts& lt = kLifecycleTimeouts;
   const std::size_t nodes = topo.node_ids.size();
   const milliseconds discovery_wait = lt.DiscoveryWait(nodes);
-  // In real time nothing waits for a restarted process, and a peer that died unplanned (not in
-  // this scenario's schedule) never matches: a bounded wait, then on.
+  // Peers dead right now never match (and in real time nothing waits for a restarted process,
+  // while a peer that died unplanned, not in this scenario's schedule, never matches): wait a
+  // bounded time for the rest; in lockstep the rejoin announcement then proves the data path.
   if (rejoin && (topo.faults.OthersDeadAt(node.id(), *rejoin->restart_at) || sc.timing.mode == TimeModeSpec::kRealTime)) {
-    // Peers dead right now never match: wait a bounded time for the rest; the rejoin
-    // announcement below then proves the data path.
     if (!bus.WaitForMatched(lt.dead_peer_match_wait)) {
       spdlog::warn("{}: rejoining with the endpoints of dead peers unmatched ({} s)", node.name(),
                    lt.dead_peer_match_wait.count() / 1000);
     }
   } else if (!bus.WaitForMatched(discovery_wait)) {
-    if (StopRequested()) return 128 + StopSignal();
+    if (StopRequested()) return {128 + StopSignal(), true};
     spdlog::error("{}: discovery incomplete after {} s (some peer processes are missing)", node.name(),
                   discovery_wait.count() / 1000);
-    return 3;
+    return {3, true};
   }
-  SimTime end = sc.timing.duration;
-  if (master) {
-    if (!master->WaitForReady(topo.node_ids, lt.ReadyWait(nodes))) return 3;
+  end = sc.timing.duration;
+  if (master != nullptr) {
+    if (!master->WaitForReady(topo.node_ids, lt.ReadyWait(nodes))) return {3, true};
     master->Start(end);
-  } else if (!rejoin) {
-    member.AnnounceReady();
-    const auto run_end = member.WaitForStart(lt.StartWait(nodes));
-    if (!run_end) return 3;
-    end = *run_end;
-  } else if (sc.timing.mode == TimeModeSpec::kRealTime) {
+  } else if (!rejoin || sc.timing.mode == TimeModeSpec::kRealTime) {
     // A restarted process in real time reads the START it missed (the lifecycle topic is
     // transient-local): the run end, and the wall time of tick 0 that its ticks keep pace with.
+    if (!rejoin) member.AnnounceReady();
     const auto run_end = member.WaitForStart(lt.StartWait(nodes));
-    if (!run_end) return 3;
+    if (!run_end) return {3, true};
     end = *run_end;
-    spdlog::info("{}: restarted at {}, rejoins at tick {} (real time)", node.name(), rejoin->restart_at->ToString(),
-                 rejoin->back_at().ToString());
-  } else {
-    // A restarted process does not wait for START (long gone): the run end is the scenario's.
+  }
+  if (rejoin) {
     spdlog::info("{}: restarted at {}, rejoins at tick {}", node.name(), rejoin->restart_at->ToString(),
                  rejoin->back_at().ToString());
   }
   spdlog::info("{}: started, run end {}", node.name(), end.ToString());
-  bus.SetRunEnd(end);  // lockstep readers reject samples stamped at or after the end
-  NodeRunStats run_stats;
-  run_stats.node = node.name();
-  run_stats.id = node.id();
-  run_stats.discovery_restarts = bus.discovery_restarts();
+  return {};
+}
 
-  int rc = 0;
-  if (sc.timing.mode == TimeModeSpec::kLockstep) {
-    LockstepGate gate(bus.signal(), milliseconds(static_cast<std::int64_t>(sc.timing.grace_s * 1000)));
-    for (const ReaderBase* r : node.gated_inputs()) gate.Watch(*r);
-    const auto wall0 = std::chrono::steady_clock::now();
-    const LifeResult life = RunLockstepLife(ticked, node, bus, member, gate, topo, rejoin, end);
-    if (life.exit) return *life.exit;
-    const LockstepRunResult& result = life.run;
-    if (result.stopped) {
-      run_stats.stopped_by_signal = StopSignal();
-      spdlog::warn("{}: stopped by signal {} after {} ticks", node.name(), StopSignal(), result.ticks);
-    }
-    spdlog::info("{}: {} ticks in {:.3f} s wall, {} blocking waits", node.name(), result.ticks,
-                 std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(),
-                 gate.blocking_waits());
-    run_stats.mode = "lockstep";
-    run_stats.ticks = result.ticks;
-    run_stats.blocking_waits = gate.blocking_waits();
-    if (result.stopped) {
-      rc = 128 + StopSignal();
-    } else if (result.failure) {
-      spdlog::error("{}: stopped at a missing input: {}", node.name(), result.failure->ToString());
-      rc = 3;
-    }
-  } else {
-    // Real time: this process life runs from its first tick (a restarted process: its rejoin
-    // tick, on the clock of the run's START) to its next scenario kill or the run end.
-    const FaultSchedule::Life life = topo.faults.LifeOf(node.id(), rejoin);
-    const SimTime stop = std::min(end, life.until);
-    auto origin = std::chrono::steady_clock::now();
-    if (rejoin) {
-      const std::int64_t since_start_ns = WallNowNs() - member.start_wall_ns().value_or(WallNowNs());
-      origin -= std::chrono::nanoseconds(since_start_ns);
-      const double late_s = 1e-9 * static_cast<double>(since_start_ns) * sc.timing.speed - life.from.seconds();
-      if (late_s > 0) {
-        spdlog::warn("{}: rejoin tick {} passed {:.3f} s (sim) before this process was ready: its ticks catch up",
-                     node.name(), life.from.ToString(), late_s);
-      }
-    }
-    const PeriodicLoop loop({node.schedule().period, sc.timing.speed});
-    const PeriodicLoopStats stats = loop.Run(life.from, stop, origin, [&](SimTime t) {
-      ticked.Tick(t);
-      return !StopRequested();
-    });
-    if (!StopRequested() && stop < end) {
-      spdlog::warn("{}: dead from {} (scenario kill)", node.name(), stop.ToString());
-      if (!bus.WaitForAcknowledgments(lt.ack_wait)) {
-        spdlog::warn("{}: not every sample was acknowledged before the kill", node.name());
-      }
-      return kKilled;
-    }
-    if (StopRequested()) {
-      run_stats.stopped_by_signal = StopSignal();
-      rc = 128 + StopSignal();
-      spdlog::warn("{}: stopped by signal {} after {} ticks", node.name(), StopSignal(), stats.ticks);
-    }
-    spdlog::info("{}: real time: {} ticks, {} overruns, worst start lateness {:.3f} ms", node.name(),
-                 stats.ticks, stats.overruns, static_cast<double>(stats.max_start_late_ns) * 1e-6);
-    run_stats.mode = "realtime";
-    run_stats.ticks = stats.ticks;
-    run_stats.overruns = stats.overruns;
-    run_stats.max_start_late_ns = stats.max_start_late_ns;
+// Lockstep: the ticks of this process life (RunLockstepLife), into run_stats.
+TickOutcome TickLockstep(const Scenario& sc, LockstepNode& ticked, const EmulatorNode& node, Bus& bus,
+                         LifecycleMember& member, const Topology& topo, const ProcessOutage* rejoin, SimTime end,
+                         NodeRunStats& run_stats) {
+  LockstepGate gate(bus.signal(), milliseconds(static_cast<std::int64_t>(sc.timing.grace_s * 1000)));
+  for (const ReaderBase* r : node.gated_inputs()) gate.Watch(*r);
+  const auto wall0 = std::chrono::steady_clock::now();
+  const LifeResult life = RunLockstepLife(ticked, node, bus, member, gate, topo, rejoin, end);
+  if (life.exit) return {*life.exit, true};
+  const LockstepRunResult& result = life.run;
+  if (result.stopped) {
+    run_stats.stopped_by_signal = StopSignal();
+    spdlog::warn("{}: stopped by signal {} after {} ticks", node.name(), StopSignal(), result.ticks);
   }
-  node.Finish();
-  if (!stats_out.empty()) {
-    run_stats.bus = bus.Stats();
-    run_stats.kind = spec.executable;
-    rusage usage{};
-    if (getrusage(RUSAGE_SELF, &usage) == 0) {
-      const auto secs = [](const timeval& tv) { return static_cast<double>(tv.tv_sec) + 1e-6 * static_cast<double>(tv.tv_usec); };
-      run_stats.cpu_s = secs(usage.ru_utime) + secs(usage.ru_stime);
-      run_stats.max_rss_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;
-    }
-    WriteStatsFile(stats_out, run_stats);
+  spdlog::info("{}: {} ticks in {:.3f} s wall, {} blocking waits", node.name(), result.ticks,
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(), gate.blocking_waits());
+  run_stats.mode = "lockstep";
+  run_stats.ticks = result.ticks;
+  run_stats.blocking_waits = gate.blocking_waits();
+  if (result.stopped) return {128 + StopSignal()};
+  if (result.failure) {
+    spdlog::error("{}: stopped at a missing input: {}", node.name(), result.failure->ToString());
+    return {3};
   }
+  return {};
+}
+
+// Real time: this process life runs from its first tick (a restarted process: its rejoin tick,
+// on the clock of the run's START) to its next scenario kill or the run end, into run_stats.
+TickOutcome TickRealTime(const Scenario& sc, LockstepNode& ticked, const EmulatorNode& node, Bus& bus,
+                         const LifecycleMember& member, const Topology& topo, const ProcessOutage* rejoin, SimTime end,
+                         NodeRunStats& run_stats) {
+  const FaultSchedule::Life life = topo.faults.LifeOf(node.id(), rejoin);
+  const SimTime stop = std::min(end, life.until);
+  auto origin = std::chrono::steady_clock::now();
+  if (rejoin) {
+    const std::int64_t since_start_ns = WallNowNs() - member.start_wall_ns().value_or(WallNowNs());
+    origin -= std::chrono::nanoseconds(since_start_ns);
+    const double late_s = 1e-9 * static_cast<double>(since_start_ns) * sc.timing.speed - life.from.seconds();
+    if (late_s > 0) {
+      spdlog::warn("{}: rejoin tick {} passed {:.3f} s (sim) before this process was ready: its ticks catch up",
+                   node.name(), life.from.ToString(), late_s);
+    }
+  }
+  const PeriodicLoop loop({node.schedule().period, sc.timing.speed});
+  const PeriodicLoopStats stats = loop.Run(life.from, stop, origin, [&](SimTime t) {
+    ticked.Tick(t);
+    return !StopRequested();
+  });
+  if (!StopRequested() && stop < end) {
+    spdlog::warn("{}: dead from {} (scenario kill)", node.name(), stop.ToString());
+    if (!bus.WaitForAcknowledgments(kLifecycleTimeouts.ack_wait)) {
+      spdlog::warn("{}: not every sample was acknowledged before the kill", node.name());
+    }
+    return {kKilled, true};
+  }
+  spdlog::info("{}: real time: {} ticks, {} overruns, worst start lateness {:.3f} ms", node.name(), stats.ticks,
+               stats.overruns, static_cast<double>(stats.max_start_late_ns) * 1e-6);
+  run_stats.mode = "realtime";
+  run_stats.ticks = stats.ticks;
+  run_stats.overruns = stats.overruns;
+  run_stats.max_start_late_ns = stats.max_start_late_ns;
+  if (StopRequested()) {
+    run_stats.stopped_by_signal = StopSignal();
+    spdlog::warn("{}: stopped by signal {} after {} ticks", node.name(), StopSignal(), stats.ticks);
+    return {128 + StopSignal()};
+  }
+  return {};
+}
+
+void WriteRunStats(const std::string& path, NodeRunStats& run_stats, const Bus& bus, const NodeMainSpec& spec) {
+  run_stats.bus = bus.Stats();
+  run_stats.kind = spec.executable;
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) == 0) {
+    const auto secs = [](const timeval& tv) { return static_cast<double>(tv.tv_sec) + 1e-6 * static_cast<double>(tv.tv_usec); };
+    run_stats.cpu_s = secs(usage.ru_utime) + secs(usage.ru_stime);
+    run_stats.max_rss_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;
+  }
+  WriteStatsFile(path, run_stats);
+}
+
+// The end of the run: every sample acknowledged (peers may lag behind), DONE to the master, and
+// the master's wait for every node alive at the end. Returns `rc`, or the stop signal's code.
+int LeaveRun(Bus& bus, const EmulatorNode& node, LifecycleMember& member, LifecycleMaster* master,
+             const Topology& topo, int rc) {
+  const LifecycleTimeouts& lt = kLifecycleTimeouts;
   if (StopRequested()) {
     // Stopped: nobody waits for this node's last samples or its DONE; leave at once, cleanly
     // (the caller deletes the participant, which removes its shared-memory files).
     return rc != 0 ? rc : 128 + StopSignal();
   }
   const auto ack0 = std::chrono::steady_clock::now();
-  // Peers may lag behind: give them time to acknowledge everything (KEEP_ALL writers keep
-  // unacknowledged samples only while this participant lives).
+  // KEEP_ALL writers keep unacknowledged samples only while this participant lives.
   const bool acked = bus.WaitForAcknowledgments(lt.ack_wait);
   spdlog::info("{}: acknowledgments {} after {:.3f} s", node.name(), acked ? "complete" : "incomplete",
                std::chrono::duration<double>(std::chrono::steady_clock::now() - ack0).count());
@@ -310,7 +316,7 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
   member.AnnounceDone(rc == 0 ? "" : "failed");
   // The DONE sample must reach the master before this participant goes away.
   bus.WaitForAcknowledgments(lt.done_ack_wait);
-  if (master) {
+  if (master != nullptr) {
     std::vector<std::uint32_t> alive;  // nodes killed for good never say DONE
     for (auto id : topo.node_ids) {
       if (!topo.faults.KilledForGood(id)) alive.push_back(id);
@@ -318,6 +324,32 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
     master->WaitForDone(alive, lt.done_wait);
   }
   return rc;
+}
+
+// One node process over DDS: join the run, tick this process life, write the statistics, leave.
+int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNode& node, const std::string& stats_out,
+              const Topology& topo, const ProcessOutage* rejoin, ShardWriter* shard) {
+  ShardedTicks ticked(node, bus, shard);
+  // Rejoin announcements travel member to member: only scenarios with restarts pay for it.
+  LifecycleMember member(bus, node.id(), node.name(), topo.faults.has_restarts());
+  std::optional<LifecycleMaster> master;
+  if (spec.lifecycle_master) master.emplace(bus, node.id());
+  LifecycleMaster* const m = master ? &*master : nullptr;
+
+  SimTime end;
+  if (const TickOutcome joined = JoinRun(sc, bus, node, member, m, topo, rejoin, end); joined.leave_now) return joined.rc;
+  bus.SetRunEnd(end);  // lockstep readers reject samples stamped at or after the end
+  NodeRunStats run_stats;
+  run_stats.node = node.name();
+  run_stats.id = node.id();
+  run_stats.discovery_restarts = bus.discovery_restarts();
+  const TickOutcome ticks = sc.timing.mode == TimeModeSpec::kLockstep
+                                ? TickLockstep(sc, ticked, node, bus, member, topo, rejoin, end, run_stats)
+                                : TickRealTime(sc, ticked, node, bus, member, topo, rejoin, end, run_stats);
+  if (ticks.leave_now) return ticks.rc;
+  node.Finish();
+  if (!stats_out.empty()) WriteRunStats(stats_out, run_stats, bus, spec);
+  return LeaveRun(bus, node, member, m, topo, ticks.rc);
 }
 
 }  // namespace

@@ -19,13 +19,11 @@ add_library(hpp_split STATIC node_selection.cc)
 target_include_directories(hpp_split PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hpp_split PUBLIC hpp_host PRIVATE hpp_warnings)
 add_executable(hpp_merge merge_main.cc)
-target_link_libraries(hpp_merge PRIVATE hpp_split hpp_record CLI11::CLI11 spdlog::spdlog hpp_warnings)
-target_compile_definitions(hpp_merge PRIVATE HPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(hpp_merge PRIVATE hpp_split hpp_study CLI11::CLI11 spdlog::spdlog hpp_warnings)
 
-add_executable(hpp_launch launch_main.cc)
+add_executable(hpp_launch launch_main.cc multiprocess_run.cc)
 target_link_libraries(hpp_launch PRIVATE hpp_inprocess hpp_study hpp_supervisor hpp_dds hpp_security hpp_split
                       CLI11::CLI11 hpp_warnings)
-target_compile_definitions(hpp_launch PRIVATE HPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The live view (issue #14): hpp_launch --view and hpp_view serve launch/view_page/ (embedded at
 # build time, launch/embed_view_page.cmake) and a Server-Sent Events stream with cpp-httplib.

@@ -8,7 +8,6 @@
 // Exit codes: 0 complete record, 2 bad input, 4 the record is incomplete (summary.json says what
 // misses, "shards_elsewhere" the nodes whose shard was in no folder).
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -20,6 +19,7 @@
 #include "launch/node_selection.h"
 #include "launch/node_stats.h"
 #include "launch/record_merge.h"
+#include "launch/run_folder.h"
 #include "launch/run_summary.h"
 
 namespace fs = std::filesystem;
@@ -101,13 +101,7 @@ int main(int argc, char** argv) {
     if (old.contains("failure") || summary.contains("failure_elsewhere")) summary["complete"] = false;
     hpp::WriteJson(run_dir + "/summary.json", summary);
     const bool complete = summary.value("complete", false);
-    const std::string script = std::string(HPP_SOURCE_DIR) + "/launch/plot_run.py";
-    if (!no_plots && fs::exists("/usr/bin/python3") && fs::exists(script)) {
-      fs::create_directories(run_dir + "/logs");
-      const std::string cmd =
-          "/usr/bin/python3 '" + script + "' '" + run_dir + "' > '" + run_dir + "/logs/plots.log' 2>&1";
-      if (std::system(cmd.c_str()) != 0) spdlog::warn("plotting failed, see {}/logs/plots.log", run_dir);
-    }
+    if (!no_plots) hpp::DrawRunPlots(run_dir, "hpp_merge");
     std::printf("hpp_merge: %s: record %s (%zu folder(s), nodes without a shard: %zu)\n", run_dir.c_str(),
                 complete ? "complete" : "INCOMPLETE", 1 + others.size(), missing.size());
     return complete ? 0 : 4;

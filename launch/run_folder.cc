@@ -5,11 +5,13 @@
 #include <unistd.h>
 
 #include <array>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string_view>
 
 #include "core/config/config_node.h"
+#include "launch/process_supervisor.h"
 
 namespace hpp {
 namespace {
@@ -64,6 +66,18 @@ RunFolder::RunFolder(std::string dir, Earlier earlier) : dir_(std::move(dir)) {
 
 RunFolder::~RunFolder() {
   if (lock_fd_ >= 0) ::close(lock_fd_);
+}
+
+int DrawRunPlots(const std::string& run_dir, const std::string& tool) {
+  const std::string script = std::string(HPP_SOURCE_DIR) + "/launch/plot_run.py";
+  if (!std::filesystem::exists("/usr/bin/python3") || !std::filesystem::exists(script)) {
+    std::fprintf(stderr, "%s: plots skipped (/usr/bin/python3 or %s missing)\n", tool.c_str(), script.c_str());
+    return 1;
+  }
+  std::filesystem::create_directories(run_dir + "/logs");
+  const int rc = RunToEnd({"plots", {"/usr/bin/python3", script, run_dir}, {}, run_dir + "/logs/plots.log"});
+  if (rc != 0) std::fprintf(stderr, "%s: plotting failed, see %s/logs/plots.log\n", tool.c_str(), run_dir.c_str());
+  return rc;
 }
 
 }  // namespace hpp

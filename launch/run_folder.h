@@ -30,4 +30,10 @@ class RunFolder {
   int lock_fd_ = -1;
 };
 
+// Draws the PNG plots of a run folder: launch/plot_run.py with Debian's /usr/bin/python3 (its
+// matplotlib), started with an argv (no shell), output in RUN_DIR/logs/plots.log. Returns the
+// script's exit code; 1 with a message on stderr, prefixed `tool`, when python3 or the script is
+// missing or the plotting fails.
+int DrawRunPlots(const std::string& run_dir, const std::string& tool);
+
 }  // namespace hpp
