@@ -354,6 +354,9 @@ int RunHosted(const Scenario& sc, const NodeMainSpec& spec, Bus& bus, EmulatorNo
 
 }  // namespace
 
+// Long by nature (about 120 lines): the node's command line, one statement per option, then the
+// set-up in the order a node process needs it (scheduling class before any thread starts, stop
+// signals, logging, scenario, bus, record shard, node, rejoin), then RunHosted.
 int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
   CLI::App app{spec.description, spec.executable};
   std::string scenario_path;

@@ -5,6 +5,7 @@
 #include <complex>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -122,33 +123,72 @@ double PhaseMarginDeg(const TransferFunction& loop, double* crossover_rad_s) {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
+namespace {
+
+// BandwidthDefinition::kCrossover: the PI whose loop crosses over at the target frequency with
+// the phase margin, if its phase lies in (-90, 0) deg there.
+PiTuningResult TuneAtCrossover(const TransferFunction& plant, const PhaseModel& phase, double pm,
+                               double target_bw_rad_s, double bandwidth_hz) {
+  PiTuningResult r;
+  const Trial t = Evaluate(plant, phase, pm, target_bw_rad_s);
+  std::ostringstream msg;
+  if (!t.admissible) {
+    msg << "phase margin " << pm << " deg at crossover " << bandwidth_hz << " Hz needs a PI phase of "
+        << -180.0 + pm - phase.PhaseDeg(target_bw_rad_s) << " deg, outside (-90, 0); no gains returned";
+    r.message = msg.str();
+    return r;
+  }
+  r.kp = t.kp;
+  r.ki = t.ki;
+  const TransferFunction loop = MakePi(r.kp, r.ki) * plant;
+  r.bandwidth_hz = ClosedLoopBandwidthHz(loop);
+  r.phase_margin_deg = PhaseMarginDeg(loop, &r.crossover_rad_s);
+  r.feasible = ClosedLoopStable(loop);
+  msg << (r.feasible ? "met" : "closed loop unstable with") << " crossover "
+      << r.crossover_rad_s / (2.0 * std::numbers::pi) << " Hz, phase margin " << r.phase_margin_deg
+      << " deg (closed-loop -3 dB bandwidth " << r.bandwidth_hz << " Hz)";
+  r.message = msg.str();
+  return r;
+}
+
+// The first pair of neighbouring admissible grid crossovers between which the closed-loop
+// bandwidth passes the target, narrowed by log bisection (60 steps); nullopt if there is none.
+std::optional<double> BracketedCrossover(const TransferFunction& plant, const PhaseModel& phase, double pm,
+                                         double target_bw_rad_s, const std::vector<double>& ws,
+                                         const std::vector<Trial>& trials) {
+  for (std::size_t i = 0; i + 1 < ws.size(); ++i) {
+    if (!trials[i].admissible || !trials[i + 1].admissible) continue;
+    const double e0 = trials[i].bw_rad_s - target_bw_rad_s;
+    const double e1 = trials[i + 1].bw_rad_s - target_bw_rad_s;
+    if (e0 != 0.0 && (e0 < 0.0) == (e1 < 0.0)) continue;
+    double a = ws[i], b = ws[i + 1];
+    double ea = e0;
+    for (int it = 0; it < 60; ++it) {
+      const double m = std::sqrt(a * b);
+      const Trial tm = Evaluate(plant, phase, pm, m);
+      if (!tm.admissible) break;
+      const double em = tm.bw_rad_s - target_bw_rad_s;
+      if ((em < 0.0) == (ea < 0.0)) {
+        a = m;
+        ea = em;
+      } else {
+        b = m;
+      }
+    }
+    return std::sqrt(a * b);
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 PiTuningResult TunePi(const TransferFunction& plant, const PiTuningTargets& targets) {
   targets.Validate();
   const PhaseModel phase(plant);
   const double pm = targets.phase_margin_deg;
   const double target_bw_rad_s = 2.0 * std::numbers::pi * targets.bandwidth_hz;
   if (targets.definition == BandwidthDefinition::kCrossover) {
-    PiTuningResult r;
-    const Trial t = Evaluate(plant, phase, pm, target_bw_rad_s);
-    std::ostringstream msg;
-    if (!t.admissible) {
-      msg << "phase margin " << pm << " deg at crossover " << targets.bandwidth_hz
-          << " Hz needs a PI phase of " << -180.0 + pm - phase.PhaseDeg(target_bw_rad_s)
-          << " deg, outside (-90, 0); no gains returned";
-      r.message = msg.str();
-      return r;
-    }
-    r.kp = t.kp;
-    r.ki = t.ki;
-    const TransferFunction loop = MakePi(r.kp, r.ki) * plant;
-    r.bandwidth_hz = ClosedLoopBandwidthHz(loop);
-    r.phase_margin_deg = PhaseMarginDeg(loop, &r.crossover_rad_s);
-    r.feasible = ClosedLoopStable(loop);
-    msg << (r.feasible ? "met" : "closed loop unstable with") << " crossover "
-        << r.crossover_rad_s / (2.0 * std::numbers::pi) << " Hz, phase margin "
-        << r.phase_margin_deg << " deg (closed-loop -3 dB bandwidth " << r.bandwidth_hz << " Hz)";
-    r.message = msg.str();
-    return r;
+    return TuneAtCrossover(plant, phase, pm, target_bw_rad_s, targets.bandwidth_hz);
   }
 
   // Log grid of trial crossovers, 40 per decade, 1e-3..1e3 times the target bandwidth.
@@ -162,32 +202,9 @@ PiTuningResult TunePi(const TransferFunction& plant, const PiTuningTargets& targ
   }
 
   PiTuningResult r;
-  double w_best = 0.0;
-  bool bracketed = false;
-  for (std::size_t i = 0; i + 1 < ws.size() && !bracketed; ++i) {
-    if (!trials[i].admissible || !trials[i + 1].admissible) continue;
-    const double e0 = trials[i].bw_rad_s - target_bw_rad_s;
-    const double e1 = trials[i + 1].bw_rad_s - target_bw_rad_s;
-    if (e0 == 0.0 || (e0 < 0.0) != (e1 < 0.0)) {
-      double a = ws[i], b = ws[i + 1];
-      double ea = e0;
-      for (int it = 0; it < 60; ++it) {
-        const double m = std::sqrt(a * b);
-        const Trial tm = Evaluate(plant, phase, pm, m);
-        if (!tm.admissible) break;
-        const double em = tm.bw_rad_s - target_bw_rad_s;
-        if ((em < 0.0) == (ea < 0.0)) {
-          a = m;
-          ea = em;
-        } else {
-          b = m;
-        }
-      }
-      w_best = std::sqrt(a * b);
-      bracketed = true;
-    }
-  }
-
+  const std::optional<double> bracket = BracketedCrossover(plant, phase, pm, target_bw_rad_s, ws, trials);
+  const bool bracketed = bracket.has_value();
+  double w_best = bracket.value_or(0.0);
   std::ostringstream msg;
   if (!bracketed) {
     double best_err = std::numeric_limits<double>::infinity();
