@@ -53,6 +53,11 @@ std::map<std::string, LinkClassStats> ReadLinkStats(const std::string& shard_dir
 
 LiveView::LiveView(LiveState& state, int port, bool live, bool try_following_ports)
     : state_(state), live_(live), server_(std::make_unique<httplib::Server>()), tails_(std::make_unique<Tails>()) {
+  AddRoutes();
+  Listen(port, try_following_ports);
+}
+
+void LiveView::AddRoutes() {
   httplib::Server& s = *server_;
   // httplib's default sets SO_REUSEPORT, with which a second server binds a port already in use
   // (and the kernel shares the connections between the two): SO_REUSEADDR only, so a busy port
@@ -119,7 +124,10 @@ LiveView::LiveView(LiveState& state, int port, bool live, bool try_following_por
         },
         [this](bool) { --open_streams_; });
   });
+}
 
+void LiveView::Listen(int port, bool try_following_ports) {
+  httplib::Server& s = *server_;
   bool bound = false;
   if (port == 0) {
     port_ = s.bind_to_any_port("127.0.0.1");

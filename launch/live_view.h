@@ -63,6 +63,11 @@ class LiveView {
   void Finish(nlohmann::json summary);
 
  private:
+  // The page's files and the /api routes (meta, state, assets, the event stream).
+  void AddRoutes();
+  // Binds 127.0.0.1:port (0: any free port; or the next 19 ports when asked) and starts the
+  // listener thread; throws naming the port when none is free.
+  void Listen(int port, bool try_following_ports);
   void TailLoop(std::string shard_dir);
   void PollShardsOnce(const std::string& shard_dir);
   double WallSeconds() const;
