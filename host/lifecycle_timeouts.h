@@ -77,9 +77,10 @@ struct LifecycleTimeouts {
   Ms leave_wait{60'000};
   // Real time: a restarted process is started this long (wall clock) before its restart time,
   // but never before its old process was reaped, so that it has created its participant, been
-  // matched and received inputs by its rejoin tick. A new process of the small plant matched in
-  // about 1-2 s here; 5 s leaves room for a loaded machine. A process that is late anyway runs
-  // its missed ticks at once (overruns) and keeps its slots after that.
+  // matched and received inputs by its rejoin tick. In a 40 s real-time run of the small plant
+  // the two new processes had matched and read START 0.15 and 0.23 s after they were started;
+  // 5 s leaves room for a loaded machine and larger plants (not measured). A process that is
+  // late anyway runs its missed ticks at once (overruns) and keeps its slots after that.
   Ms realtime_restart_lead{5'000};
   // A node asked to stop (SIGTERM) notices within a wall second (bus/stop_signal.h), then leaves
   // DDS; after this grace it gets SIGKILL.
