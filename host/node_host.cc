@@ -81,6 +81,16 @@ class ShardedTicks final : public LockstepNode {
   std::chrono::steady_clock::time_point next_link_stats_{};
 };
 
+// The end of a process life at its scenario kill `stop` (both modes): what it sent is
+// acknowledged (bounded), then the process leaves. Returns kKilled.
+int StopAtKill(const EmulatorNode& node, Bus& bus, SimTime stop) {
+  spdlog::warn("{}: dead from {} (scenario kill)", node.name(), stop.ToString());
+  if (!bus.WaitForAcknowledgments(kLifecycleTimeouts.ack_wait)) {
+    spdlog::warn("{}: not every sample was acknowledged before the kill", node.name());
+  }
+  return kKilled;
+}
+
 // One process life of the node in lockstep (FaultSchedule::LifeOf): from its first tick (a
 // restarted process: its rejoin tick) to its next kill or the run end. At the first tick >= each
 // restart time of another node it waits for that node's rejoin announcement and for discovery to
@@ -152,13 +162,7 @@ LifeResult RunLockstepLife(LockstepNode& ticked, const EmulatorNode& node, Bus& 
     result.failure = part.failure;
     result.stopped = part.stopped;
   }
-  if (!result.stopped && !result.failure && stop < end) {
-    spdlog::warn("{}: dead from {} (scenario kill)", node.name(), stop.ToString());
-    if (!bus.WaitForAcknowledgments(lt.ack_wait)) {
-      spdlog::warn("{}: not every sample was acknowledged before the kill", node.name());
-    }
-    out.exit = kKilled;
-  }
+  if (!result.stopped && !result.failure && stop < end) out.exit = StopAtKill(node, bus, stop);
   return out;
 }
 
@@ -261,13 +265,7 @@ TickOutcome TickRealTime(const Scenario& sc, LockstepNode& ticked, const Emulato
     ticked.Tick(t);
     return !StopRequested();
   });
-  if (!StopRequested() && stop < end) {
-    spdlog::warn("{}: dead from {} (scenario kill)", node.name(), stop.ToString());
-    if (!bus.WaitForAcknowledgments(kLifecycleTimeouts.ack_wait)) {
-      spdlog::warn("{}: not every sample was acknowledged before the kill", node.name());
-    }
-    return {kKilled, true};
-  }
+  if (!StopRequested() && stop < end) return {StopAtKill(node, bus, stop), true};
   spdlog::info("{}: real time: {} ticks, {} overruns, worst start lateness {:.3f} ms", node.name(), stats.ticks,
                stats.overruns, static_cast<double>(stats.max_start_late_ns) * 1e-6);
   run_stats.mode = "realtime";

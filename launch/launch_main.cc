@@ -70,9 +70,8 @@ std::string BinDir(const char* argv0) {
 // it; the file is replaced only once the loader accepted it. Throws what the loader throws.
 hpp::Scenario ReplaceResolvedScenario(const std::string& path, const std::string& header, const std::string& yaml) {
   const std::string tmp = path + ".new";
-  std::ofstream(tmp) << header << yaml << "\n";
   try {
-    hpp::Scenario sc = hpp::LoadScenario(tmp, {});
+    hpp::Scenario sc = hpp::WriteAndLoadScenario(tmp, header, yaml);
     fs::rename(tmp, path);
     return sc;
   } catch (...) {
@@ -129,8 +128,8 @@ std::optional<int> ParseLaunchArgs(int argc, char** argv, LaunchArgs& a) {
   app.add_option("scenario", a.scenario_path, "scenario YAML (launch/*.yaml)")->required()->check(CLI::ExistingFile);
   app.add_option("--out", a.out_dir, "run folder (default runs/<name>-<time>)");
   app.add_flag("--inprocess", a.inprocess, "run every node in this process over the in-process bus (R-P2)");
-  app.add_flag("--realtime", a.realtime, "pace on the wall clock (time.mode=a.realtime)");
-  app.add_option("--speed", a.speed, "real-time a.speed factor (sim s per wall s), > 0 and <= 1000")
+  app.add_flag("--realtime", a.realtime, "pace on the wall clock (time.mode=realtime)");
+  app.add_option("--speed", a.speed, "real-time speed factor (sim s per wall s), > 0 and <= 1000")
       ->check(CLI::Validator(
           [](const std::string& v) {
             double x = 0.0;
@@ -141,7 +140,7 @@ std::optional<int> ParseLaunchArgs(int argc, char** argv, LaunchArgs& a) {
           },
           "SPEED"));
   app.add_option("--set", a.overrides, "override a scenario value, key.path=value (repeatable)");
-  app.add_option("--domain", a.domain, "DDS a.domain id 0..232 (default: a fresh one from the process id)");
+  app.add_option("--domain", a.domain, "DDS domain id 0..232 (default: a fresh one from the process id)");
   app.add_flag("--no-plots", a.no_plots, "do not draw the PNG plots");
   app.add_flag("--overwrite", a.overwrite,
                "replace the earlier run or study in --out (without it such a folder is refused)");
@@ -151,7 +150,7 @@ std::optional<int> ParseLaunchArgs(int argc, char** argv, LaunchArgs& a) {
                  "(fast-discovery-server -i 0 -l IPV4 -p PORT)")
       ->type_name("on|off|auto|IPV4:PORT");
   app.add_option("--run-id", a.run_id,
-                 "join the run named ID: its DDS a.domain (FNV-1a of ID mod 233, unless --domain) and partition "
+                 "join the run named ID: its DDS domain (FNV-1a of ID mod 233, unless --domain) and partition "
                  "(hpp-run-ID) come from the ID, so launchers on several hosts with the same scenario and ID form "
                  "one run");
   CLI::Option* nodes_opt = app.add_option("--nodes", a.node_selection,
@@ -163,7 +162,7 @@ std::optional<int> ParseLaunchArgs(int argc, char** argv, LaunchArgs& a) {
                  "(shared memory between processes of a host, UDP to other hosts; the default)")
       ->check(CLI::IsMember({"shm", "udp", "both"}));
   app.add_option("--secure", a.keystore,
-                 "DDS Security: run every node with its identity from this a.keystore (made by hpp_security init "
+                 "DDS Security: run every node with its identity from this keystore (made by hpp_security init "
                  "for the scenario); simple discovery, no discovery server")
       ->check(CLI::ExistingDirectory);
   app.add_option("--rt-priority", a.rt_priority_arg,
@@ -176,8 +175,8 @@ std::optional<int> ParseLaunchArgs(int argc, char** argv, LaunchArgs& a) {
                  "gets one case folder per combination, table.csv, table.md and report.md. A study file "
                  "(launch/studies/*.yaml) is a sweep written down")
       ->type_name("KEY=V1,V2,...");
-  app.add_option("--jobs", a.jobs, "studies and a.sweeps: cases run at the same time")->check(CLI::Range(1, 16));
-  app.add_flag("--resume", a.resume, "studies and a.sweeps: keep the cases of --out whose summary says complete");
+  app.add_option("--jobs", a.jobs, "studies and sweeps: cases run at the same time")->check(CLI::Range(1, 16));
+  app.add_flag("--resume", a.resume, "studies and sweeps: keep the cases of --out whose summary says complete");
   app.add_option("--base", a.study_base, "studies: run on this scenario instead of the study's own (e.g. the small plant)")
       ->check(CLI::ExistingFile);
   CLI::Option* view_opt =
@@ -360,14 +359,18 @@ int ReplayUnplannedFaults(hpp::MultiProcessArgs& run_args, hpp::MultiProcessOutc
       std::string amended = hpp::AddKillEvent(r.sc->resolved_yaml, f.node, *f.died_at);
       replay_notes += "# The kill event of '" + f.node + "' at " + f.died_at->ToString() +
                       " is an unplanned fault of the run (" + f.how + "), replayed; see summary.json\n";
-      const hpp::SimTime restart_at = r.sc->supervision.RestartAt(*f.died_at, restarts_of[f.node], r.sc->timing.base_step);
-      if (r.sc->supervision.restart == hpp::SupervisionSpec::Restart::kOnCrash && restart_at < r.sc->timing.duration &&
-          restarts_of[f.node] < r.sc->supervision.max_restarts) {
+      std::string why_not;
+      if (const auto restart_at = r.sc->supervision.CrashRestartAt(*f.died_at, restarts_of[f.node],
+                                                                   r.sc->timing.base_step, r.sc->timing.duration,
+                                                                   why_not)) {
         ++restarts_of[f.node];
-        amended = hpp::AddRestartEvent(amended, f.node, restart_at);
-        replay_notes += "# The restart event of '" + f.node + "' at " + restart_at.ToString() +
+        amended = hpp::AddRestartEvent(amended, f.node, *restart_at);
+        replay_notes += "# The restart event of '" + f.node + "' at " + restart_at->ToString() +
                         " is supervision.restart: on_crash\n";
-        unplanned.back().effect += "; restarted at " + restart_at.ToString() + " (supervision: on_crash)";
+        unplanned.back().effect += "; restarted at " + restart_at->ToString() + " (supervision: on_crash)";
+        unplanned.back().restarted_at = *restart_at;
+      } else if (!why_not.empty()) {
+        unplanned.back().effect += "; not restarted: " + why_not;
       }
       r.sc.emplace(ReplaceResolvedScenario(resolved, resolved_header + replay_notes, amended));
     } catch (const std::exception& e) {
@@ -400,7 +403,7 @@ void AddRealTimeFaultsToScenario(RunSetup& r, const hpp::MultiProcessOutcome& ou
     if (f.dead_for_the_rest) {
       yaml = hpp::AddKillEvent(yaml, f.node, *f.died_at);
       notes += "# A kill event of '" + f.node + "' is an unplanned fault of the run (" + f.how + ")\n";
-    } else if (f.died_at && f.effect.find("on_crash") != std::string::npos) {
+    } else if (f.died_at && f.restarted_at) {
       notes += "# The kill and restart events of '" + f.node + "' at " + f.died_at->ToString() +
                " are an unplanned fault of the run (" + f.how + ") and supervision.restart: on_crash\n";
     }

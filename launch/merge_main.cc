@@ -24,6 +24,47 @@
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// Each node's statistics file: the first folder that has it (the grid's folder first).
+std::vector<std::pair<std::string, std::string>> StatsFiles(const std::vector<std::string>& nodes,
+                                                            const std::vector<std::string>& log_dirs) {
+  std::vector<std::pair<std::string, std::string>> stats;
+  for (const auto& n : nodes) {
+    std::string path = log_dirs.front() + "/" + n + ".stats.json";
+    for (const auto& d : log_dirs) {
+      if (fs::exists(d + "/" + n + ".stats.json")) {
+        path = d + "/" + n + ".stats.json";
+        break;
+      }
+    }
+    stats.emplace_back(n, path);
+  }
+  return stats;
+}
+
+// What the other launchers did with their own nodes (processes, kills, restarts, faults), and
+// their failures by folder.
+void AddOtherLaunchers(const std::vector<std::string>& others, nlohmann::json& summary) {
+  for (const auto& o : others) {
+    std::ifstream in(o + "/summary.json");
+    if (!in) {
+      spdlog::warn("{}/summary.json missing: that launcher's processes and faults are not listed", o);
+      continue;
+    }
+    const nlohmann::json theirs = nlohmann::json::parse(in);
+    for (const char* key : {"processes", "process_faults_executed", "shutdown_aborts", "unplanned_faults",
+                            "stopped_after_end"}) {
+      if (!theirs.contains(key) || !theirs[key].is_array()) continue;
+      if (!summary.contains(key) || !summary[key].is_array()) summary[key] = nlohmann::json::array();
+      for (const auto& e : theirs[key]) summary[key].push_back(e);
+    }
+    if (theirs.contains("failure")) summary["failure_elsewhere"][o] = theirs["failure"];
+  }
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"Merge the record shards and node statistics of a run split over hosts into the grid host's run "
                "folder (record/, summary.json).",
@@ -64,37 +105,11 @@ int main(int argc, char** argv) {
     const std::vector<std::string> nodes = hpp::LauncherNodeNames(sc);
     const std::vector<std::string> missing = hpp::NodesWithoutShard(nodes, shard_dirs);
     nlohmann::json summary = hpp::MergeRecordShards(sc, run_dir, extra);
-    std::vector<std::pair<std::string, std::string>> stats;
-    for (const auto& n : nodes) {
-      std::string path = log_dirs.front() + "/" + n + ".stats.json";
-      for (const auto& d : log_dirs) {
-        if (fs::exists(d + "/" + n + ".stats.json")) {
-          path = d + "/" + n + ".stats.json";
-          break;
-        }
-      }
-      stats.emplace_back(n, path);
-    }
-    hpp::AddToSummary(summary, hpp::MergeNodeStatsFiles(stats));
+    hpp::AddToSummary(summary, hpp::MergeNodeStatsFiles(StatsFiles(nodes, log_dirs)));
     for (auto it = old.begin(); it != old.end(); ++it) {
       if (!summary.contains(it.key())) summary[it.key()] = it.value();
     }
-    // What the other launchers did with their own nodes (processes, kills, restarts, faults).
-    for (const auto& o : others) {
-      std::ifstream in(o + "/summary.json");
-      if (!in) {
-        spdlog::warn("{}/summary.json missing: that launcher's processes and faults are not listed", o);
-        continue;
-      }
-      const nlohmann::json theirs = nlohmann::json::parse(in);
-      for (const char* key : {"processes", "process_faults_executed", "shutdown_aborts", "unplanned_faults",
-                              "stopped_after_end"}) {
-        if (!theirs.contains(key) || !theirs[key].is_array()) continue;
-        if (!summary.contains(key) || !summary[key].is_array()) summary[key] = nlohmann::json::array();
-        for (const auto& e : theirs[key]) summary[key].push_back(e);
-      }
-      if (theirs.contains("failure")) summary["failure_elsewhere"][o] = theirs["failure"];
-    }
+    AddOtherLaunchers(others, summary);
     summary["shards_elsewhere"] = missing;
     summary["merged_from"] = others;
     // A launcher that failed (its own nodes) makes the run fail, whatever the shards hold.

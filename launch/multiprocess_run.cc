@@ -87,24 +87,28 @@ struct CrashRestart {
 std::optional<CrashRestart> PlanCrashRestart(const Scenario& sc, std::string& yaml, const std::string& node,
                                              std::uint32_t node_id, SimTime died_at, int restarts_before,
                                              const std::string& logs, UnplannedFault& f) {
-  const auto& sv = sc.supervision;
-  if (restarts_before >= sv.max_restarts) {
-    f.effect += "; not restarted: supervision.max_restarts (" + std::to_string(sv.max_restarts) + ") reached";
+  std::string why_not;
+  const std::optional<SimTime> at =
+      sc.supervision.CrashRestartAt(died_at, restarts_before, sc.timing.base_step, sc.timing.duration, why_not);
+  if (!at) {
+    f.effect += "; not restarted: " + why_not;
     return std::nullopt;
   }
-  const SimTime restart_at = sv.RestartAt(died_at, restarts_before, sc.timing.base_step);
+  const SimTime restart_at = *at;
   try {
     const std::string amended = AddRestartEvent(AddKillEvent(yaml, node, died_at), node, restart_at);
     const std::string file = logs + "/" + node + ".crash" + std::to_string(restarts_before + 1) + ".yaml";
-    std::ofstream(file) << "# The run's scenario with the unplanned death of '" << node << "' at " << died_at.ToString()
-                        << " as a kill and its restart (supervision.restart: on_crash)\n"
-                        << amended << "\n";
-    const Scenario with_restart = LoadScenario(file, {});
+    const Scenario with_restart =
+        WriteAndLoadScenario(file,
+                             "# The run's scenario with the unplanned death of '" + node + "' at " +
+                                 died_at.ToString() + " as a kill and its restart (supervision.restart: on_crash)\n",
+                             amended);
     const FaultSchedule faults(with_restart);
     const ProcessOutage* o = faults.RestartAt(node_id, restart_at);
     if (o == nullptr) throw std::runtime_error("no restart in the amended scenario");
     yaml = amended;
     f.dead_for_the_rest = false;
+    f.restarted_at = restart_at;
     f.effect += "; restarts at " + restart_at.ToString() + ", rejoins at " + o->back_at().ToString() +
                 " (supervision: on_crash)";
     return CrashRestart{node, file, restart_at, *o};

@@ -31,6 +31,42 @@ bool CaseComplete(const std::string& dir) {
   }
 }
 
+// One case as a child hpp_launch writing into its own folder.
+ProcessSpec CaseProcess(const StudySpec& spec, const StudyRunOptions& options, const StudyCase& c,
+                        const std::string& dir) {
+  ProcessSpec p;
+  p.name = "case" + std::to_string(c.index);
+  // The study's folder was checked (and locked) by the parent: a case folder rerun here
+  // (a new study, or an incomplete case under --resume) replaces what it held.
+  p.argv = {options.launch_exe, spec.scenario_path, "--out", dir, "--no-plots", "--overwrite"};
+  for (const auto& o : c.overrides) {
+    p.argv.push_back("--set");
+    p.argv.push_back(o);
+  }
+  p.argv.insert(p.argv.end(), options.case_args.begin(), options.case_args.end());
+  p.log_path = dir + "/launch.log";
+  return p;
+}
+
+// The study table, a row per case (`failure[i]`: why case i's process failed, empty if it did
+// not). Returns whether every case is complete.
+bool WriteTable(const StudySpec& spec, const std::vector<StudyCase>& cases, const std::vector<std::string>& failure,
+                const std::string& out_dir) {
+  std::vector<nlohmann::json> rows;
+  bool all_ok = true;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    nlohmann::json row = CaseRow(spec, cases[i], out_dir, cases);
+    if (!failure[i].empty()) {
+      row["complete"] = false;
+      row["error"] = failure[i];
+    }
+    all_ok = all_ok && row.value("complete", false);
+    rows.push_back(std::move(row));
+  }
+  WriteStudyTable(spec, cases, rows, out_dir);
+  return all_ok;
+}
+
 }  // namespace
 
 int RunStudyReport(const std::string& study_dir) {
@@ -82,17 +118,7 @@ int RunStudy(const StudySpec& spec, const StudyRunOptions& options) {
         continue;
       }
       fs::create_directories(dir);
-      ProcessSpec p;
-      p.name = "case" + std::to_string(c.index);
-      // The study's folder was checked (and locked) by the parent: a case folder rerun here
-      // (a new study, or an incomplete case under --resume) replaces what it held.
-      p.argv = {options.launch_exe, spec.scenario_path, "--out", dir, "--no-plots", "--overwrite"};
-      for (const auto& o : c.overrides) {
-        p.argv.push_back("--set");
-        p.argv.push_back(o);
-      }
-      p.argv.insert(p.argv.end(), options.case_args.begin(), options.case_args.end());
-      p.log_path = dir + "/launch.log";
+      const ProcessSpec p = CaseProcess(spec, options, c, dir);
       sup.Start(p);
       running[p.name] = {next, std::chrono::steady_clock::now()};
       ++next;
@@ -110,18 +136,7 @@ int RunStudy(const StudySpec& spec, const StudyRunOptions& options) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
-  std::vector<nlohmann::json> rows;
-  bool all_ok = true;
-  for (std::size_t i = 0; i < cases.size(); ++i) {
-    nlohmann::json row = CaseRow(spec, cases[i], options.out_dir, cases);
-    if (!failure[i].empty()) {
-      row["complete"] = false;
-      row["error"] = failure[i];
-    }
-    all_ok = all_ok && row.value("complete", false);
-    rows.push_back(std::move(row));
-  }
-  WriteStudyTable(spec, cases, rows, options.out_dir);
+  const bool all_ok = WriteTable(spec, cases, failure, options.out_dir);
   std::printf("study %s: %zu cases in %.1f s; table: %s/table.md\n", spec.name.c_str(), cases.size(),
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), options.out_dir.c_str());
   if (!options.no_plots && RunStudyReport(options.out_dir) == 0) {

@@ -20,7 +20,13 @@ nlohmann::json ToJson(const UnplannedFault& f) {
                       {"effect", f.effect}};
   j["died_at_s"] = f.died_at ? nlohmann::json(f.died_at->seconds()) : nlohmann::json(nullptr);
   if (f.kind == "freeze") j["frozen_for_s"] = f.frozen_for_s;
+  if (f.restarted_at) j["restarted_at_s"] = f.restarted_at->seconds();
   return j;
+}
+
+Scenario WriteAndLoadScenario(const std::string& path, const std::string& header, const std::string& yaml) {
+  std::ofstream(path) << header << yaml << "\n";
+  return LoadScenario(path, {});
 }
 
 SimTime DeathStamp(const NodeSchedule& schedule, std::optional<std::int64_t> highest_stamp_ns, SimTime from) {

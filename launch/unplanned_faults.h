@@ -28,6 +28,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bus/node_schedule.h"
+#include "core/scenario/scenario.h"
 #include "core/time/sim_time.h"
 
 namespace hpp {
@@ -43,6 +44,7 @@ struct UnplannedFault {
   double frozen_for_s = 0.0;         // freeze: wall time stopped
   std::string effect;                // what the launcher did about it
   bool dead_for_the_rest = false;    // real time: the run went on without it from died_at
+  std::optional<SimTime> restarted_at;  // supervision.restart: on_crash: the restart time given to it
 };
 
 nlohmann::json ToJson(const UnplannedFault& f);
@@ -57,6 +59,10 @@ SimTime DeathStamp(const NodeSchedule& schedule, std::optional<std::int64_t> hig
 std::string AddKillEvent(const std::string& yaml, const std::string& node, SimTime at);
 // The same with a `restart` event (supervision.restart: on_crash).
 std::string AddRestartEvent(const std::string& yaml, const std::string& node, SimTime at);
+
+// Writes `yaml` under the comment lines `header` to `path` and loads it as a scenario (no
+// overrides: the file is complete). Throws what the loader throws; the file stays either way.
+Scenario WriteAndLoadScenario(const std::string& path, const std::string& header, const std::string& yaml);
 
 // Scheduler state of a process from /proc/<pid>/stat ('R', 'S', 'D', 'T' stopped, 't' traced,
 // 'Z' zombie, ...); 0 if it cannot be read.

@@ -95,11 +95,9 @@ HppController::HppController(HppControllerParams params)
   for (std::size_t i = 0; i < kPlantCount; ++i) dc_gain_[i] = params_.plant_models[i].DcGain();
 }
 
-HppControllerOutput HppController::Step(HppControllerState& state, const HppControllerInput& in) const {
-  HppControllerOutput out;
+// FRR ramp towards the operator request, clamped to the FRR reserve held.
+void HppController::RampFrr(HppControllerState& state, const HppControllerInput& in, HppControllerOutput& out) const {
   const double dt = params_.period_s;
-
-  // FRR ramp towards the (clamped) operator request.
   const double frr_up = state.frr_up_allocated_mw >= 0.0 ? state.frr_up_allocated_mw : in.request_up.frr_mw;
   const double frr_down =
       state.frr_down_allocated_mw >= 0.0 ? state.frr_down_allocated_mw : in.request_down.frr_mw;
@@ -112,8 +110,11 @@ HppControllerOutput HppController::Step(HppControllerState& state, const HppCont
   }
   out.p_frr_mw = state.p_frr_mw;
   out.r_mw = in.p_hpp_ref_mw + state.p_frr_mw;
+}
 
-  // FROB on (y_m[k], u_i[k−1]).
+// FROB on (y_m[k], u_i[k−1]); the strategy picks the estimate of y_d that the feedback removes.
+void HppController::Compensate(HppControllerState& state, const HppControllerInput& in,
+                               HppControllerOutput& out) const {
   out.frob_estimate_mw = frob_.Step(state.frob, in.y_m_mw, std::span<const double>(state.u_prev_mw));
   switch (params_.strategy) {
     case CompensationStrategy::kFrob: out.y_d_hat_mw = out.frob_estimate_mw; break;
@@ -123,51 +124,69 @@ HppControllerOutput HppController::Step(HppControllerState& state, const HppCont
   }
   out.feedback_mw = in.y_m_mw - out.y_d_hat_mw;
   out.error_mw = out.r_mw - out.feedback_mw;
+}
 
-  const double frr_activated = std::max(state.p_frr_mw, 0.0);
-  HppDispatch dispatch;
+// The PI output, limited to what the plants can reach and the dispatcher can place (anti-windup
+// on those limits), and its dispatch; open loop dispatches the reference itself.
+HppDispatch HppController::Regulate(HppControllerState& state, const HppControllerInput& in, double frr_activated_mw,
+                                    HppControllerOutput& out) const {
   if (params_.strategy == CompensationStrategy::kOpenLoop) {
     out.u_hpp_mw = out.r_mw;
-    dispatch = dispatcher_.Dispatch(out.u_hpp_mw, in.request_up, in.request_down, in.capability, frr_activated);
-  } else {
-    // Physical range of the plants, then what the dispatcher can actually place.
-    double hi = 0.0, lo = 0.0;
-    for (std::size_t i = 0; i < kPlantCount; ++i) {
-      if (!in.capability[i]) continue;
-      hi += in.capability[i]->p_available_mw;
-      if (i == kEss) lo -= in.capability[i]->p_charge_max_mw;
-    }
-    lo = std::min(lo, hi);
-    const double u_try = std::clamp(pi_.params().kp * out.error_mw + state.pi.integral, lo, hi);
-    dispatch = dispatcher_.Dispatch(u_try, in.request_up, in.request_down, in.capability, frr_activated);
-    if (dispatch.shortfall_mw > 0.0) hi = std::max(lo, u_try - dispatch.shortfall_mw);
-    if (dispatch.shortfall_mw < 0.0) lo = std::min(hi, u_try - dispatch.shortfall_mw);
-    const PiControllerOutput pi = pi_.StepWithLimits(state.pi, out.error_mw, dt, lo, hi);
-    out.u_hpp_mw = pi.u;
-    out.saturated = pi.saturated;
-    if (pi.u != u_try) {
-      dispatch = dispatcher_.Dispatch(pi.u, in.request_up, in.request_down, in.capability, frr_activated);
-    }
+    return dispatcher_.Dispatch(out.u_hpp_mw, in.request_up, in.request_down, in.capability, frr_activated_mw);
   }
+  // Physical range of the plants, then what the dispatcher can actually place.
+  double hi = 0.0, lo = 0.0;
+  for (std::size_t i = 0; i < kPlantCount; ++i) {
+    if (!in.capability[i]) continue;
+    hi += in.capability[i]->p_available_mw;
+    if (i == kEss) lo -= in.capability[i]->p_charge_max_mw;
+  }
+  lo = std::min(lo, hi);
+  const double u_try = std::clamp(pi_.params().kp * out.error_mw + state.pi.integral, lo, hi);
+  HppDispatch dispatch = dispatcher_.Dispatch(u_try, in.request_up, in.request_down, in.capability, frr_activated_mw);
+  if (dispatch.shortfall_mw > 0.0) hi = std::max(lo, u_try - dispatch.shortfall_mw);
+  if (dispatch.shortfall_mw < 0.0) lo = std::min(hi, u_try - dispatch.shortfall_mw);
+  const PiControllerOutput pi = pi_.StepWithLimits(state.pi, out.error_mw, params_.period_s, lo, hi);
+  out.u_hpp_mw = pi.u;
+  out.saturated = pi.saturated;
+  if (pi.u != u_try) {
+    dispatch = dispatcher_.Dispatch(pi.u, in.request_up, in.request_down, in.capability, frr_activated_mw);
+  }
+  return dispatch;
+}
+
+// Centralized FFR + FCR offsets per plant (not part of u_i), split by the reserve each holds;
+// zero in the distributed architecture.
+std::array<double, kPlantCount> HppController::CentralizedOffsets(HppControllerState& state,
+                                                                  const HppControllerInput& in,
+                                                                  const HppDispatch& dispatch,
+                                                                  HppControllerOutput& out) const {
+  std::array<double, kPlantCount> offset{};
+  if (!params_.centralized) return offset;
+  const AssetFcOutput fc = central_fc_.Step(state.central_fc, in.f_hz, params_.period_s);
+  out.p_ffr_central_mw = fc.p_ffr_mw;
+  out.p_fcr_central_mw = fc.p_fcr_mw;
+  std::array<double, kPlantCount> w_ffr{}, w_fcr{};
+  for (std::size_t i = 0; i < kPlantCount; ++i) {
+    w_ffr[i] = fc.p_ffr_mw >= 0.0 ? dispatch.plant[i].up.ffr_mw : dispatch.plant[i].down.ffr_mw;
+    w_fcr[i] = fc.p_fcr_mw >= 0.0 ? dispatch.plant[i].up.fcr_mw : dispatch.plant[i].down.fcr_mw;
+  }
+  const auto s_ffr = SplitByReserve(fc.p_ffr_mw, w_ffr);
+  const auto s_fcr = SplitByReserve(fc.p_fcr_mw, w_fcr);
+  for (std::size_t i = 0; i < kPlantCount; ++i) offset[i] = s_ffr[i] + s_fcr[i];
+  return offset;
+}
+
+HppControllerOutput HppController::Step(HppControllerState& state, const HppControllerInput& in) const {
+  HppControllerOutput out;
+  RampFrr(state, in, out);
+  Compensate(state, in, out);
+  const double frr_activated = std::max(state.p_frr_mw, 0.0);
+  const HppDispatch dispatch = Regulate(state, in, frr_activated, out);
   out.shortfall_mw = dispatch.shortfall_mw;
   out.unallocated_up = dispatch.unallocated_up;
   out.unallocated_down = dispatch.unallocated_down;
-
-  // Centralized FFR + FCR offsets (not part of u_i).
-  std::array<double, kPlantCount> offset{};
-  if (params_.centralized) {
-    const AssetFcOutput fc = central_fc_.Step(state.central_fc, in.f_hz, dt);
-    out.p_ffr_central_mw = fc.p_ffr_mw;
-    out.p_fcr_central_mw = fc.p_fcr_mw;
-    std::array<double, kPlantCount> w_ffr{}, w_fcr{};
-    for (std::size_t i = 0; i < kPlantCount; ++i) {
-      w_ffr[i] = fc.p_ffr_mw >= 0.0 ? dispatch.plant[i].up.ffr_mw : dispatch.plant[i].down.ffr_mw;
-      w_fcr[i] = fc.p_fcr_mw >= 0.0 ? dispatch.plant[i].up.fcr_mw : dispatch.plant[i].down.fcr_mw;
-    }
-    const auto s_ffr = SplitByReserve(fc.p_ffr_mw, w_ffr);
-    const auto s_fcr = SplitByReserve(fc.p_fcr_mw, w_fcr);
-    for (std::size_t i = 0; i < kPlantCount; ++i) offset[i] = s_ffr[i] + s_fcr[i];
-  }
+  const std::array<double, kPlantCount> offset = CentralizedOffsets(state, in, dispatch, out);
 
   double frr_held_up = frr_activated, frr_held_down = 0.0;
   for (std::size_t i = 0; i < kPlantCount; ++i) {

@@ -153,6 +153,15 @@ class HppController {
   const PiTuningResult& tuning() const { return tuning_; }
 
  private:
+  // The parts of Step, in its order: the FRR ramp (sets out.p_frr_mw and out.r_mw), the
+  // disturbance estimate and error, the PI with the dispatch, the centralized FC offsets.
+  void RampFrr(HppControllerState& state, const HppControllerInput& in, HppControllerOutput& out) const;
+  void Compensate(HppControllerState& state, const HppControllerInput& in, HppControllerOutput& out) const;
+  HppDispatch Regulate(HppControllerState& state, const HppControllerInput& in, double frr_activated_mw,
+                       HppControllerOutput& out) const;
+  std::array<double, kPlantCount> CentralizedOffsets(HppControllerState& state, const HppControllerInput& in,
+                                                     const HppDispatch& dispatch, HppControllerOutput& out) const;
+
   HppControllerParams params_;
   PiTuningResult tuning_;
   PiController pi_;

@@ -1004,4 +1004,20 @@ SimTime SupervisionSpec::RestartAt(SimTime died_at, int restarts_before, SimTime
   return died_at + base_step * steps;
 }
 
+std::optional<SimTime> SupervisionSpec::CrashRestartAt(SimTime died_at, int restarts_before, SimTime base_step,
+                                                       SimTime run_end, std::string& why_not) const {
+  why_not.clear();
+  if (restart != Restart::kOnCrash) return std::nullopt;
+  if (restarts_before >= max_restarts) {
+    why_not = "supervision.max_restarts (" + std::to_string(max_restarts) + ") reached";
+    return std::nullopt;
+  }
+  const SimTime at = RestartAt(died_at, restarts_before, base_step);
+  if (at >= run_end) {
+    why_not = "its restart time " + at.ToString() + " is at or after the run end " + run_end.ToString();
+    return std::nullopt;
+  }
+  return at;
+}
+
 }  // namespace hpp

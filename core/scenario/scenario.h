@@ -272,6 +272,11 @@ struct SupervisionSpec {
   // times already: restart_delay_s x restart_backoff^restarts_before later, rounded up to the
   // base step.
   SimTime RestartAt(SimTime died_at, int restarts_before, SimTime base_step) const;
+  // The one rule of both modes for restarting a node that died unplanned: its restart time, or
+  // nullopt with the reason in `why_not` (empty with restart: never; else max_restarts reached,
+  // or the restart time at or after `run_end`).
+  std::optional<SimTime> CrashRestartAt(SimTime died_at, int restarts_before, SimTime base_step, SimTime run_end,
+                                        std::string& why_not) const;
 };
 
 struct Scenario {

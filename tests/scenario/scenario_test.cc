@@ -105,6 +105,28 @@ TEST(ScenarioTest, RestartTimesGrowByTheBackoffFactor) {
   EXPECT_EQ(sv.RestartAt(died, 2, kDefaultBaseStep), SimTime::FromMilliseconds(10'460));
 }
 
+// Both modes restart a crashed node by this one rule: never without on_crash, at most
+// max_restarts times, and never at or after the run end.
+TEST(ScenarioTest, CrashRestartFollowsTheSupervisionRule) {
+  SupervisionSpec sv;
+  sv.restart_delay_s = 2.0;
+  sv.max_restarts = 2;
+  const SimTime died = SimTime::FromMilliseconds(10'000);
+  const SimTime end = SimTime::FromWholeSeconds(20);
+  std::string why = "stale";
+  EXPECT_FALSE(sv.CrashRestartAt(died, 0, kDefaultBaseStep, end, why).has_value());
+  EXPECT_EQ(why, "");  // restart: never is no refusal
+  sv.restart = SupervisionSpec::Restart::kOnCrash;
+  EXPECT_EQ(sv.CrashRestartAt(died, 1, kDefaultBaseStep, end, why), SimTime::FromMilliseconds(12'000));
+  EXPECT_EQ(why, "");
+  EXPECT_FALSE(sv.CrashRestartAt(died, 2, kDefaultBaseStep, end, why).has_value());
+  EXPECT_THAT(why, HasSubstr("max_restarts (2) reached"));
+  EXPECT_FALSE(sv.CrashRestartAt(SimTime::FromMilliseconds(18'000), 0, kDefaultBaseStep, end, why).has_value());
+  EXPECT_THAT(why, HasSubstr("at or after the run end"));
+  EXPECT_EQ(sv.CrashRestartAt(SimTime::FromMilliseconds(17'990), 0, kDefaultBaseStep, end, why),
+            SimTime::FromMilliseconds(19'990));
+}
+
 TEST(ScenarioTest, TypoedKeyIsRefusedWithLineAndHint) {
   const std::string msg = ErrorOf(kMinimal + "time: {plant_perod_s: 0.1}\n");
   EXPECT_THAT(msg, HasSubstr("s.yaml:6:"));
