@@ -286,6 +286,25 @@ class Plotter:
         td, yd = decimate(t, y, self.max_points)
         ax.plot(td, yd, **kw)
 
+    def save_single(self, fig, ax, ylabel, title, name):
+        """Labels, grid and legend of a one-panel time plot, then saves it."""
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel(ylabel)
+        ax.set_title(f"{title} - {self.title}")
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="best")
+        self.save(fig, name)
+
+    def save_panels(self, fig, axes, title, name):
+        """Grid and legend on every panel of a stacked time plot, the time axis below, the title on
+        top, then saves it."""
+        for ax in axes:
+            ax.grid(True, alpha=0.3)
+            ax.legend(loc="best", fontsize="small")
+        axes[-1].set_xlabel("time [s]")
+        axes[0].set_title(f"{title} - {self.title}")
+        self.save(fig, name)
+
     def save(self, fig, name):
         os.makedirs(self.plot_dir, exist_ok=True)
         path = os.path.join(self.plot_dir, name)
@@ -317,12 +336,7 @@ class Plotter:
             return
         ax.axhline(F_FCR_HZ, color="0.4", linestyle=":", label=f"{F_FCR_HZ} Hz")
         ax.axhline(F_FFR_HZ, color="C3", linestyle=":", label=f"{F_FFR_HZ} Hz (FFR)")
-        ax.set_xlabel("time [s]")
-        ax.set_ylabel("frequency [Hz]")
-        ax.set_title(f"Frequency - {self.title}")
-        ax.grid(True, alpha=0.3)
-        ax.legend(loc="best")
-        self.save(fig, "frequency.png")
+        self.save_single(fig, ax, "frequency [Hz]", "Frequency", "frequency.png")
 
     def hpp_power(self):
         meter = self.table("meter_sample", ["p_mw", "f_hz"])
@@ -344,12 +358,7 @@ class Plotter:
             note("hpp_power.png skipped")
             self.plt.close(fig)
             return
-        ax.set_xlabel("time [s]")
-        ax.set_ylabel("active power [MW]")
-        ax.set_title(f"HPP power at the PoC - {self.title}")
-        ax.grid(True, alpha=0.3)
-        ax.legend(loc="best")
-        self.save(fig, "hpp_power.png")
+        self.save_single(fig, ax, "active power [MW]", "HPP power at the PoC", "hpp_power.png")
 
     def plant_power(self):
         meter = self.table("meter_sample", ["p_mw", "f_hz"])
@@ -371,11 +380,7 @@ class Plotter:
                     self.line(ax, *tab.series(plant, field), label=label, linestyle=style,
                               color=f"C{k}")
             ax.set_ylabel(f"{PLANT_NAMES[plant]} power [MW]")
-            ax.grid(True, alpha=0.3)
-            ax.legend(loc="best", fontsize="small")
-        axes[-1].set_xlabel("time [s]")
-        axes[0].set_title(f"Plant power at the PoC - {self.title}")
-        self.save(fig, "plant_power.png")
+        self.save_panels(fig, axes, "Plant power at the PoC", "plant_power.png")
 
     def _assets_by_plant(self, table, field):
         """{plant: [(t, y) of each asset]} for asset ids >= 1000."""
@@ -449,11 +454,7 @@ class Plotter:
                     self.line(ax, *zoh_sum(members), label=labels[field], color=f"C{k}")
             name = PLANT_NAMES.get(plant, f"plant {plant}")
             ax.set_ylabel(f"{name} [MW]")
-            ax.grid(True, alpha=0.3)
-            ax.legend(loc="best", fontsize="small")
-        axes[-1].set_xlabel("time [s]")
-        axes[0].set_title(f"Asset FFR and FCR per plant - {self.title}")
-        self.save(fig, "asset_fc.png")
+        self.save_panels(fig, axes, "Asset FFR and FCR per plant", "asset_fc.png")
 
     def all(self):
         if not os.path.isdir(self.record_dir):

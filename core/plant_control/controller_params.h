@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/control/param_check.h"
 #include "core/control/pi_controller.h"
 #include "core/lti/frob.h"
 #include "core/lti/pi_tuning.h"
@@ -19,6 +20,19 @@ template <class P>
 const P& Validated(const P& p) {
   p.Validate();
   return p;
+}
+
+// The checks both controllers share: a positive finite period, and explicit gains (unless
+// auto_tune) finite and >= 0. `block` names the params struct in the messages.
+template <class P>
+void ValidatePeriodAndGains(const char* block, const P& p) {
+  param_check::Positive(block, "period_s", p.period_s);
+  param_check::Finite(block, "period_s", p.period_s);
+  if (p.auto_tune) return;
+  param_check::NonNegative(block, "kp", p.kp);
+  param_check::Finite(block, "kp", p.kp);
+  param_check::NonNegative(block, "ki", p.ki);
+  param_check::Finite(block, "ki", p.ki);
 }
 
 // The tuner's gains when auto_tune (an infeasible tuning throws, naming `who`), else none.

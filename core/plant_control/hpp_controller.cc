@@ -68,16 +68,8 @@ PiTuningResult TunedHppGains(const TransferFunction& g_yry_ess, const PiTuningTa
 }
 
 void HppControllerParams::Validate() const {
-  param_check::Positive(kBlock, "period_s", period_s);
-  param_check::Finite(kBlock, "period_s", period_s);
-  if (!auto_tune) {
-    param_check::NonNegative(kBlock, "kp", kp);
-    param_check::Finite(kBlock, "kp", kp);
-    param_check::NonNegative(kBlock, "ki", ki);
-    param_check::Finite(kBlock, "ki", ki);
-  } else {
-    tuning_targets.Validate();
-  }
+  controller_params::ValidatePeriodAndGains(kBlock, *this);
+  if (auto_tune) tuning_targets.Validate();
   param_check::Positive(kBlock, "frr_full_activation_s", frr_full_activation_s);
   param_check::Finite(kBlock, "frr_full_activation_s", frr_full_activation_s);
   dispatch.Validate();

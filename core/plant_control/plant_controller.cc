@@ -49,14 +49,7 @@ CompensationStrategy ParseCompensationStrategy(const std::string& text) {
 }
 
 void PlantControllerParams::Validate() const {
-  param_check::Positive(kBlock, "period_s", period_s);
-  param_check::Finite(kBlock, "period_s", period_s);
-  if (!auto_tune) {
-    param_check::NonNegative(kBlock, "kp", kp);
-    param_check::Finite(kBlock, "kp", kp);
-    param_check::NonNegative(kBlock, "ki", ki);
-    param_check::Finite(kBlock, "ki", ki);
-  }
+  controller_params::ValidatePeriodAndGains(kBlock, *this);
   if (nominal_model.den().coeff(0) == 0.0) {
     throw std::invalid_argument("PlantControllerParams: nominal_model must have no pole at s = 0");
   }

@@ -86,27 +86,39 @@ CheckedCapabilities CheckCapabilities(const PlantCapabilities& capability) {
   return c;
 }
 
-// Rule 1: each product's upward request along its priority list. A renewable's headroom is its
-// available power; the ESS's is its discharge limit less `ess_ref`, the energy it must deliver.
+// Rules 1 and 2: each product's request along its priority list; a plant gives min(remaining
+// request, its cap, its headroom in that direction less what it gave already), and what no plant
+// could take is unallocated. `headroom(plant, i)` is the plant's headroom before any reserve;
+// `side` is PlantDispatch::up or ::down.
+template <class Headroom>
+void PlaceReserves(const std::array<std::vector<PriorityEntry>, kProductCount>& priority, const Reserve& request,
+                   const CheckedCapabilities& c, Headroom headroom, Reserve PlantDispatch::*side,
+                   Reserve& unallocated, HppDispatch& out) {
+  std::array<double, kPlantCount> used{};
+  for (std::size_t p = 0; p < kProductCount; ++p) {
+    double remaining = request[static_cast<Product>(p)];
+    for (const auto& e : priority[p]) {
+      const std::size_t i = Index(e.plant);
+      if (!c.present[i] || remaining <= 0.0) continue;
+      const double room = headroom(e.plant, i) - used[i];
+      const double give = std::clamp(std::min(remaining, e.cap_mw), 0.0, std::max(0.0, room));
+      (out.plant[i].*side)[static_cast<Product>(p)] += give;
+      used[i] += give;
+      remaining -= give;
+    }
+    unallocated[static_cast<Product>(p)] = std::max(0.0, remaining);
+  }
+}
+
+// Rule 1: a renewable's up headroom is its available power; the ESS's is its discharge limit less
+// `ess_ref`, the energy it must deliver.
 void PlaceUpReserves(const ReserveDispatchParams& params, const Reserve& request_up,
                      const CheckedCapabilities& c, double ess_ref, HppDispatch& out) {
   const PowerCapability& ess = c.cap[Index(PlantId::kEss)];
-  std::array<double, kPlantCount> used_up{};
-  for (std::size_t p = 0; p < kProductCount; ++p) {
-    double remaining = request_up[static_cast<Product>(p)];
-    for (const auto& e : params.up_priority[p]) {
-      const std::size_t i = Index(e.plant);
-      if (!c.present[i] || remaining <= 0.0) continue;
-      const double headroom =
-          IsRenewable(e.plant) ? c.cap[i].p_available_mw - used_up[i]
-                               : ess.p_available_mw - std::max(0.0, ess_ref) - used_up[i];
-      const double give = std::clamp(std::min(remaining, e.cap_mw), 0.0, std::max(0.0, headroom));
-      out.plant[i].up[static_cast<Product>(p)] += give;
-      used_up[i] += give;
-      remaining -= give;
-    }
-    out.unallocated_up[static_cast<Product>(p)] = std::max(0.0, remaining);
-  }
+  const auto headroom = [&](PlantId plant, std::size_t i) {
+    return IsRenewable(plant) ? c.cap[i].p_available_mw : ess.p_available_mw - std::max(0.0, ess_ref);
+  };
+  PlaceReserves(params.up_priority, request_up, c, headroom, &PlantDispatch::up, out.unallocated_up, out);
 }
 
 // Rule 4: the activated FRR is taken from the plants holding FRR up reserve, in proportion; the
@@ -146,21 +158,10 @@ void CurtailAndReportShortfall(double p_hpp_ref_mw, double renewables_mw, HppDis
 void PlaceDownReserves(const ReserveDispatchParams& params, const Reserve& request_down,
                        const CheckedCapabilities& c, HppDispatch& out) {
   const PowerCapability& ess = c.cap[Index(PlantId::kEss)];
-  std::array<double, kPlantCount> used_down{};
-  for (std::size_t p = 0; p < kProductCount; ++p) {
-    double remaining = request_down[static_cast<Product>(p)];
-    for (const auto& e : params.down_priority[p]) {
-      const std::size_t i = Index(e.plant);
-      if (!c.present[i] || remaining <= 0.0) continue;
-      const double floor_mw = IsRenewable(e.plant) ? 0.0 : -ess.p_charge_max_mw;
-      const double headroom = out.plant[i].p_ref_mw - floor_mw - used_down[i];
-      const double give = std::clamp(std::min(remaining, e.cap_mw), 0.0, std::max(0.0, headroom));
-      out.plant[i].down[static_cast<Product>(p)] += give;
-      used_down[i] += give;
-      remaining -= give;
-    }
-    out.unallocated_down[static_cast<Product>(p)] = std::max(0.0, remaining);
-  }
+  const auto headroom = [&](PlantId plant, std::size_t i) {
+    return out.plant[i].p_ref_mw - (IsRenewable(plant) ? 0.0 : -ess.p_charge_max_mw);
+  };
+  PlaceReserves(params.down_priority, request_down, c, headroom, &PlantDispatch::down, out.unallocated_down, out);
 }
 
 }  // namespace
