@@ -2,7 +2,7 @@
 //
 //   bus_bench [--end-s 20] [--repeat 3] [--plants 1 10] [--latency-samples 2000] [--rate-hz 100] [--domain 200]
 //
-// 1. Lockstep ticks/s of the 3-node toy loop (tests/dds/toy_loop.h): in-process (one process,
+// 1. Lockstep ticks/s of the 3-node toy loop (bus/toy_loop.h): in-process (one process,
 //    InProcessBus + InProcessScheduler) vs multi-process (3 toy_node processes over DDS, this
 //    process as lifecycle master). "Base ticks/s" = (run end / base step) / wall time of the run
 //    (START to the last DONE for multi-process; handshake and discovery are reported apart).
@@ -16,14 +16,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <string>
+#include <thread>
 #include <vector>
 
 #include "bus/in_process_bus.h"
 #include "bus/lifecycle.h"
 #include "bus/periodic_loop.h"
+#include "bus/toy_loop.h"
 #include "dds/dds_bus.h"
-#include "tests/dds/spawn.h"
-#include "tests/dds/toy_loop.h"
+#include "launch/process_supervisor.h"
 
 namespace {
 
@@ -54,6 +56,23 @@ struct MultiResult {
   bool ok = false;
 };
 
+// Waits up to `timeout` for every child of `sup` to end, then stops the rest. True when each of
+// the `count` children exited with 0.
+bool AllExitedCleanly(hpp::ProcessSupervisor& sup, std::size_t count, std::chrono::seconds timeout) {
+  const auto give_up = Clock::now() + timeout;
+  std::size_t ended = 0;
+  bool ok = true;
+  while (ended < count && Clock::now() < give_up) {
+    for (const auto& e : sup.Poll()) {
+      ++ended;
+      ok = ok && e.exit_code == 0;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  sup.StopAll();
+  return ok && ended == count;
+}
+
 MultiResult MultiProcessRun(hpp::SimTime end, int domain, int index, std::uint32_t plants) {
   MultiResult r;
   const std::string partition = "bus_bench_" + std::to_string(getpid()) + "_" + std::to_string(index);
@@ -63,14 +82,16 @@ MultiResult MultiProcessRun(hpp::SimTime end, int domain, int index, std::uint32
   opt.partitions.push_back(partition);
   hpp::DdsBus bus(hpp::toy::ToyBusConfig(3), opt);
   hpp::LifecycleMaster master(bus, hpp::toy::kMasterId);
-  std::vector<pid_t> pids;
+  hpp::ProcessSupervisor sup;
   const auto t0 = Clock::now();
   std::vector<std::uint32_t> ids{1, 2};
   auto spawn = [&](const char* role, std::uint32_t key) {
-    pids.push_back(hpp::testing::Spawn(HPP_TOY_NODE_PATH,
-                                       {"--role", role, "--domain", std::to_string(domain), "--partition", partition,
-                                        "--seed", "3", "--log", "/dev/null", "--key", std::to_string(key),
-                                        "--plants", std::to_string(plants), "--grace-ms", "20000"}));
+    sup.Start({std::string(role) + std::to_string(key),
+               {HPP_TOY_NODE_PATH, "--role", role, "--domain", std::to_string(domain), "--partition", partition,
+                "--seed", "3", "--log", "/dev/null", "--key", std::to_string(key), "--plants",
+                std::to_string(plants), "--grace-ms", "20000"},
+               {},
+               ""});
   };
   spawn("operator", 0);
   spawn("controller", 0);
@@ -85,7 +106,7 @@ MultiResult MultiProcessRun(hpp::SimTime end, int domain, int index, std::uint32
     ok = master.WaitForDone(ids, std::chrono::seconds(600));
   }
   const auto t2 = Clock::now();
-  for (pid_t p : pids) ok = hpp::testing::WaitExit(p, std::chrono::seconds(10)) == 0 && ok;
+  ok = AllExitedCleanly(sup, 2 + plants, std::chrono::seconds(10)) && ok;
   r.handshake_s = Seconds(t0, t1);
   r.run_s = Seconds(t1, t2);
   r.ok = ok;
@@ -126,10 +147,12 @@ void LatencyBench(int domain, int samples, double rate_hz) {
   const std::string partition = "bus_bench_rt_" + std::to_string(getpid());
   std::fflush(stdout);
   // The writer is this executable again, in writer mode (a fresh process, no inherited DDS state).
-  const pid_t child = hpp::testing::Spawn("/proc/self/exe", {"--rt-writer", "--domain", std::to_string(domain),
-                                                             "--partition", partition, "--latency-samples",
-                                                             std::to_string(samples), "--rate-hz",
-                                                             std::to_string(rate_hz)});
+  hpp::ProcessSupervisor sup;
+  sup.Start({"rt_writer",
+             {"/proc/self/exe", "--rt-writer", "--domain", std::to_string(domain), "--partition", partition,
+              "--latency-samples", std::to_string(samples), "--rate-hz", std::to_string(rate_hz)},
+             {},
+             ""});
   hpp::DdsBusOptions opt;
   opt.domain_id = domain;
   opt.participant_name = "bench_rt_reader";
@@ -148,7 +171,7 @@ void LatencyBench(int domain, int samples, double rate_hz) {
       us.push_back(static_cast<double>(i.wall_recv_ns - i.sample.wall_send_ns()) * 1e-3);
     }
   }
-  hpp::testing::WaitExit(child, std::chrono::seconds(10));
+  AllExitedCleanly(sup, 1, std::chrono::seconds(10));
   if (us.empty()) {
     std::printf("  real-time latency: no samples received\n");
     return;

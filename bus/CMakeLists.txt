@@ -20,3 +20,8 @@ target_link_libraries(hpp_bus PUBLIC hpp_stop_signal hpp_core hpp_msgs spdlog::s
 add_library(hpp_stop_signal STATIC stop_signal.cc)
 target_include_directories(hpp_stop_signal PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hpp_stop_signal PRIVATE hpp_warnings)
+
+# A 3-node toy control loop over the bus (bus/toy_loop.h): the tests of the lockstep runtime
+# across processes and bench/bus_bench run it.
+add_library(hpp_toy_loop STATIC toy_loop.cc)
+target_link_libraries(hpp_toy_loop PUBLIC hpp_bus PRIVATE hpp_warnings)

@@ -1,8 +1,6 @@
 # Tests of dds/ (and of the lockstep runtime across processes).
-# Toy loop (3 nodes) shared by the tests and bench/bus_bench.
-add_library(hpp_toy_loop STATIC toy_loop.cc)
-target_link_libraries(hpp_toy_loop PUBLIC hpp_bus PRIVATE hpp_warnings)
-
+# toy_node: one node of the 3-node toy loop (bus/toy_loop.h) per process, for these tests and
+# bench/bus_bench.
 add_executable(toy_node toy_node_main.cc)
 target_link_libraries(toy_node PRIVATE hpp_toy_loop hpp_dds CLI11::CLI11 spdlog::spdlog hpp_warnings)
 add_executable(dds_peer dds_peer_main.cc)

@@ -14,7 +14,7 @@
 #include "dds/domain_id.h"
 #include "tests/dds/bus_pair.h"
 #include "tests/dds/spawn.h"
-#include "tests/dds/toy_loop.h"
+#include "bus/toy_loop.h"
 
 namespace hpp::testing {
 namespace {

@@ -10,7 +10,7 @@
 #include "bus/lifecycle.h"
 #include "dds/dds_bus.h"
 #include "dds/domain_id.h"
-#include "tests/dds/toy_loop.h"
+#include "bus/toy_loop.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Toy-loop lockstep node over DDS (test and bench helper)"};

@@ -1,4 +1,4 @@
-#include "tests/dds/toy_loop.h"
+#include "bus/toy_loop.h"
 
 #include <fstream>
 #include <sstream>
