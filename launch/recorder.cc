@@ -1,9 +1,8 @@
 #include "launch/recorder.h"
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
-#include <cinttypes>
-#include <cstdio>
 #include <filesystem>
 #include <set>
 #include <stdexcept>
@@ -15,19 +14,26 @@ namespace {
 
 // ---- CSV row formatting ------------------------------------------------------------------------
 
+// Appends `v` as text: integers in decimal, doubles as the shortest text that reads back as the
+// same double (std::to_chars; "0.1", not "0.10000000000000001").
+template <class N>
+void AppendNumber(std::string& out, N v) {
+  char buf[32];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, end);  // 32 chars hold any int64 and any shortest double (at most 24)
+}
+
 class Row {
  public:
   explicit Row(std::string& out) : out_(out) {}
   Row& Num(double v) {
-    char buf[40];
-    std::snprintf(buf, sizeof buf, ",%.17g", v);
-    out_ += buf;
+    out_ += ',';
+    AppendNumber(out_, v);
     return *this;
   }
   Row& Int(std::int64_t v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, ",%" PRId64, v);
-    out_ += buf;
+    out_ += ',';
+    AppendNumber(out_, v);
     return *this;
   }
   Row& Bool(bool v) {
@@ -123,12 +129,21 @@ std::uint64_t WriteCsv(const std::filesystem::path& path, const std::vector<Reco
     const T& m = rec.sample;
     if (!Kept(m, decimate)) continue;
     line.clear();
-    char head[96];
-    // t_s from the integer stamp, exact to the nanosecond.
+    // t_s from the integer stamp (>= 0), exact to the nanosecond: whole seconds, '.', 9 digits.
     const std::int64_t ns = m.stamp_ns();
-    std::snprintf(head, sizeof head, "%" PRId64 ",%" PRId64 ".%09" PRId64 ",%u,%" PRIu64, ns, ns / 1'000'000'000,
-                  ns % 1'000'000'000, static_cast<unsigned>(m.id()), static_cast<std::uint64_t>(m.seq()));
-    line += head;
+    AppendNumber(line, ns);
+    line += ',';
+    AppendNumber(line, ns / 1'000'000'000);
+    const std::size_t frac_at = line.size() + 1;
+    line += ".000000000";
+    char frac[16];
+    const auto [frac_end, frac_ec] = std::to_chars(frac, frac + sizeof frac, ns % 1'000'000'000);
+    line.replace(frac_at + 9 - static_cast<std::size_t>(frac_end - frac), static_cast<std::size_t>(frac_end - frac),
+                 frac, static_cast<std::size_t>(frac_end - frac));
+    line += ',';
+    AppendNumber(line, m.id());
+    line += ',';
+    AppendNumber(line, m.seq());
     Row row(line);
     Fields(row, m);
     row.Int(m.wall_send_ns()).Int(rec.wall_recv_ns);
