@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -113,14 +114,20 @@ MultiResult MultiProcessRun(hpp::SimTime end, int domain, int index, std::uint32
   return r;
 }
 
-int LatencyWriterChild(int domain, const std::string& partition, int samples, double rate_hz) {
+// A real-time DDS bus of the latency test: participant `name` in `partition` of `domain`.
+std::unique_ptr<hpp::DdsBus> LatencyBus(int domain, const std::string& partition, const char* name) {
   hpp::DdsBusOptions opt;
   opt.domain_id = domain;
-  opt.participant_name = "bench_rt_writer";
+  opt.participant_name = name;
   opt.partitions.push_back(partition);
   hpp::BusConfig config;
   config.mode = hpp::TimeMode::kRealTime;
-  hpp::DdsBus bus(config, opt);
+  return std::make_unique<hpp::DdsBus>(config, opt);
+}
+
+int LatencyWriterChild(int domain, const std::string& partition, int samples, double rate_hz) {
+  const std::unique_ptr<hpp::DdsBus> bus_ptr = LatencyBus(domain, partition, "bench_rt_writer");
+  hpp::DdsBus& bus = *bus_ptr;
   hpp::EndpointOptions one;
   one.min_matched = 1;
   auto w = bus.CreateWriter<hpp::msg::GridFrequency>(hpp::kTopicGridFrequency, one);
@@ -153,13 +160,8 @@ void LatencyBench(int domain, int samples, double rate_hz) {
               "--latency-samples", std::to_string(samples), "--rate-hz", std::to_string(rate_hz)},
              {},
              ""});
-  hpp::DdsBusOptions opt;
-  opt.domain_id = domain;
-  opt.participant_name = "bench_rt_reader";
-  opt.partitions.push_back(partition);
-  hpp::BusConfig config;
-  config.mode = hpp::TimeMode::kRealTime;
-  hpp::DdsBus bus(config, opt);
+  const std::unique_ptr<hpp::DdsBus> bus_ptr = LatencyBus(domain, partition, "bench_rt_reader");
+  hpp::DdsBus& bus = *bus_ptr;
   auto r = bus.CreateReader<hpp::msg::GridFrequency>(hpp::kTopicGridFrequency, "grid->asset");
   std::vector<double> us;
   const auto deadline = Clock::now() + std::chrono::seconds(30) +

@@ -13,6 +13,7 @@
 #include "core/scenario/fault_schedule.h"
 #include "core/scenario/scenario.h"
 #include "host/topology.h"
+#include "tests/scenario/four_wt_two_es.h"
 
 namespace hpp {
 namespace {
@@ -20,15 +21,9 @@ namespace {
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
-// 4 WT (1001..1004), 2 ES (3001, 3002); no SPP. Periods: asset 20 ms, plant 100 ms, HPPC 200 ms,
-// base step 10 ms: rejoin lag = 200 + 10 = 210 ms.
+// Periods: asset 20 ms, plant 100 ms, HPPC 200 ms, base step 10 ms: rejoin lag = 200 + 10 = 210 ms.
 const std::string kBase =
-    "name: t\n"
-    "duration_s: 100\n"
-    "time: {base_step_s: 0.01, asset_period_s: 0.02, plant_period_s: 0.1, hppc_period_s: 0.2}\n"
-    "plants:\n"
-    "  wpp: {count: 4}\n"
-    "  ess: {count: 2}\n";
+    FourWtTwoEsScenario("time: {base_step_s: 0.01, asset_period_s: 0.02, plant_period_s: 0.1, hppc_period_s: 0.2}\n");
 
 constexpr std::uint32_t kWpp = 1;
 constexpr std::uint32_t kEss = 3;

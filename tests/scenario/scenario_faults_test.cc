@@ -8,6 +8,7 @@
 #include "core/physics/wind/wind_turbine.h"
 #include "core/scenario/operating_point.h"
 #include "core/scenario/scenario.h"
+#include "tests/scenario/four_wt_two_es.h"
 
 namespace hpp {
 namespace {
@@ -15,14 +16,7 @@ namespace {
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
-// 4 WT (1001..1004), 2 ES (3001, 3002); no SPP.
-const std::string kBase =
-    "name: t\n"
-    "duration_s: 100\n"
-    "hpp: {p_ref_mw: 10}\n"
-    "plants:\n"
-    "  wpp: {count: 4}\n"
-    "  ess: {count: 2}\n";
+const std::string kBase = FourWtTwoEsScenario("hpp: {p_ref_mw: 10}\n");
 
 std::string WithEvents(const std::string& events, const std::string& extra = "") {
   return kBase + extra + "events:\n" + events;
