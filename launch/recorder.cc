@@ -134,12 +134,11 @@ std::uint64_t WriteCsv(const std::filesystem::path& path, const std::vector<Reco
     AppendNumber(line, ns);
     line += ',';
     AppendNumber(line, ns / 1'000'000'000);
-    const std::size_t frac_at = line.size() + 1;
-    line += ".000000000";
     char frac[16];
     const auto [frac_end, frac_ec] = std::to_chars(frac, frac + sizeof frac, ns % 1'000'000'000);
-    line.replace(frac_at + 9 - static_cast<std::size_t>(frac_end - frac), static_cast<std::size_t>(frac_end - frac),
-                 frac, static_cast<std::size_t>(frac_end - frac));
+    line += '.';
+    line.append(9 - static_cast<std::size_t>(frac_end - frac), '0');
+    line.append(frac, frac_end);
     line += ',';
     AppendNumber(line, m.id());
     line += ',';
