@@ -5,6 +5,7 @@
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
@@ -29,6 +30,7 @@
 #include <sstream>
 #include <optional>
 #include <algorithm>
+#include <atomic>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
@@ -81,13 +83,38 @@ std::string ExeDir() {
   return ec ? std::string() : p.parent_path().string();
 }
 
+// Counts the readers matched to one writer. Only writers that send to nobody in most runs have
+// one (best effort and volatile: the diagnostics, which only tools subscribe to): with no reader
+// matched, a write would build, serialize and file a sample that no one can ever receive, and
+// that cost 2.6 % of an asset process's CPU (perf, lockstep run of the reference plant).
+class MatchCounter final : public fdds::DataWriterListener {
+ public:
+  void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& status) override {
+    matched_.store(status.current_count, std::memory_order_relaxed);
+  }
+  bool any() const { return matched_.load(std::memory_order_relaxed) > 0; }
+
+ private:
+  std::atomic<int> matched_{0};
+};
+
+// True for the writers whose samples nobody can get unless a reader is matched when they are
+// written: best effort (never repaired) and volatile (never kept for late joiners).
+bool SendsOnlyToMatched(const fdds::DataWriterQos& qos) {
+  return qos.reliability().kind == fdds::BEST_EFFORT_RELIABILITY_QOS &&
+         qos.durability().kind == fdds::VOLATILE_DURABILITY_QOS;
+}
+
 // Writes through the bus's slot, whose DataWriter a participant rebuild replaces (see
 // HandshakeWatch); the rebuild happens before the run, when nothing writes.
 class DdsRawWriter final : public RawWriter {
  public:
-  // Both refer to the bus's slot of the writer.
-  DdsRawWriter(fdds::DataWriter* const& writer, const std::string& topic) : writer_(writer), topic_(topic) {}
+  // Both refer to the bus's slot of the writer. `matches` (may be null) counts its readers; a
+  // write with none matched is skipped.
+  DdsRawWriter(fdds::DataWriter* const& writer, const std::string& topic, const MatchCounter* matches)
+      : writer_(writer), topic_(topic), matches_(matches) {}
   void WriteRaw(const void* sample) override {
+    if (matches_ != nullptr && !matches_->any()) return;
     if (!writer_->write(const_cast<void*>(sample))) {
       spdlog::error("dds: write on topic '{}' failed (history full and not acknowledged in time?)", topic_);
     }
@@ -96,6 +123,7 @@ class DdsRawWriter final : public RawWriter {
  private:
   fdds::DataWriter* const& writer_;
   const std::string& topic_;
+  const MatchCounter* matches_;
 };
 
 // The writer of a sample as a number for the bus reader (bus/reader.h PushRaw): FNV-1a over the
@@ -337,6 +365,7 @@ struct DdsBus::Impl {
     Bus::EndpointSpec spec;
     std::string profile;
     fdds::DataWriterQos qos;
+    std::unique_ptr<MatchCounter> matches;  // only where SendsOnlyToMatched(qos)
   };
   struct ReaderSlot {
     fdds::DataReader* reader;
@@ -394,7 +423,7 @@ struct DdsBus::Impl {
   }
 
   fdds::DataWriter* MakeWriter(const WriterSlot& w) {
-    fdds::DataWriter* out = publisher->create_datawriter(TopicFor(w.spec), w.qos);
+    fdds::DataWriter* out = publisher->create_datawriter(TopicFor(w.spec), w.qos, w.matches.get());
     if (out == nullptr) {
       throw std::runtime_error("DdsBus: cannot create writer on '" + w.spec.topic + "' (" + w.profile + ")" +
                                (options.security.enabled() ? ": not granted by the permissions?" : ""));
@@ -488,9 +517,10 @@ std::unique_ptr<RawWriter> DdsBus::CreateRawWriter(const EndpointSpec& spec) {
     throw std::invalid_argument("DdsBus: unknown writer QoS profile '" + profile + "' in " + impl_->qos_file);
   }
   qos.reliable_writer_qos().disable_heartbeat_piggyback = impl_->options.disable_heartbeat_piggyback;
-  auto slot = std::make_unique<Impl::WriterSlot>(Impl::WriterSlot{nullptr, spec, profile, qos});
+  auto slot = std::make_unique<Impl::WriterSlot>(Impl::WriterSlot{nullptr, spec, profile, qos, nullptr});
+  if (SendsOnlyToMatched(qos)) slot->matches = std::make_unique<MatchCounter>();
   slot->writer = impl_->MakeWriter(*slot);
-  auto raw = std::make_unique<DdsRawWriter>(slot->writer, slot->spec.topic);
+  auto raw = std::make_unique<DdsRawWriter>(slot->writer, slot->spec.topic, slot->matches.get());
   impl_->writers.push_back(std::move(slot));
   return raw;
 }

@@ -121,6 +121,33 @@ TEST(QosProfiles, ADeadlineMissIsCountedForAStaleInputInRealTimeMode) {
   EXPECT_EQ(r->arrived_count(), 1u);
 }
 
+// Diagnostics writers (best effort, volatile) skip the DDS write while no reader is matched; a
+// reader that joins later gets what is written from then on, with the writer's seq running on
+// (skipped samples are numbered too, as the record has them).
+TEST(QosProfiles, ADiagnosticsReaderThatJoinsLateGetsTheSamplesWrittenAfterItMatched) {
+  BusPair pair(157, "late_diagnostics", "hpp_node", "diagnostics_reader");
+  EndpointOptions diag;
+  diag.qos_profile = "hpp_diagnostics";
+  auto w = pair.writer_bus.CreateWriter<msg::AssetDiagnostics>(kTopicAssetDiagnostics, diag);
+  msg::AssetDiagnostics d;
+  d.id(4);
+  for (int i = 0; i < 3; ++i) w.Write(d, SimTime::FromMilliseconds(20 * i));  // nobody listens yet
+  diag.min_matched = 1;
+  auto r = pair.reader_bus.CreateReader<msg::AssetDiagnostics>(kTopicAssetDiagnostics, "recorder", diag);
+  ASSERT_TRUE(pair.reader_bus.WaitForMatched(5s));
+  ASSERT_TRUE(pair.writer_bus.WaitForMatched(5s));
+  std::vector<std::uint64_t> seqs;
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  // The writer's side of the match can lag the reader's by a moment: write until one arrives.
+  for (int i = 3; seqs.empty() && std::chrono::steady_clock::now() < deadline; ++i) {
+    w.Write(d, SimTime::FromMilliseconds(20 * i));
+    std::this_thread::sleep_for(10ms);
+    for (const auto& s : r->Take(SimTime::FromWholeSeconds(100))) seqs.push_back(s.sample.seq());
+  }
+  ASSERT_FALSE(seqs.empty()) << "a matched reader must get the diagnostics";
+  EXPECT_GE(seqs.front(), 3u) << "samples written before the match are not sent, but they are numbered";
+}
+
 // --transport (issue #15): participants with only shared memory and only UDP have no transport
 // in common and never discover each other; two UDP-only participants do, and samples flow.
 TEST(Transports, OnlyParticipantsWithACommonTransportMatch) {
