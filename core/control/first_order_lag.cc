@@ -21,8 +21,12 @@ FirstOrderLag::FirstOrderLag(const FirstOrderLagParams& params) : params_(params
 
 double FirstOrderLag::Alpha(double dt_s) const {
   if (!(dt_s > 0.0)) return 0.0;
-  // 1 − e^{−x} computed as −expm1(−x): accurate for small dt/T, exactly 1 for huge ones.
-  return -std::expm1(-dt_s / params_.time_constant_s);
+  if (dt_s != cached_dt_s_) {
+    // 1 − e^{−x} computed as −expm1(−x): accurate for small dt/T, exactly 1 for huge ones.
+    cached_alpha_ = -std::expm1(-dt_s / params_.time_constant_s);
+    cached_dt_s_ = dt_s;
+  }
+  return cached_alpha_;
 }
 
 double FirstOrderLag::Step(FirstOrderLagState& state, double u, double dt_s) const {

@@ -43,6 +43,11 @@ class FirstOrderLag {
 
  private:
   FirstOrderLagParams params_;
+  // The gain of the last dt asked for: the device physics steps every lag at one fixed
+  // sub-step, and expm1 was about 1 % of an asset process's CPU. Same value as computed anew.
+  // (A lag object is used by one thread only.)
+  mutable double cached_dt_s_ = 0.0;
+  mutable double cached_alpha_ = 0.0;
 };
 
 }  // namespace hpp
