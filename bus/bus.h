@@ -67,6 +67,10 @@ struct EndpointOptions {
   // Writers only: hand every sample to the bus's record sink. A writer that sends a subset of
   // what another writer of the node already records (a decimated copy) sets it to false.
   bool record = true;
+  // Writers only: false makes a record-only writer: its samples go to the record sink and to no
+  // transport (no endpoint is created). For a node whose readers get a decimated copy from
+  // another writer (NotRecorded) of the same topic.
+  bool send = true;
 };
 
 class Bus {
@@ -78,8 +82,9 @@ class Bus {
 
   template <BusMessage T>
   Writer<T> CreateWriter(const std::string& topic, const EndpointOptions& options = {}) {
-    return Writer<T>(CreateRawWriter(EndpointSpec{topic, std::type_index(typeid(T)), options}), topic, first_seq_,
-                     options.record ? record_sink_ : nullptr);
+    return Writer<T>(options.send ? CreateRawWriter(EndpointSpec{topic, std::type_index(typeid(T)), options})
+                                  : std::make_unique<NullRawWriter>(),
+                     topic, first_seq_, options.record ? record_sink_ : nullptr);
   }
 
   // `link_class` names the link model class of this input ("plant->asset", ...; see link_model.h).

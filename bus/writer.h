@@ -23,6 +23,12 @@ class RawWriter {
   virtual void WriteRaw(const void* sample) = 0;
 };
 
+// The endpoint of a record-only writer (EndpointOptions::send false): sends nothing.
+class NullRawWriter final : public RawWriter {
+ public:
+  void WriteRaw(const void*) override {}
+};
+
 template <BusMessage T>
 class Writer {
  public:

@@ -34,8 +34,10 @@ GridNode::GridNode(GridNodeParams params, Bus& bus)
       state_(power_system_.InitialState(p_.p_hpp_start_mw)),
       frequency_out_(bus.CreateWriter<msg::GridFrequency>(kTopicGridFrequency,
                                                           Peers(p_.topology.readers_of_grid_frequency()))),
+      operator_recorded_(bus.CreateWriter<msg::OperatorCommand>(kTopicOperatorCommand, RecordOnly())),
       operator_out_(bus.CreateWriter<msg::OperatorCommand>(kTopicOperatorCommand,
-                                                           Peers(p_.topology.readers_of_operator()))) {
+                                                           NotRecorded(Peers(p_.topology.readers_of_operator())))),
+      operator_reports_(p_.topology.OperatorReports()) {
   const Topology& topo = p_.topology;
   assets_in_ = bus.CreateReader<msg::AssetMeasurement>(kTopicAssetOutput, "asset->grid", Peers(topo.asset_count));
   for (const auto& [id, p_mw] : p_.asset_start_mw) {
@@ -46,7 +48,9 @@ GridNode::GridNode(GridNodeParams params, Bus& bus)
     PocMeter meter(m.params);
     PocMeterState st = meter.InitialState(m.seed);
     meters_.push_back({m.id, meter, st, m.faults, 0.0, 0.0, false,
-                       bus.CreateWriter<msg::MeterSample>(MeterSampleTopic(m.id), Peers(topo.readers_of_meter()))});
+                       bus.CreateWriter<msg::MeterSample>(MeterSampleTopic(m.id), RecordOnly()),
+                       bus.CreateWriter<msg::MeterSample>(MeterSampleTopic(m.id), NotRecorded(Peers(topo.readers_of_meter()))),
+                       topo.MeterReportsOf(m.id)});
   }
 }
 
@@ -96,13 +100,15 @@ void GridNode::Tick(SimTime t) {
     m.published = true;
     s.p_mw(p_mw);
     s.f_hz(f_hz);
-    m.out.Write(s, t);
+    m.recorded.Write(s, t);
+    if (m.reports.SendsAt(t)) m.out.Write(s, t);
   }
   msg::OperatorCommand cmd;
   cmd.id(kHppId);
   cmd.agc_on(agc_on_);
   cmd.p_frr_set_mw(p_frr_set_mw_);
-  operator_out_.Write(cmd, t);
+  operator_recorded_.Write(cmd, t);
+  if (operator_reports_.SendsAt(t)) operator_out_.Write(cmd, t);
   msg::GridFrequency f;
   f.id(kHppId);
   f.f_hz(out.f_hz);

@@ -76,7 +76,9 @@ class GridNode final : public EmulatorNode {
     double last_p_mw = 0.0;         // last published sample (held by a freeze)
     double last_f_hz = 0.0;
     bool published = false;
-    Writer<msg::MeterSample> out;   // its own topic (host/topology.h, routing)
+    Writer<msg::MeterSample> recorded;  // every tick, to the record only
+    Writer<msg::MeterSample> out;       // its own topic (host/topology.h, routing), at report ticks
+    Topology::Reports reports;          // Topology::MeterReportsOf
   };
 
   const GridNodeParams p_;
@@ -89,7 +91,9 @@ class GridNode final : public EmulatorNode {
 
   std::shared_ptr<Reader<msg::AssetMeasurement>> assets_in_;  // every asset (hpp/asset_output)
   Writer<msg::GridFrequency> frequency_out_;
-  Writer<msg::OperatorCommand> operator_out_;
+  Writer<msg::OperatorCommand> operator_recorded_;  // every tick, to the record only
+  Writer<msg::OperatorCommand> operator_out_;       // to the HPPC at operator_reports_ ticks
+  Topology::Reports operator_reports_;
 };
 
 }  // namespace hpp

@@ -28,17 +28,35 @@ Topology::Topology(const Scenario& sc) : node_ids(LifecycleNodeIds(sc)), faults(
   for (const ProcessOutage& o : faults.outages()) absent_[o.node_id].push_back({o.killed_at, o.back_at()});
 
   for (const auto& a : sc.Assets()) {
-    NodeSchedule report = asset_schedule;
-    const auto model = sc.links.FixedModel("asset->plant", a.id);
-    if (sc.timing.plant_inputs == TimingSpec::PlantInputs::kNewest && model &&
-        model->delay_kind == DelayKind::kConstant && model->loss_probability == 0.0 && model->outages.empty()) {
-      if (auto newest = NewestSeenTicks(asset_schedule, plant_schedule, sc.timing.base_step,
-                                        SimTime::FromNanoseconds(model->delay_ns))) {
-        report = *newest;
-      }
-    }
-    asset_report_[a.id] = report;
+    asset_report_[a.id] = ReportSchedule(sc, "asset->plant", a.id, asset_schedule, plant_schedule);
   }
+  meter_report_[kHppId] = ReportSchedule(sc, "meter->hppc", kHppId, grid_schedule, hppc_schedule);
+  for (PlantId p : plants) {
+    const std::uint32_t meter = PlantEntityId(p);
+    meter_report_[meter] = ReportSchedule(sc, "meter->plant", meter, grid_schedule, plant_schedule);
+  }
+  operator_report_ = ReportSchedule(sc, "operator->hppc", kHppId, grid_schedule, hppc_schedule);
+}
+
+// The producer ticks a consumer can use as its newest input over `link` (NewestSeenTicks), when
+// time.plant_inputs is "newest" and the link keeps one constant delay without loss or outages for
+// the whole run for this key; otherwise every producer tick.
+NodeSchedule Topology::ReportSchedule(const Scenario& sc, const std::string& link, std::uint32_t key,
+                                      const NodeSchedule& producer, const NodeSchedule& consumer) {
+  const auto model = sc.links.FixedModel(link, key);
+  if (sc.timing.plant_inputs == TimingSpec::PlantInputs::kNewest && model &&
+      model->delay_kind == DelayKind::kConstant && model->loss_probability == 0.0 && model->outages.empty()) {
+    if (auto newest = NewestSeenTicks(producer, consumer, sc.timing.base_step, SimTime::FromNanoseconds(model->delay_ns))) {
+      return *newest;
+    }
+  }
+  return producer;
+}
+
+Topology::Reports Topology::GridReports(NodeSchedule report) const {
+  const NodeSchedule own = ScheduleOf(kGridNodeId);
+  report.absent = own.absent;
+  return {report, own};
 }
 
 NodeSchedule Topology::AssetReportScheduleOf(std::uint32_t asset_id) const {

@@ -41,13 +41,19 @@ struct Topology {
   // advance) every asset tick. The plant's barrier expects exactly these ticks.
   NodeSchedule AssetReportScheduleOf(std::uint32_t asset_id) const;
   struct Reports {
-    NodeSchedule report;  // AssetReportScheduleOf
-    NodeSchedule own;     // ScheduleOf (the asset's ticks)
-    // Whether the asset sends at its tick t: a report tick, or its last tick before an absence
+    NodeSchedule report;  // the report ticks, with the producer's absences (AssetReportScheduleOf)
+    NodeSchedule own;     // ScheduleOf the producer (its ticks)
+    // Whether the producer sends at its tick t: a report tick, or its last tick before an absence
     // (a plant then sees the last sample of a killed asset, as with every-tick sending).
     bool SendsAt(SimTime t) const { return report.IsTick(t) || (own.IsTick(t) && own.IsAbsent(t + own.period)); }
   };
   Reports AssetReportsOf(std::uint32_t asset_id) const { return {AssetReportScheduleOf(asset_id), ScheduleOf(asset_id)}; }
+  // The same rule for what the grid sends: meter `meter_id`'s samples to their plant (link
+  // meter->plant) or to the HPPC (the HPP meter, meter->hppc), and the operator command to the
+  // HPPC (operator->hppc). The grid records every tick's sample either way (a record-only
+  // writer); the reader's barrier expects the report ticks.
+  Reports MeterReportsOf(std::uint32_t meter_id) const { return GridReports(meter_report_.at(meter_id)); }
+  Reports OperatorReports() const { return GridReports(operator_report_); }
 
   // Remote readers per topic (routing below). The record does not travel over DDS (bus/record_sink.h):
   // diagnostics have no reader in a run (external tools may subscribe; nothing waits for them).
@@ -63,8 +69,15 @@ struct Topology {
   int readers_of_plant_diagnostics() const { return 0; }
 
  private:
+  static NodeSchedule ReportSchedule(const Scenario& sc, const std::string& link, std::uint32_t key,
+                                     const NodeSchedule& producer, const NodeSchedule& consumer);
+  Reports GridReports(NodeSchedule report) const;
+
   std::map<std::uint32_t, std::vector<NodeSchedule::Window>> absent_;
-  std::map<std::uint32_t, NodeSchedule> asset_report_;  // without absences (ScheduleOf adds them)
+  // Report schedules without absences (ScheduleOf of the producer adds them).
+  std::map<std::uint32_t, NodeSchedule> asset_report_;
+  std::map<std::uint32_t, NodeSchedule> meter_report_;  // by meter id (kHppId, plant entity ids)
+  NodeSchedule operator_report_;
 };
 
 // Routing (SPEC R-S2: a process receives only what it uses). Data with one consumer per key goes
@@ -95,6 +108,14 @@ inline EndpointOptions Peers(int min_matched, std::vector<std::uint32_t> keys = 
 // A writer whose samples another writer of the node records already.
 inline EndpointOptions NotRecorded(EndpointOptions o) {
   o.record = false;
+  return o;
+}
+
+// A writer whose samples only go to the record (its readers get a decimated copy from another
+// writer, NotRecorded, of the node).
+inline EndpointOptions RecordOnly() {
+  EndpointOptions o;
+  o.send = false;
   return o;
 }
 

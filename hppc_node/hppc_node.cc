@@ -60,10 +60,10 @@ HppcNode::HppcNode(HppcNodeParams params, Bus& bus)
                                                  PlantReferenceTopic(p), Peers(topo.readers_of_plant_reference())));
   }
   meter_in_ = bus.CreateReader<msg::MeterSample>(MeterSampleTopic(kHppId), "meter->hppc", Peers(1));
-  meter_in_->ExpectProducer(kHppId, topo.grid_schedule);
+  meter_in_->ExpectProducer(kHppId, topo.MeterReportsOf(kHppId).report);
   plants_in_ = bus.CreateReader<msg::PlantMeasurement>(kTopicPlantMeasurement, "plant->hppc", Peers(topo.plant_count));
   operator_in_ = bus.CreateReader<msg::OperatorCommand>(kTopicOperatorCommand, "operator->hppc", Peers(1));
-  operator_in_->ExpectProducer(kHppId, topo.grid_schedule);
+  operator_in_->ExpectProducer(kHppId, topo.OperatorReports().report);
   for (PlantId p : topo.plants) plants_in_->ExpectProducer(PlantEntityId(p), topo.ScheduleOf(PlantEntityId(p)));
   controller_.Reset(state_, y_m_mw_, p_.p_ref_start_mw, 0.0);
   for (PlantId p : topo.plants) {

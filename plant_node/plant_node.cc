@@ -93,7 +93,7 @@ PlantNode::PlantNode(PlantNodeParams params, Bus& bus)
         bus.CreateWriter<msg::AssetReference>(AssetReferenceTopic(a.id), Peers(topo.readers_of_asset_reference())));
   }
   meter_in_ = bus.CreateReader<msg::MeterSample>(MeterSampleTopic(id()), "meter->plant", Peers(1));
-  meter_in_->ExpectProducer(id(), topo.grid_schedule);
+  meter_in_->ExpectProducer(id(), topo.MeterReportsOf(id()).report);
   assets_in_ = bus.CreateReader<msg::AssetMeasurement>(AssetMeasurementTopic(p_.plant), "asset->plant",
                                                        Peers(static_cast<int>(p_.assets.size())));
   reference_in_ = bus.CreateReader<msg::PlantReference>(PlantReferenceTopic(p_.plant), "hppc->plant", Peers(1));

@@ -67,9 +67,10 @@ struct TimingSpec {
   SimTime plant_period = SimTime::FromMilliseconds(100);
   SimTime hppc_period = SimTime::FromMilliseconds(100);
   double grace_s = 20.0;                    // lockstep: wall-clock grace for a missing input
-  // What an asset sends its plant (time.plant_inputs): kNewest, only the samples the plant can
-  // use at its ticks (host/topology.h); kEveryTick, every asset tick (the same results, five
-  // times the deliveries at the default periods).
+  // What an asset sends its plant, and what the grid sends as meter samples (to the plants and
+  // the HPPC) and operator commands (to the HPPC) (time.plant_inputs): kNewest, only the
+  // samples the reader can use at its ticks (host/topology.h); kEveryTick, every producer tick
+  // (the same results, five or more times the deliveries at the default periods).
   enum class PlantInputs { kNewest, kEveryTick };
   PlantInputs plant_inputs = PlantInputs::kNewest;
 };

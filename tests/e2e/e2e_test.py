@@ -271,9 +271,13 @@ def case_plant_inputs(args):
     """An asset sends its plant only the samples the plant can use (time.plant_inputs: newest, the
     default): the records equal those of every-tick sending, with zero delay and with a constant
     delay that is no multiple of the plant period, while the plant receives a fifth of the samples
-    (plant period 0.1 s, asset period 0.02 s); with a random delay every tick is sent."""
+    (plant period 0.1 s, asset period 0.02 s); with a random delay every tick is sent. The grid's
+    meter samples (to the plants and the HPPC) and operator commands (to the HPPC) follow the same
+    rule: a fifth or less of the grid ticks reach their readers, and the records stay equal."""
     base = ["--inprocess", "--set", "duration_s=170", "--set", EVENT_ONLY]
-    for label, link in (("nodelay", []), ("delay", ["--set", "links.asset->plant.delay_s=0.25"]),
+    delays = ["--set", "links.asset->plant.delay_s=0.25", "--set", "links.meter->plant.delay_s=0.07",
+              "--set", "links.meter->hppc.delay_s=0.11", "--set", "links.operator->hppc.delay_s=0.13"]
+    for label, link in (("nodelay", []), ("delay", delays),
                         ("jitter", ["--set", "links.asset->plant.uniform_delay_s=[0.05, 0.3]"])):
         runs = {}
         for mode in ("newest", "every_tick"):
@@ -292,6 +296,10 @@ def case_plant_inputs(args):
             expect(newest == every, f"{label}: a random delay sends every tick ({newest} == {every})")
         else:
             expect(abs(newest * 5 - every) <= 5 * 13, f"{label}: the plants receive a fifth ({newest} * 5 ~ {every})")
+        for topic in ("hpp/meter_sample", "hpp/operator_command"):
+            thin, full = runs["newest"][1][topic], runs["every_tick"][1][topic]
+            expect(0 < thin and thin * 5 <= full + 5 * 4,
+                   f"{label}: {topic} reaches its readers at their periods ({thin} * 5 <= {full})")
 
 
 def case_large_plant(args):

@@ -190,10 +190,13 @@ std::map<std::uint32_t, std::vector<msg::MeterSample>> MeterSeries(const Scenari
   return out;
 }
 
+// Every grid tick's meter samples reach their readers only with time.plant_inputs every_tick.
+constexpr const char* kEveryTick = "time.plant_inputs=every_tick";
+
 TEST(NodeFaultsTest, MeterFreezeHoldsAndBiasShiftsTheSample) {
   const int ticks = 200;  // 4 s
-  const auto ref = MeterSeries(Small({}), ticks);
-  const auto dut = MeterSeries(Small({"events=[{at_s: 1, kind: meter_freeze, meter: hpp, until_s: 2},"
+  const auto ref = MeterSeries(Small({kEveryTick}), ticks);
+  const auto dut = MeterSeries(Small({kEveryTick, "events=[{at_s: 1, kind: meter_freeze, meter: hpp, until_s: 2},"
                                       " {at_s: 1.5, kind: meter_bias, meter: wpp, p_mw: 1.5, f_hz: -0.2, until_s: 3}]"}),
                                ticks);
   ASSERT_EQ(dut.at(0).size(), static_cast<std::size_t>(ticks));
@@ -214,6 +217,29 @@ TEST(NodeFaultsTest, MeterFreezeHoldsAndBiasShiftsTheSample) {
   }
   // The noise really varies (so "frozen" is a real test).
   EXPECT_NE(ref.at(0)[60].p_mw(), ref.at(0)[49].p_mw());
+}
+
+// time.plant_inputs newest (the default): the grid sends each meter's reader only the samples it
+// can use at its ticks. The plants and the HPPC tick every 0.1 s, the grid every 0.02 s; with no
+// delay a reader's tick T uses the sample of T - 0.02 s, so the samples of the ticks 4, 9, 14, ...
+// are sent, and they are the every-tick samples of those ticks.
+TEST(NodeFaultsTest, TheGridSendsMeterSamplesAtTheirReadersPeriods) {
+  const int ticks = 200;  // 4 s
+  const Scenario sc = Small({});
+  ASSERT_EQ(sc.timing.plant_period, Ms(100));
+  ASSERT_EQ(sc.timing.hppc_period, Ms(100));
+  const auto every = MeterSeries(Small({kEveryTick}), ticks);
+  const auto newest = MeterSeries(sc, ticks);
+  ASSERT_EQ(newest.size(), every.size());
+  for (const auto& [id, samples] : newest) {
+    ASSERT_EQ(samples.size(), static_cast<std::size_t>(ticks / 5)) << "meter " << id;
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      const std::size_t k = 5 * i + 4;
+      EXPECT_EQ(samples[i].stamp_ns(), Ms(20 * static_cast<std::int64_t>(k)).ns()) << "meter " << id << ", " << i;
+      EXPECT_EQ(samples[i].p_mw(), every.at(id)[k].p_mw()) << "meter " << id << ", " << i;
+      EXPECT_EQ(samples[i].f_hz(), every.at(id)[k].f_hz()) << "meter " << id << ", " << i;
+    }
+  }
 }
 
 // ---- links and fallbacks -----------------------------------------------------------------------
