@@ -34,10 +34,7 @@ GridNode::GridNode(GridNodeParams params, Bus& bus)
       state_(power_system_.InitialState(p_.p_hpp_start_mw)),
       frequency_out_(bus.CreateWriter<msg::GridFrequency>(kTopicGridFrequency,
                                                           Peers(p_.topology.readers_of_grid_frequency()))),
-      operator_recorded_(bus.CreateWriter<msg::OperatorCommand>(kTopicOperatorCommand, RecordOnly())),
-      operator_out_(bus.CreateWriter<msg::OperatorCommand>(kTopicOperatorCommand,
-                                                           NotRecorded(Peers(p_.topology.readers_of_operator())))),
-      operator_reports_(p_.topology.OperatorReports()) {
+      operator_out_(bus, kTopicOperatorCommand, p_.topology.readers_of_operator(), p_.topology.OperatorReports()) {
   const Topology& topo = p_.topology;
   assets_in_ = bus.CreateReader<msg::AssetMeasurement>(kTopicAssetOutput, "asset->grid", Peers(topo.asset_count));
   for (const auto& [id, p_mw] : p_.asset_start_mw) {
@@ -48,9 +45,7 @@ GridNode::GridNode(GridNodeParams params, Bus& bus)
     PocMeter meter(m.params);
     PocMeterState st = meter.InitialState(m.seed);
     meters_.push_back({m.id, meter, st, m.faults, 0.0, 0.0, false,
-                       bus.CreateWriter<msg::MeterSample>(MeterSampleTopic(m.id), RecordOnly()),
-                       bus.CreateWriter<msg::MeterSample>(MeterSampleTopic(m.id), NotRecorded(Peers(topo.readers_of_meter()))),
-                       topo.MeterReportsOf(m.id)});
+                       {bus, MeterSampleTopic(m.id), topo.readers_of_meter(), topo.MeterReportsOf(m.id)}});
   }
 }
 
@@ -100,15 +95,13 @@ void GridNode::Tick(SimTime t) {
     m.published = true;
     s.p_mw(p_mw);
     s.f_hz(f_hz);
-    m.recorded.Write(s, t);
-    if (m.reports.SendsAt(t)) m.out.Write(s, t);
+    m.out.Write(s, t);
   }
   msg::OperatorCommand cmd;
   cmd.id(kHppId);
   cmd.agc_on(agc_on_);
   cmd.p_frr_set_mw(p_frr_set_mw_);
-  operator_recorded_.Write(cmd, t);
-  if (operator_reports_.SendsAt(t)) operator_out_.Write(cmd, t);
+  operator_out_.Write(cmd, t);
   msg::GridFrequency f;
   f.id(kHppId);
   f.f_hz(out.f_hz);

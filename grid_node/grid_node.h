@@ -68,6 +68,24 @@ class GridNode final : public EmulatorNode {
   void Tick(SimTime t) override;
 
  private:
+  // A topic whose reader ticks slower than the grid: every tick goes to the record, and only the
+  // report ticks (Topology::Reports) to the reader, through a writer of its own, so the reader
+  // sees contiguous sequence numbers.
+  template <BusMessage T>
+  struct Reported {
+    Reported(Bus& bus, const std::string& topic, int readers, Topology::Reports r)
+        : recorded(bus.CreateWriter<T>(topic, RecordOnly())),
+          sent(bus.CreateWriter<T>(topic, NotRecorded(Peers(readers)))),
+          reports(std::move(r)) {}
+    void Write(T& sample, SimTime t) {
+      recorded.Write(sample, t);
+      if (reports.SendsAt(t)) sent.Write(sample, t);
+    }
+    Writer<T> recorded;
+    Writer<T> sent;
+    Topology::Reports reports;
+  };
+
   struct Meter {
     std::uint32_t id;
     PocMeter meter;
@@ -76,9 +94,7 @@ class GridNode final : public EmulatorNode {
     double last_p_mw = 0.0;         // last published sample (held by a freeze)
     double last_f_hz = 0.0;
     bool published = false;
-    Writer<msg::MeterSample> recorded;  // every tick, to the record only
-    Writer<msg::MeterSample> out;       // its own topic (host/topology.h, routing), at report ticks
-    Topology::Reports reports;          // Topology::MeterReportsOf
+    Reported<msg::MeterSample> out;  // its own topic (host/topology.h, routing)
   };
 
   const GridNodeParams p_;
@@ -91,9 +107,7 @@ class GridNode final : public EmulatorNode {
 
   std::shared_ptr<Reader<msg::AssetMeasurement>> assets_in_;  // every asset (hpp/asset_output)
   Writer<msg::GridFrequency> frequency_out_;
-  Writer<msg::OperatorCommand> operator_recorded_;  // every tick, to the record only
-  Writer<msg::OperatorCommand> operator_out_;       // to the HPPC at operator_reports_ ticks
-  Topology::Reports operator_reports_;
+  Reported<msg::OperatorCommand> operator_out_;  // to the HPPC
 };
 
 }  // namespace hpp

@@ -15,8 +15,9 @@
 // the gap in its sequence numbers is the outage, and summary.json lists the process faults.
 //
 // CSV columns: stamp_ns, t_s, id, seq, the message fields (nested structs flattened with "_"),
-// wall_send_ns, wall_recv_ns. Doubles are printed as the shortest text that reads back as the same
-// double (std::to_chars), so two runs with the same values give the same bytes; wall-clock values live only in wall_* columns (R-T2).
+// wall_send_ns, wall_recv_ns. Doubles are printed as the shortest text that reads back as the
+// same double (std::to_chars), so two runs with the same values give the same bytes; wall-clock
+// values live only in wall_* columns (R-T2).
 
 #include <cstdint>
 #include <map>
