@@ -398,6 +398,9 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
   app.add_option("--rt-priority", rt_priority, "run this process SCHED_FIFO at this priority (1..98; 0: the default "
                                                "scheduler); set before any thread starts, so DDS threads inherit it")
       ->check(CLI::Range(0, kMaxRtPriority));
+  bool sched_batch = false;
+  app.add_flag("--sched-batch", sched_batch, "run this process SCHED_BATCH: its wake-ups do not preempt the running "
+                                             "task (hpp_launch sets it in lockstep; host/rt_priority.h)");
   if (spec.add_options) spec.add_options(app);
   try {
     app.parse(argc, argv);
@@ -410,6 +413,16 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
       return 2;
     }
   }
+  if (sched_batch && rt_priority > 0) {
+    std::fprintf(stderr, "%s: --sched-batch and --rt-priority exclude each other\n", spec.executable.c_str());
+    return 2;
+  }
+  if (sched_batch) {
+    if (const std::string err = SetBatchScheduling(); !err.empty()) {
+      std::fprintf(stderr, "%s: --sched-batch: %s\n", spec.executable.c_str(), err.c_str());
+      return 2;
+    }
+  }
   // SIGTERM (the launcher's stop, or the launcher's death via PR_SET_PDEATHSIG), SIGINT and
   // SIGHUP end the run at the next tick with the shard flushed and the statistics written.
   InstallStopSignalHandlers();
@@ -419,6 +432,7 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
   spdlog::set_level(spdlog::level::from_str(log_level));
   spdlog::set_pattern("[%H:%M:%S.%e] [" + spec.executable + "] [%l] %v");
   if (rt_priority > 0) spdlog::info("scheduling: SCHED_FIFO priority {}", rt_priority);
+  if (sched_batch) spdlog::info("scheduling: SCHED_BATCH");
 
   std::optional<Scenario> sc;
   std::unique_ptr<ShardWriter> shard;  // outlives the bus and the node's writers

@@ -32,4 +32,13 @@ std::string CheckRealTimePriority(int priority) {
   return {};
 }
 
+std::string SetBatchScheduling() {
+  sched_param param{};
+  param.sched_priority = 0;
+  if (::sched_setscheduler(0, SCHED_BATCH, &param) != 0) {
+    return std::string("cannot switch to SCHED_BATCH: ") + std::strerror(errno);
+  }
+  return {};
+}
+
 }  // namespace hpp

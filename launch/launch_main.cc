@@ -95,6 +95,7 @@ struct LaunchArgs {
   std::string run_id, node_selection, transport = "both";
   std::string keystore;
   std::string rt_priority_arg = "auto";
+  std::string lockstep_scheduler = "batch";
   std::vector<std::string> sweeps;
   int jobs = 1;
   std::string study_base;
@@ -109,6 +110,7 @@ struct RunSetup {
   std::optional<hpp::Scenario> sc;
   int rt_priority = 0;             // resolved --rt-priority
   std::string rt_priority_note;    // why auto stayed on the normal scheduler
+  bool sched_batch = false;        // the nodes run SCHED_BATCH (lockstep, --lockstep-scheduler batch)
   hpp::LaunchPlacement placement;  // split runs: launch/node_selection.h
 };
 
@@ -170,6 +172,11 @@ std::optional<int> ParseLaunchArgs(int argc, char** argv, LaunchArgs& a) {
                  "ticks and DDS threads preempt other work on a busy machine; 0: normal scheduling; auto (default): "
                  "20 in real time when allowed (else normal, with a warning), normal in lockstep")
       ->check(CLI::IsMember({"auto"}) | CLI::Range(0, hpp::kMaxRtPriority));
+  app.add_option("--lockstep-scheduler", a.lockstep_scheduler,
+                 "lockstep: batch (default) runs every node process SCHED_BATCH, whose wake-ups do not preempt "
+                 "the running task (faster: host/rt_priority.h); normal keeps the default scheduler. Not used in "
+                 "real time, nor with --rt-priority N in lockstep (SCHED_FIFO)")
+      ->check(CLI::IsMember({"batch", "normal"}));
   app.add_option("--sweep", a.sweeps,
                  "sweep a scenario value, key.path=v1,v2,... (repeatable: the product of all); the run folder "
                  "gets one case folder per combination, table.csv, table.md and report.md. A study file "
@@ -232,6 +239,7 @@ std::optional<int> RunStudyOrSweep(const LaunchArgs& a, const std::string& bin_d
       if (a.inprocess) o.case_args.push_back("--inprocess");
       if (a.realtime) o.case_args.push_back("--realtime");
       if (a.rt_priority_arg != "auto") o.case_args.insert(o.case_args.end(), {"--rt-priority", a.rt_priority_arg});
+      o.case_args.insert(o.case_args.end(), {"--lockstep-scheduler", a.lockstep_scheduler});
       if (a.speed) o.case_args.insert(o.case_args.end(), {"--speed", std::to_string(*a.speed)});
       if (!a.keystore.empty()) o.case_args.insert(o.case_args.end(), {"--secure", fs::absolute(a.keystore).string()});
       o.jobs = a.jobs;
@@ -277,6 +285,8 @@ std::optional<int> ResolveRun(LaunchArgs& a, RunSetup& r) {
         throw hpp::ConfigError("--rt-priority " + a.rt_priority_arg + ": " + err);
       }
     }
+    r.sched_batch = !a.inprocess && r.sc->timing.mode == hpp::TimeModeSpec::kLockstep && r.rt_priority == 0 &&
+                    a.lockstep_scheduler == "batch";
     if (!a.keystore.empty()) {
       if (a.inprocess) throw hpp::ConfigError("--secure secures DDS processes: drop --inprocess");
       if (a.discovery_mode == "on") throw hpp::ConfigError("--secure runs with simple discovery: drop --discovery-server on");
@@ -437,6 +447,9 @@ void AddDdsRunToSummary(nlohmann::json& summary, const LaunchArgs& a, const RunS
   if (r.placement.split) summary["split"] = {{"nodes_here", r.placement.local}, {"nodes_elsewhere", r.placement.remote}};
   summary["secure"] = !a.keystore.empty();
   summary["rt_priority"] = r.rt_priority;
+  summary["scheduler"] = r.rt_priority > 0 ? "SCHED_FIFO " + std::to_string(r.rt_priority)
+                         : r.sched_batch    ? std::string("SCHED_BATCH")
+                                            : std::string("SCHED_OTHER");
   if (!r.rt_priority_note.empty()) summary["rt_priority_note"] = r.rt_priority_note;
   hpp::AddToSummary(summary, hpp::MergeNodeStatsFiles(outcome.stats_files));
   // Killed processes leave their shared-memory files behind: remove every zombie now.
@@ -459,7 +472,7 @@ RunResult RunOverDds(const LaunchArgs& a, RunSetup& r, const std::string& resolv
   const int d = a.domain ? *a.domain : static_cast<int>(1 + ::getpid() % hpp::kMaxDomainId);
   if (view) view->TailShards(a.out_dir + "/record/shards");
   hpp::MultiProcessArgs run_args{&*r.sc, resolved, a.out_dir, bin_dir, d, a.discovery_mode, a.keystore, r.rt_priority,
-                                 r.placement};
+                                 r.sched_batch, r.placement};
   hpp::MultiProcessOutcome outcome = hpp::RunMultiProcess(run_args, progress);
   std::vector<hpp::UnplannedFault> unplanned = outcome.unplanned;
   const int replays = ReplayUnplannedFaults(run_args, outcome, unplanned, r, resolved, resolved_header, progress, view_state);

@@ -248,6 +248,9 @@ void MultiProcessRun::BuildSpecs() {
   if (a_.rt_priority > 0) {
     for (auto& s : specs_) s.argv.insert(s.argv.end(), {"--rt-priority", std::to_string(a_.rt_priority)});
   }
+  if (a_.sched_batch) {
+    for (auto& s : specs_) s.argv.push_back("--sched-batch");
+  }
   if (use_server_) {
     // One server on loopback; every node becomes its client (Fast DDS reads ROS_DISCOVERY_SERVER).
     const std::string port = std::to_string(11811 + 10 * a_.domain);

@@ -35,6 +35,7 @@ struct MultiProcessArgs {
   std::string discovery_mode;  // --discovery-server: auto, on, off
   std::string keystore;        // --secure (empty: unsecured)
   int rt_priority = 0;         // SCHED_FIFO priority of the nodes (0: the normal scheduler)
+  bool sched_batch = false;    // the nodes run SCHED_BATCH (--sched-batch; lockstep)
   LaunchPlacement placement;   // split runs (--nodes)
 };
 

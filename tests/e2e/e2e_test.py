@@ -95,11 +95,20 @@ def case_strategies(args):
 def case_multiprocess_identical(args):
     extra = ["--set", "duration_s=170", "--set", EVENT_ONLY]
     runs = []
-    for name, mode in (("mp1", []), ("mp2", []), ("ip", ["--inprocess"])):
+    # mp1 on the lockstep default (SCHED_BATCH nodes), mp2 on the normal scheduler: the scheduler
+    # changes only who runs when, never a result.
+    for name, mode, sched in (("mp1", [], "SCHED_BATCH"), ("mp2", ["--lockstep-scheduler", "normal"], "SCHED_OTHER"),
+                              ("ip", ["--inprocess"], None)):
         out = os.path.join(args.work, name)
         launch(args, out, extra + mode)
-        expect(rt.summary(out)["complete"], f"{name}: record complete")
+        s = rt.summary(out)
+        expect(s["complete"], f"{name}: record complete")
+        expect(s.get("scheduler") == sched, f"{name}: scheduler {sched} (got {s.get('scheduler')})")
         runs.append(out)
+    nodes = [r["name"] for r in rt.summary(runs[0])["processes"] if r["name"] != "discovery"]
+    unbatched = [n for n in nodes
+                 if "scheduling: SCHED_BATCH" not in open(os.path.join(runs[0], "logs", n + ".log")).read()]
+    expect(nodes and unbatched == [], f"mp1: every node of {len(nodes)} runs SCHED_BATCH (not: {unbatched})")
     expect(rt.compare_records(runs[0], runs[1]) == [], "two multi-process runs: identical records (wall_ aside)")
     expect(rt.compare_records(runs[0], runs[2]) == [], "multi-process and in-process: identical records (wall_ aside)")
 
