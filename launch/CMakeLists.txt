@@ -2,7 +2,7 @@
 # scenario files of the product (*.yaml in this folder and in studies/).
 include(${CMAKE_CURRENT_SOURCE_DIR}/supervisor.cmake)
 
-add_library(hpp_record STATIC node_stats.cc record_file.cc recorder.cc record_merge.cc run_summary.cc)
+add_library(hpp_record STATIC node_stats.cc record_file.cc recorder.cc record_merge.cc run_summary.cc two_workers.cc)
 target_include_directories(hpp_record PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hpp_record PUBLIC hpp_host nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB hpp_warnings)
 

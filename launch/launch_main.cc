@@ -175,7 +175,7 @@ std::optional<int> ParseLaunchArgs(int argc, char** argv, LaunchArgs& a) {
   app.add_option("--lockstep-scheduler", a.lockstep_scheduler,
                  "lockstep: batch (default) runs every node process SCHED_BATCH, whose wake-ups do not preempt "
                  "the running task (faster: host/rt_priority.h); normal keeps the default scheduler. Not used in "
-                 "real time, nor with --rt-priority N in lockstep (SCHED_FIFO)")
+                 "real time, with --rt-priority N in lockstep (SCHED_FIFO) or with --secure")
       ->check(CLI::IsMember({"batch", "normal"}));
   app.add_option("--sweep", a.sweeps,
                  "sweep a scenario value, key.path=v1,v2,... (repeatable: the product of all); the run folder "
@@ -285,8 +285,10 @@ std::optional<int> ResolveRun(LaunchArgs& a, RunSetup& r) {
         throw hpp::ConfigError("--rt-priority " + a.rt_priority_arg + ": " + err);
       }
     }
+    // Secured runs keep the normal scheduler: their start's authentication handshakes needed
+    // participant restarts more often on SCHED_BATCH (README "Stop 26").
     r.sched_batch = !a.inprocess && r.sc->timing.mode == hpp::TimeModeSpec::kLockstep && r.rt_priority == 0 &&
-                    a.lockstep_scheduler == "batch";
+                    a.lockstep_scheduler == "batch" && a.keystore.empty();
     if (!a.keystore.empty()) {
       if (a.inprocess) throw hpp::ConfigError("--secure secures DDS processes: drop --inprocess");
       if (a.discovery_mode == "on") throw hpp::ConfigError("--secure runs with simple discovery: drop --discovery-server on");

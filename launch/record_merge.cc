@@ -1,6 +1,7 @@
 #include "launch/record_merge.h"
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <set>
 
@@ -19,6 +20,10 @@ nlohmann::json MergeRecordShards(const Scenario& scenario, const std::string& ou
   const fs::path own_dir = fs::path(out_dir) / "record" / "shards";
   std::vector<fs::path> dirs = {own_dir};
   for (const auto& d : extra_shard_dirs) dirs.emplace_back(d);
+  const auto started = std::chrono::steady_clock::now();
+  const auto since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
   Recorder rec(scenario);
   nlohmann::json shards = nlohmann::json::array();
   std::set<std::string> seen;
@@ -50,8 +55,12 @@ nlohmann::json MergeRecordShards(const Scenario& scenario, const std::string& ou
       shards.push_back(j);
     }
   }
+  const double read_s = since(started);
   const RecordManifest manifest = rec.Write(out_dir);
+  const auto summarize_started = std::chrono::steady_clock::now();
   nlohmann::json summary = SummarizeRecord(scenario, rec, manifest);
+  spdlog::info("record: shards read in {:.2f} s, sorted and written in {:.2f} s, metrics in {:.2f} s", read_s,
+               manifest.write_wall_s, since(summarize_started));
   summary["record_shards"] = shards;
   std::error_code ec;
   if (!shard_trouble && manifest.complete) fs::remove_all(own_dir, ec);  // the CSVs hold it all now

@@ -4,10 +4,12 @@
 #include <charconv>
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <set>
 #include <stdexcept>
 
 #include "launch/record_file.h"
+#include "launch/two_workers.h"
 
 namespace hpp {
 namespace {
@@ -310,30 +312,44 @@ void Recorder::SortAll() {
 
 RecordManifest Recorder::Write(const std::string& dir) {
   const auto started = std::chrono::steady_clock::now();
-  SortAll();
   const std::filesystem::path rec = std::filesystem::path(dir) / "record";
   std::filesystem::create_directories(rec);
   const RecordSpec& spec = scenario_.record;
+  // One job per topic file: sort its samples, write them; on two threads, the largest first.
+  struct Job {
+    std::size_t samples = 0;
+    std::function<RecordFileEntry()> run;
+  };
+  std::vector<Job> jobs;
+  const auto add = [&](const std::string& topic, auto& samples) {
+    jobs.push_back({samples.size(), [&rec, &spec, topic, &samples] {
+                      SortSamples(samples);
+                      // A file of the other form left by an earlier run would shadow or contradict this one.
+                      std::error_code ec;
+                      std::filesystem::remove(rec / RecordFileName(topic, !spec.compress), ec);
+                      const std::uint32_t k = spec.DecimationOf(topic);
+                      const std::string name = RecordFileName(topic, spec.compress);
+                      const std::uint64_t rows = WriteCsv(rec / name, samples, spec, k);
+                      return RecordFileEntry{topic, name, rows, k};
+                    }});
+  };
+  add("grid_frequency", grid_frequency_);
+  add("meter_sample", meter_);
+  add("operator_command", operator_);
+  add("asset_measurement", asset_measurement_);
+  add("asset_diagnostics", asset_diagnostics_);
+  add("asset_reference", asset_reference_);
+  add("plant_reference", plant_reference_);
+  add("plant_measurement", plant_measurement_);
+  add("plant_diagnostics", plant_diagnostics_);
+  std::vector<std::size_t> order(jobs.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return jobs[a].samples > jobs[b].samples; });
+  std::vector<RecordFileEntry> entries(jobs.size());
+  RunOnTwoWorkers(order.size(), [&](std::size_t n, int) { entries[order[n]] = jobs[order[n]].run(); });
   RecordManifest manifest = Check();
   manifest.compressed = spec.compress;
-  const auto write = [&](const std::string& topic, const auto& samples) {
-    // A file of the other form left by an earlier run would shadow or contradict this one.
-    std::error_code ec;
-    std::filesystem::remove(rec / RecordFileName(topic, !spec.compress), ec);
-    const std::uint32_t k = spec.DecimationOf(topic);
-    const std::string name = RecordFileName(topic, spec.compress);
-    const std::uint64_t rows = WriteCsv(rec / name, samples, spec, k);
-    manifest.files.push_back({topic, name, rows, k});
-  };
-  write("grid_frequency", grid_frequency_);
-  write("meter_sample", meter_);
-  write("operator_command", operator_);
-  write("asset_measurement", asset_measurement_);
-  write("asset_diagnostics", asset_diagnostics_);
-  write("asset_reference", asset_reference_);
-  write("plant_reference", plant_reference_);
-  write("plant_measurement", plant_measurement_);
-  write("plant_diagnostics", plant_diagnostics_);
+  manifest.files = std::move(entries);
   manifest.write_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return manifest;
 }

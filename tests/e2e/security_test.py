@@ -178,6 +178,8 @@ def case_identical(args):
                f"{name}: lockstep run complete ({p.returncode}: {p.stderr.strip()[-400:]})")
         runs.append(out)
     expect(rt.summary(runs[1]).get("secure") is True, "the secured run says so in summary.json")
+    scheds = [rt.summary(r).get("scheduler") for r in runs]
+    expect(scheds == ["SCHED_BATCH", "SCHED_OTHER"], f"plain lockstep on SCHED_BATCH, secured on the normal scheduler: {scheds}")
     diffs = rt.compare_records(runs[0], runs[1])
     expect(diffs == [], f"secured and plain lockstep records identical (wall_ aside): {diffs[:3]}")
 

@@ -5,6 +5,7 @@ hpp_add_gtest(launch_supervisor_test
 
 # Merge of the per-node statistics files into summary.json (issue #7).
 hpp_add_gtest(node_stats_test SOURCES node_stats_test.cc LIBS hpp_record GTest::gmock)
+hpp_add_gtest(two_workers_test SOURCES two_workers_test.cc LIBS hpp_record GTest::gmock)
 
 # plot_run.py runs on Debian's python3 (/usr/bin/python3 with python3-matplotlib), not on a
 # python3 that happens to be first on PATH. The test exits 77 (skipped) without matplotlib.
