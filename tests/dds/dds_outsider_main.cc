@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
   std::string partition, keystore, identity;
   double listen_s = 10.0, forge_p_mw = -1.0;
   std::optional<std::uint32_t> forge_id;
-  bool junk = false, realtime = false;
+  bool junk = false, realtime = false, wait_for_grid = false;
   app.add_option("--domain", domain)->required();
   app.add_option("--partition", partition);
   app.add_option("--secure", keystore, "keystore (dds/security_files.h); without it: no identity");
@@ -53,6 +53,9 @@ int main(int argc, char** argv) {
   app.add_option("--forge-p-mw", forge_p_mw);
   app.add_flag("--junk", junk);
   app.add_flag("--realtime", realtime, "the run is in real time (writer QoS of that mode)");
+  app.add_flag("--wait-for-grid", wait_for_grid,
+               "with --secure: wait (up to 60 s) until the grid's frequency writer is matched, creating the "
+               "participant anew if a security handshake is stuck (as a node does), then listen");
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::warn);
 
@@ -81,7 +84,16 @@ int main(int argc, char** argv) {
       spdlog::warn("outsider: reader on {} refused: {}", topic, e.what());
     }
   };
-  listen.operator()<hpp::msg::GridFrequency>(hpp::kTopicGridFrequency);
+  if (wait_for_grid) {
+    // A reader that must match the grid: WaitForMatched then repairs a stuck handshake (Fast DDS
+    // 2.9.1 now and then never finishes one; README "Secured run").
+    hpp::EndpointOptions o = Listening();
+    o.min_matched = 1;
+    readers[hpp::kTopicGridFrequency] = bus->CreateReader<hpp::msg::GridFrequency>(hpp::kTopicGridFrequency, "outsider", o);
+    if (!bus->WaitForMatched(std::chrono::seconds(60))) spdlog::warn("outsider: the grid's frequency writer never matched");
+  } else {
+    listen.operator()<hpp::msg::GridFrequency>(hpp::kTopicGridFrequency);
+  }
   listen.operator()<hpp::msg::OperatorCommand>(hpp::kTopicOperatorCommand);
   listen.operator()<hpp::msg::PlantMeasurement>(hpp::kTopicPlantMeasurement);
   listen.operator()<hpp::msg::MeterSample>(hpp::MeterSampleTopic(hpp::kHppId));

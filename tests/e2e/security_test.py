@@ -108,7 +108,7 @@ def secured_or_plain_run(args, name, domain, secure_args, ks):
     if ks:
         strangers["es01"] = outsider(args, domain, listen, ["--secure", ks, "--identity", "es01",
                                                             "--forge-asset-reference", "3001"])
-        strangers["monitor"] = outsider(args, domain, listen, ["--secure", ks, "--identity", "monitor"])
+        strangers["monitor"] = outsider(args, domain, listen, ["--secure", ks, "--identity", "monitor", "--wait-for-grid"])
     time.sleep(1.0)
     out = os.path.join(args.work, name)
     p = launch(args, out, ["--realtime", "--set", "duration_s=20", "--set", "events=[{at_s: 5, kind: load_step, pu: 0.05}]",
