@@ -395,12 +395,13 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
       ->check(CLI::IsMember({"shm", "udp", "both"}));
   app.add_option("--identity", identity, "with --secure: this node's identity in the keystore (its node name)");
   int rt_priority = 0;
-  app.add_option("--rt-priority", rt_priority, "run this process SCHED_FIFO at this priority (1..98; 0: the default "
+  CLI::Option* rt_option = app.add_option("--rt-priority", rt_priority, "run this process SCHED_FIFO at this priority (1..98; 0: the default "
                                                "scheduler); set before any thread starts, so DDS threads inherit it")
       ->check(CLI::Range(0, kMaxRtPriority));
   bool sched_batch = false;
   app.add_flag("--sched-batch", sched_batch, "run this process SCHED_BATCH: its wake-ups do not preempt the running "
-                                             "task (hpp_launch sets it in lockstep; host/rt_priority.h)");
+                                             "task (hpp_launch sets it in lockstep; host/rt_priority.h)")
+      ->excludes(rt_option);
   if (spec.add_options) spec.add_options(app);
   try {
     app.parse(argc, argv);
@@ -412,10 +413,6 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
       std::fprintf(stderr, "%s: --rt-priority %d: %s\n", spec.executable.c_str(), rt_priority, err.c_str());
       return 2;
     }
-  }
-  if (sched_batch && rt_priority > 0) {
-    std::fprintf(stderr, "%s: --sched-batch and --rt-priority exclude each other\n", spec.executable.c_str());
-    return 2;
   }
   if (sched_batch) {
     if (const std::string err = SetBatchScheduling(); !err.empty()) {

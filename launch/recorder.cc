@@ -318,11 +318,12 @@ RecordManifest Recorder::Write(const std::string& dir) {
   // One job per topic file: sort its samples, write them; on two threads, the largest first.
   struct Job {
     std::size_t samples = 0;
+    std::size_t index = 0;  // in the manifest's file list
     std::function<RecordFileEntry()> run;
   };
   std::vector<Job> jobs;
   const auto add = [&](const std::string& topic, auto& samples) {
-    jobs.push_back({samples.size(), [&rec, &spec, topic, &samples] {
+    jobs.push_back({samples.size(), jobs.size(), [&rec, &spec, topic, &samples] {
                       SortSamples(samples);
                       // A file of the other form left by an earlier run would shadow or contradict this one.
                       std::error_code ec;
@@ -342,11 +343,9 @@ RecordManifest Recorder::Write(const std::string& dir) {
   add("plant_reference", plant_reference_);
   add("plant_measurement", plant_measurement_);
   add("plant_diagnostics", plant_diagnostics_);
-  std::vector<std::size_t> order(jobs.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return jobs[a].samples > jobs[b].samples; });
+  std::stable_sort(jobs.begin(), jobs.end(), [](const Job& a, const Job& b) { return a.samples > b.samples; });
   std::vector<RecordFileEntry> entries(jobs.size());
-  RunOnTwoWorkers(order.size(), [&](std::size_t n, int) { entries[order[n]] = jobs[order[n]].run(); });
+  RunOnTwoWorkers(jobs.size(), [&](std::size_t n, int) { entries[jobs[n].index] = jobs[n].run(); });
   RecordManifest manifest = Check();
   manifest.compressed = spec.compress;
   manifest.files = std::move(entries);
