@@ -4,6 +4,7 @@
 add_library(hpp_bus STATIC
   bus.cc
   bus_stats.cc
+  discovery_repair.cc
   in_process_bus.cc
   latency_histogram.cc
   lifecycle.cc

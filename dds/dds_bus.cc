@@ -1,5 +1,7 @@
 #include "dds/dds_bus.h"
 
+#include "bus/discovery_repair.h"
+
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
@@ -21,9 +23,11 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <spdlog/spdlog.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <map>
 #include <set>
@@ -287,7 +291,49 @@ DdsTransport ParseDdsTransport(const std::string& name) {
 // while a discovered secured peer stays unauthenticated for kHandshakeStuckAfter rebuilds
 // itself (DdsBus::WaitForMatched), at most kMaxRebuilds times.
 constexpr std::chrono::seconds kHandshakeStuckAfter{10};
+// The other sign (bus/discovery_repair.h): no match count changed for this long while some are
+// missing. In a secured start the peers come up one per second, so every second brings matches
+// until the last one has started.
+constexpr std::chrono::seconds kNoMatchProgressAfter{15};
 constexpr int kMaxRebuilds = 4;
+
+// Which side of a pair is stuck, read in SecurityManager.cpp of 2.9.1 and seen in the logs of a
+// failed secured run: the requester of a handshake, once it has the reply, counts the peer as
+// authenticated and sends the final message once, best effort; if that message is lost the
+// replier waits for it for good (it resends its reply every 500 ms, which the requester ignores).
+// So the participant that sees the handshake in progress is often not the one to rebuild: the
+// grid, replier to most nodes, rebuilt itself 4 times in that run and found a new stuck pair each
+// time (each rebuild redoes all its handshakes at once). Instead it asks the peer: every secured
+// participant announces its process id and the host's boot id (participant properties that
+// propagate), and a peer on this host is sent SIGUSR1, which makes it create its participant
+// anew while it waits for its matches. The peer then restarts as requester with one handshake.
+constexpr std::chrono::seconds kAskedPeerGrace{10};  // an asked peer's time to go away
+constexpr const char* kPropPid = "hpp.repair.pid";
+constexpr const char* kPropBootId = "hpp.repair.boot_id";
+
+std::atomic<int> g_rebuild_requests{0};  // SIGUSR1 received (async-signal-safe counter)
+extern "C" void OnRebuildRequest(int) { g_rebuild_requests.fetch_add(1, std::memory_order_relaxed); }
+
+void InstallRebuildRequestHandler() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    struct sigaction sa {};
+    sa.sa_handler = OnRebuildRequest;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESTART;
+    ::sigaction(SIGUSR1, &sa, nullptr);
+  });
+}
+
+const std::string& BootId() {
+  static const std::string id = [] {
+    std::ifstream in("/proc/sys/kernel/random/boot_id");
+    std::string line;
+    std::getline(in, line);
+    return line;
+  }();
+  return id;
+}
 
 class HandshakeWatch final : public fdds::DomainParticipantListener {
  public:
@@ -295,6 +341,7 @@ class HandshakeWatch final : public fdds::DomainParticipantListener {
   struct Stuck {
     std::string name, guid;
     double seconds = 0.0;
+    int pid = 0;  // the peer's process on this host (0: elsewhere, or not a participant of ours)
   };
 
   void on_participant_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
@@ -304,7 +351,7 @@ class HandshakeWatch final : public fdds::DomainParticipantListener {
     if (info.status == S::DISCOVERED_PARTICIPANT) {
       // A participant without an identity never authenticates (a stranger): not waited for.
       if (!info.info.identity_token_.is_nil() && !authorized_.count(guid)) {
-        pending_.emplace(guid, Entry{info.info.m_participantName.to_string(), Clock::now()});
+        pending_.emplace(guid, Entry{info.info.m_participantName.to_string(), Clock::now(), LocalPid(info.info)});
       }
     } else if (info.status == S::REMOVED_PARTICIPANT || info.status == S::DROPPED_PARTICIPANT) {
       pending_.erase(guid);
@@ -315,19 +362,26 @@ class HandshakeWatch final : public fdds::DomainParticipantListener {
                                    eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
     std::lock_guard lock(mutex_);
     const std::string guid = ToString(info.guid);
-    pending_.erase(guid);  // authorized, or refused for good: no longer in progress
+    const auto it = pending_.find(guid);
+    const std::string name = it != pending_.end() ? it->second.name : guid;
+    if (it != pending_.end()) pending_.erase(it);  // authorized, or refused for good: no longer in progress
     if (info.status == eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT) {
       authorized_.insert(guid);
+    } else {
+      refused_.insert(name);
+      spdlog::warn("dds: the authentication of participant '{}' ({}) failed", name, guid);
     }
   }
-  // The peer whose handshake has been in progress longest, if longer than `after`.
-  std::optional<Stuck> OldestStuck(Clock::duration after) const {
+  // The peer whose handshake has been in progress longest, if longer than `after`; peers in
+  // `skip` (asked to rebuild a moment ago) are left out.
+  std::optional<Stuck> OldestStuck(Clock::duration after, const std::set<std::string>& skip = {}) const {
     std::lock_guard lock(mutex_);
     std::optional<Stuck> out;
     const auto now = Clock::now();
     for (const auto& [guid, e] : pending_) {
+      if (skip.count(guid)) continue;
       const double age = std::chrono::duration<double>(now - e.since).count();
-      if (now - e.since >= after && (!out || age > out->seconds)) out = Stuck{e.name, guid, age};
+      if (now - e.since >= after && (!out || age > out->seconds)) out = Stuck{e.name, guid, age, e.pid};
     }
     return out;
   }
@@ -335,13 +389,42 @@ class HandshakeWatch final : public fdds::DomainParticipantListener {
     std::lock_guard lock(mutex_);
     pending_.clear();
     authorized_.clear();
+    refused_.clear();
+  }
+  // For the log of a failed wait: how many peers authenticated, which are in progress, which failed.
+  std::string Describe() const {
+    std::lock_guard lock(mutex_);
+    std::ostringstream o;
+    o << authorized_.size() << " peers authenticated";
+    const auto now = Clock::now();
+    for (const auto& [guid, e] : pending_) {
+      o << "; in progress for " << std::chrono::duration<double>(now - e.since).count() << " s: '" << e.name << "'";
+    }
+    for (const auto& name : refused_) o << "; refused: '" << name << "'";
+    return o.str();
   }
 
  private:
   struct Entry {
     std::string name;
     Clock::time_point since;
+    int pid = 0;
   };
+  // The process id a participant of ours on this host announces (kPropPid), else 0.
+  static int LocalPid(const eprosima::fastrtps::rtps::ParticipantProxyData& data) {
+    std::string pid, boot;
+    for (const auto& p : data.m_properties) {
+      if (p.first() == kPropPid) pid = p.second();
+      if (p.first() == kPropBootId) boot = p.second();
+    }
+    if (pid.empty() || boot.empty() || boot != BootId()) return 0;
+    try {
+      const int v = std::stoi(pid);
+      return v > 1 ? v : 0;
+    } catch (const std::exception&) {
+      return 0;
+    }
+  }
   static std::string ToString(const eprosima::fastrtps::rtps::GUID_t& g) {
     std::ostringstream o;
     o << g.guidPrefix;
@@ -350,6 +433,7 @@ class HandshakeWatch final : public fdds::DomainParticipantListener {
   mutable std::mutex mutex_;
   std::map<std::string, Entry> pending_;
   std::set<std::string> authorized_;
+  std::set<std::string> refused_;  // names (guids when not discovered first)
 };
 
 struct DdsBus::Impl {
@@ -377,6 +461,8 @@ struct DdsBus::Impl {
   fdds::DomainParticipantQos participant_qos;
   HandshakeWatch handshakes;  // listener of the participant: outlives it
   int rebuilds = 0;
+  int seen_requests = 0;  // g_rebuild_requests already answered
+  std::map<std::string, std::chrono::steady_clock::time_point> asked;  // peers sent SIGUSR1 (guid)
   std::vector<std::unique_ptr<WriterSlot>> writers;  // stable addresses (DdsRawWriter)
   std::vector<ReaderSlot> readers;
   std::mutex mutex;
@@ -492,7 +578,12 @@ DdsBus::DdsBus(BusConfig config, DdsBusOptions options) : Bus(std::move(config))
   }
   pqos.name(options.participant_name);
   if (options.participant_id >= 0) pqos.wire_protocol().participant_id = options.participant_id;
-  if (options.security.enabled()) AddSecurityProperties(options.security, pqos);
+  if (options.security.enabled()) {
+    AddSecurityProperties(options.security, pqos);
+    InstallRebuildRequestHandler();
+    pqos.properties().properties().emplace_back(kPropPid, std::to_string(::getpid()), true);
+    pqos.properties().properties().emplace_back(kPropBootId, BootId(), true);
+  }
   if (options.transport != DdsTransport::kProfile) SelectTransports(options.transport, pqos);
   impl_->participant_qos = pqos;
   impl_->CreateParticipant();
@@ -541,49 +632,90 @@ void DdsBus::AttachReader(const EndpointSpec& spec, std::shared_ptr<ReaderBase> 
 }
 
 bool DdsBus::WaitForMatched(std::chrono::milliseconds timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto deadline = t0 + timeout;
+  // Only before the run: a rejoin wait in the middle of a run keeps its participant (a rebuild
+  // would lose the samples in flight). The rebuilds of this process life share one budget.
+  DiscoveryRepair repair({kHandshakeStuckAfter, kNoMatchProgressAfter, kMaxRebuilds - impl_->rebuilds}, t0);
+  const bool may_rebuild = !run_started() && impl_->options.security.enabled();
   while (true) {
     std::string missing;
+    long matched = 0;
     {
       std::lock_guard lock(impl_->mutex);
       for (const auto& w : impl_->writers) {
         fdds::PublicationMatchedStatus st;
         w->writer->get_publication_matched_status(st);
-        if (st.current_count < w->spec.options.min_matched) {
+        matched += st.current_count;
+        if (missing.empty() && st.current_count < w->spec.options.min_matched) {
           missing = "writer on '" + w->spec.topic + "' has " + std::to_string(st.current_count) + " of " +
                     std::to_string(w->spec.options.min_matched) + " readers";
-          break;
         }
       }
-      if (missing.empty()) {
-        for (const auto& r : impl_->readers) {
-          fdds::SubscriptionMatchedStatus st;
-          r.reader->get_subscription_matched_status(st);
-          if (st.current_count < r.spec.options.min_matched) {
-            missing = "reader on '" + r.spec.topic + "' has " + std::to_string(st.current_count) + " of " +
-                      std::to_string(r.spec.options.min_matched) + " writers";
-            break;
-          }
+      for (const auto& r : impl_->readers) {
+        fdds::SubscriptionMatchedStatus st;
+        r.reader->get_subscription_matched_status(st);
+        matched += st.current_count;
+        if (missing.empty() && st.current_count < r.spec.options.min_matched) {
+          missing = "reader on '" + r.spec.topic + "' has " + std::to_string(st.current_count) + " of " +
+                    std::to_string(r.spec.options.min_matched) + " writers";
         }
       }
-      // Only before the run: a rejoin wait in the middle of a run keeps its participant (a
-      // rebuild would lose the samples in flight).
-      if (!missing.empty() && !run_started() && impl_->options.security.enabled() && impl_->rebuilds < kMaxRebuilds) {
-        if (const auto stuck = impl_->handshakes.OldestStuck(kHandshakeStuckAfter)) {
-          ++impl_->rebuilds;
+      if (may_rebuild) {
+        const auto now = std::chrono::steady_clock::now();
+        // Peers asked a moment ago get kAskedPeerGrace to go away before they count again.
+        std::set<std::string> skip;
+        for (const auto& [guid, at] : impl_->asked) {
+          if (now - at < kAskedPeerGrace) skip.insert(guid);
+        }
+        const auto oldest = impl_->handshakes.OldestStuck(std::chrono::seconds(0), skip);
+        const std::optional<DiscoveryRepair::Clock::duration> age =
+            oldest ? std::optional(std::chrono::duration_cast<DiscoveryRepair::Clock::duration>(
+                                       std::chrono::duration<double>(oldest->seconds)))
+                   : std::nullopt;
+        const int requests = g_rebuild_requests.load(std::memory_order_relaxed);
+        const bool asked_by_peer = requests != impl_->seen_requests;
+        impl_->seen_requests = requests;
+        const DiscoveryRepair::Cause cause = repair.Poll(now, matched, missing.empty(), age, asked_by_peer);
+        if (cause == DiscoveryRepair::Cause::kStuckHandshake && oldest->pid > 0 && !impl_->asked.count(oldest->guid)) {
+          // The peer is a process of ours on this host: it rebuilds, not this participant.
           spdlog::warn("dds: '{}': the security handshake with participant '{}' ({}) has not finished after {:.1f} s "
-                       "while {}; creating this participant anew (rebuild {} of at most {})",
-                       impl_->options.participant_name, stuck->name, stuck->guid, stuck->seconds, missing,
-                       impl_->rebuilds, kMaxRebuilds);
+                       "while {}; asking that process (pid {}) to create its participant anew",
+                       impl_->options.participant_name, oldest->name, oldest->guid, oldest->seconds, missing,
+                       oldest->pid);
+          ::kill(oldest->pid, SIGUSR1);
+          impl_->asked.emplace(oldest->guid, now);
+          continue;
+        }
+        if (cause != DiscoveryRepair::Cause::kNone) {
+          ++impl_->rebuilds;
+          if (cause == DiscoveryRepair::Cause::kAskedByPeer) {
+            spdlog::warn("dds: '{}': a peer whose security handshake with this participant did not finish asked "
+                         "for a new participant while {}; creating this participant anew (rebuild {} of at most {})",
+                         impl_->options.participant_name, missing, impl_->rebuilds, kMaxRebuilds);
+          } else if (cause == DiscoveryRepair::Cause::kStuckHandshake) {
+            spdlog::warn("dds: '{}': the security handshake with participant '{}' ({}) has not finished after {:.1f} s "
+                         "while {}; creating this participant anew (rebuild {} of at most {})",
+                         impl_->options.participant_name, oldest->name, oldest->guid, oldest->seconds, missing,
+                         impl_->rebuilds, kMaxRebuilds);
+          } else {
+            spdlog::warn("dds: '{}': no endpoint has matched a new peer for {:.1f} s while {} ({}); creating this "
+                         "participant anew (rebuild {} of at most {})",
+                         impl_->options.participant_name,
+                         std::chrono::duration<double>(repair.since_progress(now)).count(), missing,
+                         impl_->handshakes.Describe(), impl_->rebuilds, kMaxRebuilds);
+          }
           impl_->Rebuild();
-          continue;  // the counter stays; the deadline too
+          repair.Rebuilt(std::chrono::steady_clock::now());
+          continue;  // the deadline stays
         }
       }
     }
     if (missing.empty()) return true;
     if (StopRequested()) return false;
     if (std::chrono::steady_clock::now() >= deadline) {
-      spdlog::error("dds: '{}' not matched after {} ms: {}", impl_->options.participant_name, timeout.count(), missing);
+      spdlog::error("dds: '{}' not matched after {} ms: {}{}", impl_->options.participant_name, timeout.count(), missing,
+                    impl_->options.security.enabled() ? " (" + impl_->handshakes.Describe() + ")" : std::string());
       return false;
     }
     // 20 ms: with dozens of processes starting on 2 cores, a tighter poll only takes CPU from the

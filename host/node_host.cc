@@ -442,7 +442,8 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
     const OperatingPoint start = InitialOperatingPoint(*sc);
     DdsBusOptions opts;
     opts.domain_id = ResolveDomainId(domain);
-    opts.participant_name = spec.executable;
+    // The node's name where the launcher gave it (secured runs): what a peer's log names.
+    opts.participant_name = identity.empty() ? spec.executable : spec.executable + " " + identity;
     if (!partition.empty()) opts.partitions.push_back(partition);
     opts.participant_id = participant_id;
     if (keystore.empty() != identity.empty()) throw std::invalid_argument("--secure and --identity go together");

@@ -1,7 +1,7 @@
 # Tests of bus/ (DDS-free). bus_suite.h holds the lockstep suite shared with tests/dds.
 hpp_add_gtest(bus_test
   SOURCES in_process_bus_test.cc lifecycle_test.cc link_model_test.cc node_schedule_test.cc periodic_loop_test.cc
-          stop_signal_test.cc arrival_runner_test.cc
+          stop_signal_test.cc arrival_runner_test.cc discovery_repair_test.cc
   LIBS hpp_bus GTest::gmock)
 
 # Input checks, latency histogram and bus statistics (issue #7).
