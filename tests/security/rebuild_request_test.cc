@@ -40,11 +40,23 @@ DdsBusOptions Secured(const std::string& keystore, const std::string& test) {
   return opt;
 }
 
-TEST(RebuildRequest, AWaitingSecuredParticipantIsCreatedAnewOnAPeersRequest) {
-  const std::string ks = Keystore();
-  BusConfig config;
-  config.mode = TimeMode::kRealTime;
-  DdsBus dut(config, Secured(ks, "waiting"));
+// A secured real-time bus of identity "a" with a keystore of its own, removed at the end.
+class RebuildRequest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    keystore_ = Keystore();
+    config_.mode = TimeMode::kRealTime;
+  }
+  void TearDown() override { std::filesystem::remove_all(keystore_); }
+  DdsBus Bus(const std::string& test) { return DdsBus(config_, Secured(keystore_, test)); }
+
+ private:
+  std::string keystore_;
+  BusConfig config_;
+};
+
+TEST_F(RebuildRequest, AWaitingSecuredParticipantIsCreatedAnewOnAPeersRequest) {
+  DdsBus dut = Bus("waiting");
   EndpointOptions o;
   o.min_matched = 1;  // a writer that never comes
   auto r = dut.CreateReader<msg::MeterSample>(kTopic, "meter->plant", o);
@@ -55,14 +67,10 @@ TEST(RebuildRequest, AWaitingSecuredParticipantIsCreatedAnewOnAPeersRequest) {
   EXPECT_FALSE(dut.WaitForMatched(3s));
   peer.join();
   EXPECT_EQ(dut.discovery_restarts(), 1);
-  std::filesystem::remove_all(ks);
 }
 
-TEST(RebuildRequest, AMatchedParticipantIgnoresTheRequest) {
-  const std::string ks = Keystore();
-  BusConfig config;
-  config.mode = TimeMode::kRealTime;
-  DdsBus dut(config, Secured(ks, "matched"));
+TEST_F(RebuildRequest, AMatchedParticipantIgnoresTheRequest) {
+  DdsBus dut = Bus("matched");
   EndpointOptions o;
   o.min_matched = 1;
   auto w = dut.CreateWriter<msg::MeterSample>(kTopic, o);
@@ -71,7 +79,6 @@ TEST(RebuildRequest, AMatchedParticipantIgnoresTheRequest) {
   ::kill(::getpid(), SIGUSR1);
   EXPECT_TRUE(dut.WaitForMatched(1s));
   EXPECT_EQ(dut.discovery_restarts(), 0);
-  std::filesystem::remove_all(ks);
 }
 
 }  // namespace
