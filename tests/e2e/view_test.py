@@ -184,7 +184,8 @@ class Browser:
 # What the test reads from the page: the readouts, the trace and the asset table.
 PAGE_STATE = """(() => {
   const v = window.hppView || {};
-  if (!document.getElementById('f-now')) return {ready: false};
+  // Until the whole document is parsed, later elements (verdicts) may not exist yet.
+  if (document.readyState === 'loading' || !document.getElementById('f-now')) return {ready: false};
   const f = (v.series || {}).f || {t: [], v: []};
   const cells = Array.from(document.querySelectorAll('#asset-tables td[data-col="p"]'));
   return {ready: !!v.meta, f_now: document.getElementById('f-now').textContent,
