@@ -28,6 +28,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <functional>
 #include <map>
 #include <set>
@@ -304,9 +305,10 @@ constexpr int kMaxRebuilds = 4;
 // So the participant that sees the handshake in progress is often not the one to rebuild: the
 // grid, replier to most nodes, rebuilt itself 4 times in that run and found a new stuck pair each
 // time (each rebuild redoes all its handshakes at once). Instead it asks the peer: every secured
-// participant announces its process id and the host's boot id (participant properties that
-// propagate), and a peer on this host is sent SIGUSR1, which makes it create its participant
-// anew while it waits for its matches. The peer then restarts as requester with one handshake.
+// participant announces its process id with the process's start time, and the host's boot id
+// (participant properties that propagate), and a peer on this host is sent SIGUSR1 (only if
+// that pid still has that start time), which makes it create its participant anew while it
+// waits for its matches. The peer then redoes only its own handshakes, as requester again.
 constexpr std::chrono::seconds kAskedPeerGrace{10};  // an asked peer's time to go away
 constexpr const char* kPropPid = "hpp.repair.pid";
 constexpr const char* kPropBootId = "hpp.repair.boot_id";
@@ -323,6 +325,21 @@ void InstallRebuildRequestHandler() {
     sa.sa_flags = SA_RESTART;
     ::sigaction(SIGUSR1, &sa, nullptr);
   });
+}
+
+// Field 22 of /proc/PID/stat (start time in clock ticks since boot), "" when unreadable: with
+// the pid it names one process, so a recycled pid is never signalled.
+std::string ProcessStartTime(int pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto paren = stat.rfind(')');
+  if (paren == std::string::npos) return "";
+  std::istringstream fields(stat.substr(paren + 1));
+  std::string field;
+  for (int k = 3; k <= 22 && (fields >> field); ++k) {
+    if (k == 22) return field;
+  }
+  return "";
 }
 
 const std::string& BootId() {
@@ -342,6 +359,7 @@ class HandshakeWatch final : public fdds::DomainParticipantListener {
     std::string name, guid;
     double seconds = 0.0;
     int pid = 0;  // the peer's process on this host (0: elsewhere, or not a participant of ours)
+    std::string start_time;  // and its start time (ProcessStartTime)
   };
 
   void on_participant_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
@@ -351,7 +369,8 @@ class HandshakeWatch final : public fdds::DomainParticipantListener {
     if (info.status == S::DISCOVERED_PARTICIPANT) {
       // A participant without an identity never authenticates (a stranger): not waited for.
       if (!info.info.identity_token_.is_nil() && !authorized_.count(guid)) {
-        pending_.emplace(guid, Entry{info.info.m_participantName.to_string(), Clock::now(), LocalPid(info.info)});
+        pending_.emplace(guid, Entry{info.info.m_participantName.to_string(), Clock::now(), LocalPid(info.info),
+                                     StartTimeOf(info.info)});
       }
     } else if (info.status == S::REMOVED_PARTICIPANT || info.status == S::DROPPED_PARTICIPANT) {
       pending_.erase(guid);
@@ -381,7 +400,7 @@ class HandshakeWatch final : public fdds::DomainParticipantListener {
     for (const auto& [guid, e] : pending_) {
       if (skip.count(guid)) continue;
       const double age = std::chrono::duration<double>(now - e.since).count();
-      if (now - e.since >= after && (!out || age > out->seconds)) out = Stuck{e.name, guid, age, e.pid};
+      if (now - e.since >= after && (!out || age > out->seconds)) out = Stuck{e.name, guid, age, e.pid, e.start_time};
     }
     return out;
   }
@@ -409,17 +428,30 @@ class HandshakeWatch final : public fdds::DomainParticipantListener {
     std::string name;
     Clock::time_point since;
     int pid = 0;
+    std::string start_time;
   };
-  // The process id a participant of ours on this host announces (kPropPid), else 0.
+  static std::string StartTimeOf(const eprosima::fastrtps::rtps::ParticipantProxyData& data) {
+    for (const auto& p : data.m_properties) {
+      if (p.first() == kPropPid) {
+        const std::string v = p.second();
+        const auto colon = v.find(':');
+        return colon == std::string::npos ? "" : v.substr(colon + 1);
+      }
+    }
+    return "";
+  }
+  // The process id a participant of ours on this host announces (kPropPid: "pid:start time"),
+  // else 0.
   static int LocalPid(const eprosima::fastrtps::rtps::ParticipantProxyData& data) {
     std::string pid, boot;
     for (const auto& p : data.m_properties) {
       if (p.first() == kPropPid) pid = p.second();
       if (p.first() == kPropBootId) boot = p.second();
     }
-    if (pid.empty() || boot.empty() || boot != BootId()) return 0;
+    const auto colon = pid.find(':');
+    if (colon == std::string::npos || boot.empty() || boot != BootId()) return 0;
     try {
-      const int v = std::stoi(pid);
+      const int v = std::stoi(pid.substr(0, colon));
       return v > 1 ? v : 0;
     } catch (const std::exception&) {
       return 0;
@@ -581,7 +613,8 @@ DdsBus::DdsBus(BusConfig config, DdsBusOptions options) : Bus(std::move(config))
   if (options.security.enabled()) {
     AddSecurityProperties(options.security, pqos);
     InstallRebuildRequestHandler();
-    pqos.properties().properties().emplace_back(kPropPid, std::to_string(::getpid()), true);
+    pqos.properties().properties().emplace_back(
+        kPropPid, std::to_string(::getpid()) + ":" + ProcessStartTime(::getpid()), true);
     pqos.properties().properties().emplace_back(kPropBootId, BootId(), true);
   }
   if (options.transport != DdsTransport::kProfile) SelectTransports(options.transport, pqos);
@@ -677,7 +710,8 @@ bool DdsBus::WaitForMatched(std::chrono::milliseconds timeout) {
         const bool asked_by_peer = requests != impl_->seen_requests;
         impl_->seen_requests = requests;
         const DiscoveryRepair::Cause cause = repair.Poll(now, matched, missing.empty(), age, asked_by_peer);
-        if (cause == DiscoveryRepair::Cause::kStuckHandshake && oldest->pid > 0 && !impl_->asked.count(oldest->guid)) {
+        if (cause == DiscoveryRepair::Cause::kStuckHandshake && oldest->pid > 0 && !impl_->asked.count(oldest->guid) &&
+            ProcessStartTime(oldest->pid) == oldest->start_time) {
           // The peer is a process of ours on this host: it rebuilds, not this participant.
           spdlog::warn("dds: '{}': the security handshake with participant '{}' ({}) has not finished after {:.1f} s "
                        "while {}; asking that process (pid {}) to create its participant anew",
