@@ -1,6 +1,6 @@
 # The one Fast DDS layer (SPEC R-P1, R-D1, R-D4): RAII participant, typed endpoints, DdsBus,
 # QoS profile file and domain id. Only this folder includes Fast DDS headers.
-add_library(hpp_dds STATIC dds_bus.cc domain_id.cc thread_id_cache.cc)
+add_library(hpp_dds STATIC dds_bus.cc domain_id.cc repair_request.cc thread_id_cache.cc)
 target_include_directories(hpp_dds PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hpp_dds PUBLIC hpp_bus PRIVATE hpp_msgs_dds fastrtps fastcdr spdlog::spdlog hpp_warnings)
 target_compile_definitions(hpp_dds PRIVATE

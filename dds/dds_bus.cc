@@ -1,6 +1,7 @@
 #include "dds/dds_bus.h"
 
 #include "bus/discovery_repair.h"
+#include "dds/repair_request.h"
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -310,56 +311,13 @@ constexpr int kMaxRebuilds = 4;
 // that pid still has that start time), which makes it create its participant anew while it
 // waits for its matches. The peer then redoes only its own handshakes, as requester again.
 constexpr std::chrono::seconds kAskedPeerGrace{10};  // an asked peer's time to go away
-constexpr const char* kPropPid = "hpp.repair.pid";
-constexpr const char* kPropBootId = "hpp.repair.boot_id";
-
-std::atomic<int> g_rebuild_requests{0};  // SIGUSR1 received (async-signal-safe counter)
-extern "C" void OnRebuildRequest(int) { g_rebuild_requests.fetch_add(1, std::memory_order_relaxed); }
-
-void InstallRebuildRequestHandler() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    struct sigaction sa {};
-    sa.sa_handler = OnRebuildRequest;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = SA_RESTART;
-    ::sigaction(SIGUSR1, &sa, nullptr);
-  });
-}
-
-// Field 22 of /proc/PID/stat (start time in clock ticks since boot), "" when unreadable: with
-// the pid it names one process, so a recycled pid is never signalled.
-std::string ProcessStartTime(int pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
-  std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const auto paren = stat.rfind(')');
-  if (paren == std::string::npos) return "";
-  std::istringstream fields(stat.substr(paren + 1));
-  std::string field;
-  for (int k = 3; k <= 22 && (fields >> field); ++k) {
-    if (k == 22) return field;
-  }
-  return "";
-}
-
-const std::string& BootId() {
-  static const std::string id = [] {
-    std::ifstream in("/proc/sys/kernel/random/boot_id");
-    std::string line;
-    std::getline(in, line);
-    return line;
-  }();
-  return id;
-}
-
 class HandshakeWatch final : public fdds::DomainParticipantListener {
  public:
   using Clock = std::chrono::steady_clock;
   struct Stuck {
     std::string name, guid;
     double seconds = 0.0;
-    int pid = 0;  // the peer's process on this host (0: elsewhere, or not a participant of ours)
-    std::string start_time;  // and its start time (ProcessStartTime)
+    std::string token, boot_id;  // what the peer announced (dds/repair_request.h), or ""
   };
 
   void on_participant_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
@@ -369,8 +327,9 @@ class HandshakeWatch final : public fdds::DomainParticipantListener {
     if (info.status == S::DISCOVERED_PARTICIPANT) {
       // A participant without an identity never authenticates (a stranger): not waited for.
       if (!info.info.identity_token_.is_nil() && !authorized_.count(guid)) {
-        pending_.emplace(guid, Entry{info.info.m_participantName.to_string(), Clock::now(), LocalPid(info.info),
-                                     StartTimeOf(info.info)});
+        pending_.emplace(guid, Entry{info.info.m_participantName.to_string(), Clock::now(),
+                                     Property(info.info, kRepairTokenProperty),
+                                     Property(info.info, kRepairBootIdProperty)});
       }
     } else if (info.status == S::REMOVED_PARTICIPANT || info.status == S::DROPPED_PARTICIPANT) {
       pending_.erase(guid);
@@ -400,7 +359,7 @@ class HandshakeWatch final : public fdds::DomainParticipantListener {
     for (const auto& [guid, e] : pending_) {
       if (skip.count(guid)) continue;
       const double age = std::chrono::duration<double>(now - e.since).count();
-      if (now - e.since >= after && (!out || age > out->seconds)) out = Stuck{e.name, guid, age, e.pid, e.start_time};
+      if (now - e.since >= after && (!out || age > out->seconds)) out = Stuck{e.name, guid, age, e.token, e.boot_id};
     }
     return out;
   }
@@ -427,35 +386,13 @@ class HandshakeWatch final : public fdds::DomainParticipantListener {
   struct Entry {
     std::string name;
     Clock::time_point since;
-    int pid = 0;
-    std::string start_time;
+    std::string token, boot_id;
   };
-  static std::string StartTimeOf(const eprosima::fastrtps::rtps::ParticipantProxyData& data) {
+  static std::string Property(const eprosima::fastrtps::rtps::ParticipantProxyData& data, const char* name) {
     for (const auto& p : data.m_properties) {
-      if (p.first() == kPropPid) {
-        const std::string v = p.second();
-        const auto colon = v.find(':');
-        return colon == std::string::npos ? "" : v.substr(colon + 1);
-      }
+      if (p.first() == name) return p.second();
     }
     return "";
-  }
-  // The process id a participant of ours on this host announces (kPropPid: "pid:start time"),
-  // else 0.
-  static int LocalPid(const eprosima::fastrtps::rtps::ParticipantProxyData& data) {
-    std::string pid, boot;
-    for (const auto& p : data.m_properties) {
-      if (p.first() == kPropPid) pid = p.second();
-      if (p.first() == kPropBootId) boot = p.second();
-    }
-    const auto colon = pid.find(':');
-    if (colon == std::string::npos || boot.empty() || boot != BootId()) return 0;
-    try {
-      const int v = std::stoi(pid.substr(0, colon));
-      return v > 1 ? v : 0;
-    } catch (const std::exception&) {
-      return 0;
-    }
   }
   static std::string ToString(const eprosima::fastrtps::rtps::GUID_t& g) {
     std::ostringstream o;
@@ -493,7 +430,7 @@ struct DdsBus::Impl {
   fdds::DomainParticipantQos participant_qos;
   HandshakeWatch handshakes;  // listener of the participant: outlives it
   int rebuilds = 0;
-  int seen_requests = 0;  // g_rebuild_requests already answered
+  int seen_requests = 0;  // RebuildRequestCount() already answered
   std::map<std::string, std::chrono::steady_clock::time_point> asked;  // peers sent SIGUSR1 (guid)
   std::vector<std::unique_ptr<WriterSlot>> writers;  // stable addresses (DdsRawWriter)
   std::vector<ReaderSlot> readers;
@@ -613,9 +550,8 @@ DdsBus::DdsBus(BusConfig config, DdsBusOptions options) : Bus(std::move(config))
   if (options.security.enabled()) {
     AddSecurityProperties(options.security, pqos);
     InstallRebuildRequestHandler();
-    pqos.properties().properties().emplace_back(
-        kPropPid, std::to_string(::getpid()) + ":" + ProcessStartTime(::getpid()), true);
-    pqos.properties().properties().emplace_back(kPropBootId, BootId(), true);
+    pqos.properties().properties().emplace_back(kRepairTokenProperty, ThisProcessToken(), true);
+    pqos.properties().properties().emplace_back(kRepairBootIdProperty, BootId(), true);
   }
   if (options.transport != DdsTransport::kProfile) SelectTransports(options.transport, pqos);
   impl_->participant_qos = pqos;
@@ -706,18 +642,20 @@ bool DdsBus::WaitForMatched(std::chrono::milliseconds timeout) {
             oldest ? std::optional(std::chrono::duration_cast<DiscoveryRepair::Clock::duration>(
                                        std::chrono::duration<double>(oldest->seconds)))
                    : std::nullopt;
-        const int requests = g_rebuild_requests.load(std::memory_order_relaxed);
+        const int requests = RebuildRequestCount();
         const bool asked_by_peer = requests != impl_->seen_requests;
         impl_->seen_requests = requests;
         const DiscoveryRepair::Cause cause = repair.Poll(now, matched, missing.empty(), age, asked_by_peer);
-        if (cause == DiscoveryRepair::Cause::kStuckHandshake && oldest->pid > 0 && !impl_->asked.count(oldest->guid) &&
-            ProcessStartTime(oldest->pid) == oldest->start_time) {
+        const int peer_pid = cause == DiscoveryRepair::Cause::kStuckHandshake && !impl_->asked.count(oldest->guid)
+                                 ? SignalablePid(oldest->token, oldest->boot_id)
+                                 : 0;
+        if (peer_pid > 0) {
           // The peer is a process of ours on this host: it rebuilds, not this participant.
           spdlog::warn("dds: '{}': the security handshake with participant '{}' ({}) has not finished after {:.1f} s "
                        "while {}; asking that process (pid {}) to create its participant anew",
                        impl_->options.participant_name, oldest->name, oldest->guid, oldest->seconds, missing,
-                       oldest->pid);
-          ::kill(oldest->pid, SIGUSR1);
+                       peer_pid);
+          ::kill(peer_pid, SIGUSR1);
           impl_->asked.emplace(oldest->guid, now);
           continue;
         }

@@ -22,3 +22,6 @@ target_link_libraries(dds_outsider PRIVATE hpp_dds hpp_host CLI11::CLI11 spdlog:
 
 # The gettid cache that spares Fast DDS's assertion checks a system call (issue #11).
 hpp_add_gtest(thread_id_cache_test SOURCES thread_id_cache_test.cc LIBS hpp_dds)
+
+# The token a secured participant announces so that a peer may ask it to rebuild (issue #11).
+hpp_add_gtest(repair_request_test SOURCES repair_request_test.cc LIBS hpp_dds)
