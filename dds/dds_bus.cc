@@ -316,7 +316,8 @@ class HandshakeWatch final : public fdds::DomainParticipantListener {
   using Clock = std::chrono::steady_clock;
   struct Stuck {
     std::string name, guid;
-    double seconds = 0.0;
+    Clock::duration age{};
+    double seconds() const { return std::chrono::duration<double>(age).count(); }
     std::string token, boot_id;  // what the peer announced (dds/repair_request.h), or ""
   };
 
@@ -350,16 +351,15 @@ class HandshakeWatch final : public fdds::DomainParticipantListener {
       spdlog::warn("dds: the authentication of participant '{}' ({}) failed", name, guid);
     }
   }
-  // The peer whose handshake has been in progress longest, if longer than `after`; peers in
-  // `skip` (asked to rebuild a moment ago) are left out.
-  std::optional<Stuck> OldestStuck(Clock::duration after, const std::set<std::string>& skip = {}) const {
+  // The peer whose handshake has been in progress longest; peers in `skip` (asked to rebuild a
+  // moment ago) are left out.
+  std::optional<Stuck> OldestStuck(const std::set<std::string>& skip) const {
     std::lock_guard lock(mutex_);
     std::optional<Stuck> out;
     const auto now = Clock::now();
     for (const auto& [guid, e] : pending_) {
-      if (skip.count(guid)) continue;
-      const double age = std::chrono::duration<double>(now - e.since).count();
-      if (now - e.since >= after && (!out || age > out->seconds)) out = Stuck{e.name, guid, age, e.token, e.boot_id};
+      if (skip.count(guid) || (out && now - e.since <= out->age)) continue;
+      out = Stuck{e.name, guid, now - e.since, e.token, e.boot_id};
     }
     return out;
   }
@@ -637,11 +637,8 @@ bool DdsBus::WaitForMatched(std::chrono::milliseconds timeout) {
         for (const auto& [guid, at] : impl_->asked) {
           if (now - at < kAskedPeerGrace) skip.insert(guid);
         }
-        const auto oldest = impl_->handshakes.OldestStuck(std::chrono::seconds(0), skip);
-        const std::optional<DiscoveryRepair::Clock::duration> age =
-            oldest ? std::optional(std::chrono::duration_cast<DiscoveryRepair::Clock::duration>(
-                                       std::chrono::duration<double>(oldest->seconds)))
-                   : std::nullopt;
+        const auto oldest = impl_->handshakes.OldestStuck(skip);
+        const auto age = oldest ? std::optional(oldest->age) : std::nullopt;
         const int requests = RebuildRequestCount();
         const bool asked_by_peer = requests != impl_->seen_requests;
         impl_->seen_requests = requests;
@@ -653,7 +650,7 @@ bool DdsBus::WaitForMatched(std::chrono::milliseconds timeout) {
           // The peer is a process of ours on this host: it rebuilds, not this participant.
           spdlog::warn("dds: '{}': the security handshake with participant '{}' ({}) has not finished after {:.1f} s "
                        "while {}; asking that process (pid {}) to create its participant anew",
-                       impl_->options.participant_name, oldest->name, oldest->guid, oldest->seconds, missing,
+                       impl_->options.participant_name, oldest->name, oldest->guid, oldest->seconds(), missing,
                        peer_pid);
           ::kill(peer_pid, SIGUSR1);
           impl_->asked.emplace(oldest->guid, now);
@@ -668,7 +665,7 @@ bool DdsBus::WaitForMatched(std::chrono::milliseconds timeout) {
           } else if (cause == DiscoveryRepair::Cause::kStuckHandshake) {
             spdlog::warn("dds: '{}': the security handshake with participant '{}' ({}) has not finished after {:.1f} s "
                          "while {}; creating this participant anew (rebuild {} of at most {})",
-                         impl_->options.participant_name, oldest->name, oldest->guid, oldest->seconds, missing,
+                         impl_->options.participant_name, oldest->name, oldest->guid, oldest->seconds(), missing,
                          impl_->rebuilds, kMaxRebuilds);
           } else {
             spdlog::warn("dds: '{}': no endpoint has matched a new peer for {:.1f} s while {} ({}); creating this "
