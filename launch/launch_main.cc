@@ -454,9 +454,12 @@ void AddDdsRunToSummary(nlohmann::json& summary, const LaunchArgs& a, const RunS
                                             : std::string("SCHED_OTHER");
   if (!r.rt_priority_note.empty()) summary["rt_priority_note"] = r.rt_priority_note;
   hpp::AddToSummary(summary, hpp::MergeNodeStatsFiles(outcome.stats_files));
-  // Killed processes leave their shared-memory files behind: remove every zombie now.
+  // Killed processes leave their shared-memory files behind: remove every zombie now. The
+  // participants: every node process started (restarts included), the launcher's own and the
+  // discovery server, with room to spare.
+  const int participants = static_cast<int>(outcome.processes.size()) + 8;
   const hpp::ShmCleanupResult shm =
-      hpp::RemoveZombieShmFiles("/dev/shm", std::chrono::seconds(10), hpp::DomainPortRange(d));
+      hpp::RemoveZombieShmFiles("/dev/shm", std::chrono::seconds(10), hpp::RunPortRange(d, participants));
   summary["shm_zombies_removed"] = {{"segments", shm.segments}, {"ports", shm.ports}};
   if (shm.segments + shm.ports > 0) {
     spdlog::info("removed {} zombie shared-memory segment(s) and {} port(s) of killed processes", shm.segments,

@@ -4,6 +4,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <regex>
 #include <vector>
@@ -55,6 +56,11 @@ ShmCleanupResult RemoveZombieShmFiles(const std::string& dir, std::chrono::secon
     if (!std::regex_match(name, m, port_file)) continue;
     const int number = std::stoi(m[1].str());
     if (number < own_ports.first || number > own_ports.second || fs::exists(dir + "/" + name + "_el", ec)) continue;
+    if (number > own_ports.first + 249) {
+      // A live port gets its lock file within microseconds of its creation: 1 s is ample.
+      const auto written = fs::last_write_time(dir + "/" + name, ec);
+      if (ec || fs::file_time_type::clock::now() - written < std::chrono::seconds(1)) continue;
+    }
     fs::remove(dir + "/" + name, ec);
     fs::remove(dir + "/sem." + name + "_mutex", ec);
     ++r.ports;
@@ -63,5 +69,10 @@ ShmCleanupResult RemoveZombieShmFiles(const std::string& dir, std::chrono::secon
 }
 
 std::pair<int, int> DomainPortRange(int domain) { return {7400 + 250 * domain, 7400 + 250 * (domain + 1) - 1}; }
+
+std::pair<int, int> RunPortRange(int domain, int participants) {
+  const auto [first, last] = DomainPortRange(domain);
+  return {first, std::max(last, first + 11 + 2 * (participants - 1))};
+}
 
 }  // namespace hpp

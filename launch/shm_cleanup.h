@@ -28,12 +28,20 @@ struct ShmCleanupResult {
 // `own_ports` [first, last]: the port numbers of the run that just ended (Fast DDS numbers the
 // shared-memory ports of domain d like its UDP ports, 7400 + 250 d + ...). A port of that range
 // whose lock file is gone is removed too: participants that leave while a killed peer still
-// maps their port leave the port file and its semaphore behind without a lock file.
+// maps their port leave the port file and its semaphore behind without a lock file. Such a port
+// above the domain's own 250 (a large run's last participants spill into the next domain's
+// numbers) may belong to a participant of a run on that domain that is taking it right now, so
+// it is removed only once older than 1 s.
 ShmCleanupResult RemoveZombieShmFiles(const std::string& dir = "/dev/shm",
                                       std::chrono::seconds min_age = std::chrono::seconds(10),
                                       std::pair<int, int> own_ports = {-1, -2});
 
 // Ports of DDS domain `domain` (Fast DDS: 7400 + 250 domain up to the next domain's).
 std::pair<int, int> DomainPortRange(int domain);
+
+// Ports that `participants` participants of domain `domain` can take: participant id p listens
+// on 7400 + 250 domain + 10 + 2 p (metatraffic) and + 11 + 2 p (user data), so from the 120th
+// participant on they lie in the next domain's range. At least DomainPortRange(domain).
+std::pair<int, int> RunPortRange(int domain, int participants);
 
 }  // namespace hpp

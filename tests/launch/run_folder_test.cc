@@ -98,5 +98,30 @@ TEST(ShmCleanup, RemovesOnlyUnlockedOldSegmentsAndPorts) {
   EXPECT_EQ(DomainPortRange(1), std::make_pair(7650, 7899));
 }
 
+// A run of 125 participants on domain 1: ids 120..124 listen on 7900..7909, the numbers of
+// domain 2. Their port files, left without a lock file, are the run's own; a young one there may
+// be a domain-2 participant being created, and one past the run's range is another run's.
+TEST(ShmCleanup, RemovesTheLocklessPortsOfALargeRunThatSpillIntoTheNextDomain) {
+  EXPECT_EQ(RunPortRange(1, 10), DomainPortRange(1));
+  EXPECT_EQ(RunPortRange(1, 125), std::make_pair(7650, 7909));
+  const fs::path dir = Scratch("shm_spill");
+  const auto old = fs::file_time_type::clock::now() - std::chrono::minutes(5);
+  for (const char* f : {"fastrtps_port7900", "sem.fastrtps_port7900_mutex",    // spilled, old: the run's
+                        "fastrtps_port7908", "sem.fastrtps_port7908_mutex",    // spilled, old: the run's
+                        "fastrtps_port7906", "sem.fastrtps_port7906_mutex",    // spilled, young: kept
+                        "fastrtps_port7912", "sem.fastrtps_port7912_mutex"}) {  // past the range: kept
+    Touch(dir / f);
+    if (std::string(f).find("7906") == std::string::npos) fs::last_write_time(dir / f, old);
+  }
+  const ShmCleanupResult r = RemoveZombieShmFiles(dir.string(), std::chrono::seconds(10), RunPortRange(1, 125));
+  EXPECT_EQ(r.ports, 2);
+  EXPECT_FALSE(fs::exists(dir / "fastrtps_port7900"));
+  EXPECT_FALSE(fs::exists(dir / "sem.fastrtps_port7900_mutex"));
+  EXPECT_FALSE(fs::exists(dir / "fastrtps_port7908"));
+  EXPECT_TRUE(fs::exists(dir / "fastrtps_port7906"));
+  EXPECT_TRUE(fs::exists(dir / "fastrtps_port7912"));
+  EXPECT_TRUE(fs::exists(dir / "sem.fastrtps_port7912_mutex"));
+}
+
 }  // namespace
 }  // namespace hpp
