@@ -257,6 +257,13 @@ void MultiProcessRun::BuildSpecs() {
     ProcessSpec ds;
     ds.name = "discovery";
     ds.argv = {"/usr/bin/fast-discovery-server", "-i", "0", "-l", "127.0.0.1", "-p", port};
+    if (a_.rt_priority > 0) {
+      // The server at the nodes' SCHED_FIFO priority: on the normal scheduler it gets only what
+      // 125 node processes busy with discovery at that priority leave it. Once, the 120-asset
+      // plant then took 142 s to reach START in real time (15 s with every node on the normal
+      // scheduler); a 5 s real-time run of that plant took 11.4-12.1 s wall before, 9.0-9.3 after.
+      ds.argv.insert(ds.argv.begin(), {"/usr/bin/chrt", "--fifo", std::to_string(a_.rt_priority)});
+    }
     ds.log_path = logs_ + "/discovery.log";
     sup_.Start(ds);
     spdlog::info("discovery server at 127.0.0.1:{} ({} node processes)", port, specs_.size());
