@@ -1,6 +1,7 @@
 #include "core/config/config_node.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <filesystem>
@@ -441,35 +442,88 @@ void ConfigNode::ApplyOverride(const std::string& assignment) {
     throw ConfigError("--set " + assignment + ": value is not valid YAML: " + e.msg);
   }
   CheckKeys(value, "--set " + assignment);
-  // Walk (creating maps) to the parent of the last component.
-  std::vector<std::string> parts;
+  // Walk (creating maps) to the parent of the last component. A component may index a list
+  // that exists already, `events[0]` or `a[1][2]` (the paths that error messages print).
+  struct Part {
+    std::string key;
+    std::vector<std::size_t> indices;
+  };
+  const auto fail = [&](const std::string& what) { throw ConfigError("--set " + assignment + ": " + what); };
+  std::vector<Part> parts;
   std::size_t start = 0;
   while (true) {
     const auto dot = key_path.find('.', start);
-    parts.push_back(key_path.substr(start, dot - start));
+    const std::string text = key_path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    Part part;
+    const auto bracket = text.find('[');
+    part.key = text.substr(0, bracket);
+    if (part.key.empty()) fail("empty component in key path");
+    for (std::size_t i = bracket; i != std::string::npos;) {
+      const auto close = text.find(']', i);
+      const std::string digits = close == std::string::npos ? "" : text.substr(i + 1, close - i - 1);
+      if (digits.empty() || digits.size() > 9 || !std::all_of(digits.begin(), digits.end(), ::isdigit)) {
+        fail("'" + text + "': expected key or key[index] with a non-negative integer index");
+      }
+      part.indices.push_back(std::stoul(digits));
+      i = close + 1;
+      if (i == text.size()) break;
+      if (text[i] != '[') fail("'" + text + "': expected key or key[index] with a non-negative integer index");
+    }
+    parts.push_back(std::move(part));
     if (dot == std::string::npos) break;
     start = dot + 1;
-  }
-  for (const auto& part : parts) {
-    if (part.empty()) throw ConfigError("--set " + assignment + ": empty component in key path");
   }
   // yaml-cpp nodes are handles: assigning through a chain of operator[] on copies would rebind,
   // so descend with reset() on fresh handles that refer to the same underlying nodes.
   YAML::Node cur;
   cur.reset(node_);
-  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
-    YAML::Node next = cur[parts[i]];
-    if (!next.IsDefined() || next.IsNull()) {
-      cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
-      next = cur[parts[i]];
-    } else if (!next.IsMap()) {
-      throw ConfigError("--set " + assignment + ": '" + parts[i] + "' is not a section");
-    }
+  const auto descend = [&cur](const YAML::Node& next) {
     YAML::Node tmp;
     tmp.reset(next);
     cur.reset(tmp);
+  };
+  // Into element `index` of the list `cur` (named `name` in errors).
+  const auto into_element = [&](const std::string& name, std::size_t index) {
+    if (!cur.IsSequence()) fail("'" + name + "' is not a list");
+    if (index >= cur.size()) {
+      fail("index " + std::to_string(index) + " out of range: '" + name + "' has " + std::to_string(cur.size()) +
+           " entries");
+    }
+    descend(cur[index]);
+  };
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const Part& part = parts[i];
+    const bool last = i + 1 == parts.size();
+    if (last && part.indices.empty()) break;
+    YAML::Node next = cur[part.key];
+    if (!part.indices.empty()) {
+      if (!next.IsDefined() || next.IsNull()) fail("'" + part.key + "' is not a list");
+    } else if (!next.IsDefined() || next.IsNull()) {
+      cur[part.key] = YAML::Node(YAML::NodeType::Map);
+      next = cur[part.key];
+    } else if (!next.IsMap()) {
+      fail("'" + part.key + "' is not a section");
+    }
+    descend(next);
+    std::string name = part.key;
+    const std::size_t walked = last ? part.indices.size() - 1 : part.indices.size();
+    for (std::size_t k = 0; k < walked; ++k) {
+      into_element(name, part.indices[k]);
+      name += "[" + std::to_string(part.indices[k]) + "]";
+    }
+    if (last) {
+      const std::size_t index = part.indices.back();
+      if (!cur.IsSequence()) fail("'" + name + "' is not a list");
+      if (index >= cur.size()) {
+        fail("index " + std::to_string(index) + " out of range: '" + name + "' has " + std::to_string(cur.size()) +
+             " entries");
+      }
+      cur[index] = value;
+    } else if (!cur.IsMap()) {
+      fail("'" + name + "' is not a section");
+    }
   }
-  cur[parts.back()] = value;
+  if (parts.back().indices.empty()) cur[parts.back().key] = value;
   std::string p = path_.empty() ? key_path : path_ + "." + key_path;
   shared_->overridden.insert(p);
 }

@@ -12,7 +12,9 @@
 namespace hpp {
 namespace {
 
+using ::testing::AllOf;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 // Runs `f` and returns the ConfigError message (empty if nothing was thrown).
 template <class F>
@@ -156,6 +158,37 @@ TEST(ConfigNodeTest, OverridesReplaceCreateAndAreLocated) {
   dut.ApplyOverride("record={decimate: {x: -1}}");
   EXPECT_THAT(ErrorOf([&] { dut.Child("record").Child("decimate").Integer("x", 1, 9); }),
               HasSubstr("s.yaml (--set record): record.decimate.x: expected an integer in [1, 9]"));
+}
+
+TEST(ConfigNodeTest, AnOverrideCanIndexAListThatExists) {
+  auto dut = ConfigNode::LoadString(std::string(kScenario) + "  - at_s: 400\n    load_step_pu: 0.1\n"
+                                    "series: [1, 2, 3]\n", "s.yaml");
+  dut.ApplyOverride("events[1].at_s=20");
+  dut.ApplyOverride("series[2]=7");
+  const auto events = dut.Sequence("events");
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_DOUBLE_EQ(events[0].Number("at_s"), 150.0);  // the other entry is untouched
+  EXPECT_DOUBLE_EQ(events[1].Number("at_s"), 20.0);
+  EXPECT_DOUBLE_EQ(events[1].Number("load_step_pu"), 0.1);
+  EXPECT_EQ(dut.Numbers("series"), (std::vector<double>{1, 2, 7}));
+  // The overridden value is located at the override, the entry's other keys in the file.
+  dut.ApplyOverride("events[0].at_s=-1");
+  EXPECT_THAT(ErrorOf([&] { dut.Sequence("events")[0].Number("at_s", Range::NonNegative()); }),
+              HasSubstr("s.yaml (--set events[0].at_s): events[0].at_s"));
+  EXPECT_THAT(ErrorOf([&] { dut.Sequence("events")[0].Number("load_step_pu", Range::Closed(1, 2)); }),
+              AllOf(HasSubstr("s.yaml:9:"), HasSubstr("events[0].load_step_pu"), Not(HasSubstr("--set"))));
+  // No new entries, no lists made up, no malformed indices.
+  EXPECT_THAT(ErrorOf([&] { dut.ApplyOverride("events[2].at_s=1"); }),
+              HasSubstr("index 2 out of range: 'events' has 2 entries"));
+  EXPECT_THAT(ErrorOf([&] { dut.ApplyOverride("series[3]=1"); }), HasSubstr("'series' has 3 entries"));
+  EXPECT_THAT(ErrorOf([&] { dut.ApplyOverride("grid[0].inertia_s=1"); }), HasSubstr("'grid' is not a list"));
+  EXPECT_THAT(ErrorOf([&] { dut.ApplyOverride("nothing[0]=1"); }), HasSubstr("'nothing' is not a list"));
+  EXPECT_THAT(ErrorOf([&] { dut.ApplyOverride("series[1].x=1"); }), HasSubstr("'series[1]' is not a section"));
+  for (const char* bad : {"events[].at_s=1", "events[x].at_s=1", "events[-1].at_s=1", "events[0.at_s=1",
+                          "events[0]x.at_s=1"}) {
+    EXPECT_THAT(ErrorOf([&] { dut.ApplyOverride(bad); }), HasSubstr("expected key or key[index]")) << bad;
+  }
+  EXPECT_THAT(ErrorOf([&] { dut.ApplyOverride("[0]=1"); }), HasSubstr("empty component"));
 }
 
 TEST(ConfigNodeTest, RangeDescriptions) {
