@@ -482,14 +482,13 @@ void ConfigNode::ApplyOverride(const std::string& assignment) {
     tmp.reset(next);
     cur.reset(tmp);
   };
-  // Into element `index` of the list `cur` (named `name` in errors).
-  const auto into_element = [&](const std::string& name, std::size_t index) {
+  // `cur` is a list (named `name` in errors) with an entry `index`.
+  const auto check_entry = [&](const std::string& name, std::size_t index) {
     if (!cur.IsSequence()) fail("'" + name + "' is not a list");
     if (index >= cur.size()) {
       fail("index " + std::to_string(index) + " out of range: '" + name + "' has " + std::to_string(cur.size()) +
            " entries");
     }
-    descend(cur[index]);
   };
   for (std::size_t i = 0; i < parts.size(); ++i) {
     const Part& part = parts[i];
@@ -508,17 +507,13 @@ void ConfigNode::ApplyOverride(const std::string& assignment) {
     std::string name = part.key;
     const std::size_t walked = last ? part.indices.size() - 1 : part.indices.size();
     for (std::size_t k = 0; k < walked; ++k) {
-      into_element(name, part.indices[k]);
-      name += "[" + std::to_string(part.indices[k]) + "]";
+      check_entry(name, part.indices[k]);
+      descend(cur[part.indices[k]]);
+      name.append(1, '[').append(std::to_string(part.indices[k])).append(1, ']');
     }
     if (last) {
-      const std::size_t index = part.indices.back();
-      if (!cur.IsSequence()) fail("'" + name + "' is not a list");
-      if (index >= cur.size()) {
-        fail("index " + std::to_string(index) + " out of range: '" + name + "' has " + std::to_string(cur.size()) +
-             " entries");
-      }
-      cur[index] = value;
+      check_entry(name, part.indices.back());
+      cur[part.indices.back()] = value;
     } else if (!cur.IsMap()) {
       fail("'" + name + "' is not a section");
     }
