@@ -22,6 +22,7 @@ The netns cases exit 77 (skipped) with a message where namespaces cannot be crea
 """
 import os
 import re
+import signal
 import subprocess
 import sys
 import time
@@ -220,7 +221,9 @@ def case_netns_realtime(args):
                              extra=["--realtime", "--set", "duration_s=30", "--discovery-server",
                                     f"{netns_tools.ADDRESSES['a']}:{port}"], realtime=True)
         finally:
-            server.terminate()
+            # SIGINT: the server shuts its participant down and removes its shared-memory files
+            # (domain 0, port 7411); on SIGTERM it dies and leaves them in /dev/shm.
+            server.send_signal(signal.SIGINT)
             server.communicate(timeout=20)
         s = merge(args, a, b)
         lat = s["latency_ms"]
