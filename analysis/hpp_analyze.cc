@@ -917,7 +917,7 @@ int main(int argc, char** argv) {
   hpp::Options o;
   std::string plant = "all";
   app.add_option("scenario", o.scenario_path, "scenario YAML (launch/*.yaml)")->required()->check(CLI::ExistingFile);
-  app.add_option("--set", o.overrides, "override a scenario value, key.path=value or key.list[i].path=value for an entry that exists (repeatable), as in hpp_launch");
+  app.add_option("--set", o.overrides, hpp::kOverrideHelp);
   app.add_option("--plant", plant,
                  "loop to analyse: wpp, spp, ess (plant controllers), hppc (HPP controller over the plants' "
                  "closed loops) or all (= wpp, spp, ess, hppc)")

@@ -364,7 +364,7 @@ int RunNodeMain(int argc, char** argv, const NodeMainSpec& spec) {
   std::string log_level = "info";
   std::string stats_out;
   app.add_option("--scenario", scenario_path, "scenario YAML file (launch/*.yaml)")->required()->check(CLI::ExistingFile);
-  app.add_option("--set", overrides, "override a scenario value, key.path=value or key.list[i].path=value for an entry that exists (repeatable)");
+  app.add_option("--set", overrides, kOverrideHelp);
   app.add_option("--domain", domain, "DDS domain id 0..232 (default: env HPP_DOMAIN_ID, else 0)");
   app.add_option("--partition", partition, "DDS partition isolating this run from others on the domain");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")

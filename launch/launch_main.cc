@@ -141,7 +141,7 @@ std::optional<int> ParseLaunchArgs(int argc, char** argv, LaunchArgs& a) {
             return std::string();
           },
           "SPEED"));
-  app.add_option("--set", a.overrides, "override a scenario value, key.path=value or key.list[i].path=value for an entry that exists (repeatable)");
+  app.add_option("--set", a.overrides, hpp::kOverrideHelp);
   app.add_option("--domain", a.domain, "DDS domain id 0..232 (default: a fresh one from the process id)");
   app.add_flag("--no-plots", a.no_plots, "do not draw the PNG plots");
   app.add_flag("--overwrite", a.overwrite,

@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
   init->add_option("--scenario", scenario_path, "scenario YAML (launch/*.yaml): which nodes get an identity")
       ->required()
       ->check(CLI::ExistingFile);
-  init->add_option("--set", overrides, "override a scenario value, key.path=value or key.list[i].path=value for an entry that exists (repeatable)");
+  init->add_option("--set", overrides, hpp::kOverrideHelp);
   init->add_option("--days", opts.valid_days, "validity of certificates and permissions in days")
       ->check(CLI::Range(1, 36500));
   init->add_flag("--overwrite", opts.overwrite, "replace a keystore already in DIR");

@@ -442,83 +442,72 @@ void ConfigNode::ApplyOverride(const std::string& assignment) {
     throw ConfigError("--set " + assignment + ": value is not valid YAML: " + e.msg);
   }
   CheckKeys(value, "--set " + assignment);
-  // Walk (creating maps) to the parent of the last component. A component may index a list
-  // that exists already, `events[0]` or `a[1][2]` (the paths that error messages print).
-  struct Part {
-    std::string key;
-    std::vector<std::size_t> indices;
+  // The key path as steps: a key of a map, or an index into a list that exists already
+  // (`events[0].at_s`, `a[1][2]`: the paths that error messages print).
+  struct Step {
+    std::string key;                   // a map key, or
+    std::optional<std::size_t> index;  // a list index
   };
   const auto fail = [&](const std::string& what) { throw ConfigError("--set " + assignment + ": " + what); };
-  std::vector<Part> parts;
+  std::vector<Step> steps;
   std::size_t start = 0;
   while (true) {
     const auto dot = key_path.find('.', start);
     const std::string text = key_path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-    Part part;
     const auto bracket = text.find('[');
-    part.key = text.substr(0, bracket);
-    if (part.key.empty()) fail("empty component in key path");
-    for (std::size_t i = bracket; i != std::string::npos;) {
-      const auto close = text.find(']', i);
+    steps.push_back({text.substr(0, bracket), std::nullopt});
+    if (steps.back().key.empty()) fail("empty component in key path");
+    for (std::size_t i = bracket; i < text.size();) {
+      const auto close = text[i] == '[' ? text.find(']', i) : std::string::npos;
       const std::string digits = close == std::string::npos ? "" : text.substr(i + 1, close - i - 1);
       if (digits.empty() || digits.size() > 9 || !std::all_of(digits.begin(), digits.end(), ::isdigit)) {
         fail("'" + text + "': expected key or key[index] with a non-negative integer index");
       }
-      part.indices.push_back(std::stoul(digits));
+      steps.push_back({"", std::stoul(digits)});
       i = close + 1;
-      if (i == text.size()) break;
-      if (text[i] != '[') fail("'" + text + "': expected key or key[index] with a non-negative integer index");
     }
-    parts.push_back(std::move(part));
     if (dot == std::string::npos) break;
     start = dot + 1;
   }
   // yaml-cpp nodes are handles: assigning through a chain of operator[] on copies would rebind,
-  // so descend with reset() on fresh handles that refer to the same underlying nodes.
+  // so descend with reset() on fresh handles that refer to the same underlying nodes. Missing
+  // maps on the way are created; lists are not.
   YAML::Node cur;
   cur.reset(node_);
-  const auto descend = [&cur](const YAML::Node& next) {
+  std::string walked;  // the path so far, for errors
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const Step& step = steps[i];
+    const bool last = i + 1 == steps.size();
+    YAML::Node next;
+    if (step.index) {
+      if (!cur.IsSequence()) fail("'" + walked + "' is not a list");
+      if (*step.index >= cur.size()) {
+        fail("index " + std::to_string(*step.index) + " out of range: '" + walked + "' has " +
+             std::to_string(cur.size()) + " entries");
+      }
+      if (last) {
+        cur[*step.index] = value;
+        break;
+      }
+      next = cur[*step.index];
+      walked.append(1, '[').append(std::to_string(*step.index)).append(1, ']');
+    } else {
+      if (i > 0 && !cur.IsMap()) fail("'" + walked + "' is not a section");
+      if (last) {
+        cur[step.key] = value;
+        break;
+      }
+      next = cur[step.key];
+      if ((!next.IsDefined() || next.IsNull()) && !steps[i + 1].index) {
+        cur[step.key] = YAML::Node(YAML::NodeType::Map);
+        next = cur[step.key];
+      }
+      walked += (walked.empty() ? "" : ".") + step.key;
+    }
     YAML::Node tmp;
     tmp.reset(next);
     cur.reset(tmp);
-  };
-  // `cur` is a list (named `name` in errors) with an entry `index`.
-  const auto check_entry = [&](const std::string& name, std::size_t index) {
-    if (!cur.IsSequence()) fail("'" + name + "' is not a list");
-    if (index >= cur.size()) {
-      fail("index " + std::to_string(index) + " out of range: '" + name + "' has " + std::to_string(cur.size()) +
-           " entries");
-    }
-  };
-  for (std::size_t i = 0; i < parts.size(); ++i) {
-    const Part& part = parts[i];
-    const bool last = i + 1 == parts.size();
-    if (last && part.indices.empty()) break;
-    YAML::Node next = cur[part.key];
-    if (!part.indices.empty()) {
-      if (!next.IsDefined() || next.IsNull()) fail("'" + part.key + "' is not a list");
-    } else if (!next.IsDefined() || next.IsNull()) {
-      cur[part.key] = YAML::Node(YAML::NodeType::Map);
-      next = cur[part.key];
-    } else if (!next.IsMap()) {
-      fail("'" + part.key + "' is not a section");
-    }
-    descend(next);
-    std::string name = part.key;
-    const std::size_t walked = last ? part.indices.size() - 1 : part.indices.size();
-    for (std::size_t k = 0; k < walked; ++k) {
-      check_entry(name, part.indices[k]);
-      descend(cur[part.indices[k]]);
-      name.append(1, '[').append(std::to_string(part.indices[k])).append(1, ']');
-    }
-    if (last) {
-      check_entry(name, part.indices.back());
-      cur[part.indices.back()] = value;
-    } else if (!cur.IsMap()) {
-      fail("'" + name + "' is not a section");
-    }
   }
-  if (parts.back().indices.empty()) cur[parts.back().key] = value;
   std::string p = path_.empty() ? key_path : path_ + "." + key_path;
   shared_->overridden.insert(p);
 }

@@ -22,6 +22,10 @@
 
 namespace hpp {
 
+// The help text of --set, the same in every tool that takes it (ConfigNode::ApplyOverride).
+inline constexpr const char* kOverrideHelp =
+    "override a scenario value, key.path=value or key.list[i].path=value for an entry that exists (repeatable)";
+
 // Raised for every problem in a configuration; what() is one line, ready to print.
 class ConfigError : public std::runtime_error {
  public:
