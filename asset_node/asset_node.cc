@@ -69,7 +69,7 @@ AssetNode::AssetNode(AssetNodeParams params, Bus& bus)
           kTopicAssetDiagnostics, Diagnostics(p_.topology.readers_of_asset_diagnostics()))) {
   grid_frequency_ = bus.CreateReader<msg::GridFrequency>(kTopicGridFrequency, "grid->asset", Peers(1));
   grid_frequency_->ExpectProducer(kHppId, p_.topology.grid_schedule);
-  reference_ = bus.CreateReader<msg::AssetReference>(AssetReferenceTopic(p_.info.id), "plant->asset", Peers(1));
+  reference_ = bus.CreateReader<msg::AssetReference>(AssetReferenceTopic(p_.info.id), "plant->asset", Setpoints(Peers(1)));
   reference_->ExpectProducer(p_.info.id, p_.topology.ScheduleOf(PlantEntityId(p_.info.plant)));
 
   device_.Initialise(setpoint_mw_);

@@ -59,6 +59,10 @@ struct EndpointOptions {
   // QoS profile name in dds/qos_profiles.xml; empty = the mode's default ("hpp_lockstep" in
   // lockstep mode, "hpp_measurement" in real-time mode). Ignored by the in-process bus.
   std::string qos_profile;
+  // Real-time mode only: this profile instead of the one above (e.g. "hpp_setpoint" for the
+  // references, SPEC R-D4); empty = the rule above. Lockstep keeps its own profile, because its
+  // barrier needs every sample (KEEP_ALL), not only the last one.
+  std::string realtime_qos_profile;
   // Remote endpoints this one must be matched with before WaitForMatched returns true.
   int min_matched = 0;
   // Readers only: receive only samples with these keys (empty = all keys). Applied on arrival by

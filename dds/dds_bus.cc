@@ -565,6 +565,7 @@ DdsBus::~DdsBus() {
 }
 
 static std::string ProfileFor(const BusConfig& config, const EndpointOptions& options) {
+  if (config.mode == TimeMode::kRealTime && !options.realtime_qos_profile.empty()) return options.realtime_qos_profile;
   if (!options.qos_profile.empty()) return options.qos_profile;
   return config.mode == TimeMode::kLockstep ? "hpp_lockstep" : "hpp_measurement";
 }

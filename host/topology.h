@@ -119,6 +119,14 @@ inline EndpointOptions RecordOnly() {
   return o;
 }
 
+// The endpoints of a reference topic (asset and plant references, SPEC R-D4): in real time
+// reliable + transient-local, last sample per key (profile "hpp_setpoint"), so a restarted node
+// gets the last setpoint at once instead of at its controller's next tick.
+inline EndpointOptions Setpoints(EndpointOptions o) {
+  o.realtime_qos_profile = "hpp_setpoint";
+  return o;
+}
+
 // Diagnostics writers (ground truth, R-D3): best effort, last sample only, so that a reader that
 // subscribes (an external tool) can never slow a producer; the run record has them anyway.
 inline EndpointOptions Diagnostics(int min_matched) {

@@ -57,7 +57,7 @@ HppcNode::HppcNode(HppcNodeParams params, Bus& bus)
   const Topology& topo = p_.topology;
   for (PlantId p : topo.plants) {
     reference_out_.emplace(PlantEntityId(p), bus.CreateWriter<msg::PlantReference>(
-                                                 PlantReferenceTopic(p), Peers(topo.readers_of_plant_reference())));
+                                                 PlantReferenceTopic(p), Setpoints(Peers(topo.readers_of_plant_reference()))));
   }
   meter_in_ = bus.CreateReader<msg::MeterSample>(MeterSampleTopic(kHppId), "meter->hppc", Peers(1));
   meter_in_->ExpectProducer(kHppId, topo.MeterReportsOf(kHppId).report);

@@ -90,13 +90,13 @@ PlantNode::PlantNode(PlantNodeParams params, Bus& bus)
   const Topology& topo = p_.topology;
   for (const AssetInfo& a : p_.assets) {
     asset_reference_out_.push_back(
-        bus.CreateWriter<msg::AssetReference>(AssetReferenceTopic(a.id), Peers(topo.readers_of_asset_reference())));
+        bus.CreateWriter<msg::AssetReference>(AssetReferenceTopic(a.id), Setpoints(Peers(topo.readers_of_asset_reference()))));
   }
   meter_in_ = bus.CreateReader<msg::MeterSample>(MeterSampleTopic(id()), "meter->plant", Peers(1));
   meter_in_->ExpectProducer(id(), topo.MeterReportsOf(id()).report);
   assets_in_ = bus.CreateReader<msg::AssetMeasurement>(AssetMeasurementTopic(p_.plant), "asset->plant",
                                                        Peers(static_cast<int>(p_.assets.size())));
-  reference_in_ = bus.CreateReader<msg::PlantReference>(PlantReferenceTopic(p_.plant), "hppc->plant", Peers(1));
+  reference_in_ = bus.CreateReader<msg::PlantReference>(PlantReferenceTopic(p_.plant), "hppc->plant", Setpoints(Peers(1)));
   reference_in_->ExpectProducer(id(), topo.ScheduleOf(kHppcNodeId));
   for (const AssetInfo& a : p_.assets) assets_in_->ExpectProducer(a.id, topo.AssetReportScheduleOf(a.id));
 

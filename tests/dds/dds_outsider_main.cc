@@ -105,7 +105,8 @@ int main(int argc, char** argv) {
   std::string writer_state = "none";
   if (forge_id) {
     try {
-      forged.emplace(bus->CreateWriter<hpp::msg::AssetReference>(hpp::AssetReferenceTopic(*forge_id)));
+      // With the QoS of the plant's own reference writer, so that the asset's reader matches it.
+      forged.emplace(bus->CreateWriter<hpp::msg::AssetReference>(hpp::AssetReferenceTopic(*forge_id), hpp::Setpoints({})));
       writer_state = "created";
     } catch (const std::exception& e) {
       writer_state = "refused";

@@ -97,6 +97,48 @@ TEST(QosProfiles, SetpointsAreTransientLocalForALateReader) {
   EXPECT_EQ(last, (std::map<std::uint32_t, double>{{1, 12.0}, {2, 22.0}}));
 }
 
+// EndpointOptions::realtime_qos_profile (the references' "hpp_setpoint") applies in real time
+// only: there a reader that joins late gets the last sample of each key; in lockstep the same
+// options give the lockstep profile (volatile), and a late reader gets nothing of the past.
+TEST(QosProfiles, ARealTimeProfileReplacesTheDefaultOnlyInRealTime) {
+  for (const TimeMode mode : {TimeMode::kRealTime, TimeMode::kLockstep}) {
+    const bool realtime = mode == TimeMode::kRealTime;
+    SCOPED_TRACE(realtime ? "real time" : "lockstep");
+    DdsBusOptions opt;
+    opt.domain_id = 157;
+    opt.partitions.push_back(UniquePartition(realtime ? "rt_profile" : "ls_profile"));
+    BusConfig config;
+    config.mode = mode;
+    DdsBus writer_bus(config, opt);
+    EndpointOptions sp;
+    sp.realtime_qos_profile = "hpp_setpoint";
+    auto w = writer_bus.CreateWriter<msg::AssetReference>(kTopicAssetReference, sp);
+    for (int i = 0; i < 3; ++i) {
+      msg::AssetReference m;
+      m.id(7);
+      m.p_ref_mw(1.0 + i);
+      w.Write(m, SimTime::FromMilliseconds(100 * i));
+    }
+    opt.participant_name = "late_reader";
+    DdsBus reader_bus(config, opt);
+    sp.min_matched = 1;
+    auto r = reader_bus.CreateReader<msg::AssetReference>(kTopicAssetReference, "plant->asset", sp);
+    ASSERT_TRUE(reader_bus.WaitForMatched(5s));
+    std::vector<double> got;
+    // Transient-local history arrives right after the match; half a second is ample for it.
+    const auto until = std::chrono::steady_clock::now() + (realtime ? 5s : 500ms);
+    while (got.empty() && std::chrono::steady_clock::now() < until) {
+      for (const auto& i : r->Take(SimTime::FromSeconds(10))) got.push_back(i.sample.p_ref_mw());
+      std::this_thread::sleep_for(2ms);
+    }
+    if (realtime) {
+      EXPECT_EQ(got, std::vector<double>{3.0});  // KEEP_LAST 1: only the last setpoint
+    } else {
+      EXPECT_TRUE(got.empty()) << got.size() << " samples written before the reader joined";
+    }
+  }
+}
+
 TEST(QosProfiles, ADeadlineMissIsCountedForAStaleInputInRealTimeMode) {
   DdsBusOptions opt;
   opt.domain_id = 153;
