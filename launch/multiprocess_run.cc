@@ -265,6 +265,7 @@ void MultiProcessRun::BuildSpecs() {
       ds.argv.insert(ds.argv.begin(), {"/usr/bin/chrt", "--fifo", std::to_string(a_.rt_priority)});
     }
     ds.log_path = logs_ + "/discovery.log";
+    ds.stop_signal = SIGINT;  // its clean stop: on SIGTERM it leaves its files in /dev/shm
     sup_.Start(ds);
     spdlog::info("discovery server at 127.0.0.1:{} ({} node processes)", port, specs_.size());
     for (auto& s : specs_) s.env.emplace_back("ROS_DISCOVERY_SERVER", "127.0.0.1:" + port);

@@ -146,6 +146,11 @@ void ProcessSpec::Validate() const {
                                   key + "'");
     }
   }
+  if (stop_signal <= 0 || stop_signal >= NSIG || stop_signal == SIGKILL) {
+    throw std::invalid_argument("ProcessSpec '" + name + "': stop_signal must be a signal number 1.." +
+                                std::to_string(NSIG - 1) + " other than SIGKILL (it comes after the grace), got " +
+                                std::to_string(stop_signal));
+  }
 }
 
 std::string DescribeSignal(int signal) {
@@ -371,7 +376,7 @@ void ProcessSupervisor::WaitAll(std::vector<Child*> children, std::chrono::milli
 void ProcessSupervisor::Stop(const std::string& name, std::chrono::milliseconds grace) {
   Child* child = Find(name);
   if (child == nullptr || !child->running) return;
-  SignalGroup(*child, SIGTERM);
+  SignalGroup(*child, child->spec.stop_signal);
   WaitAll({child}, grace);
 }
 
@@ -389,7 +394,7 @@ void ProcessSupervisor::StopAll(std::chrono::milliseconds grace) {
   std::vector<Child*> running;
   for (auto& c : children_) {
     if (!c.running) continue;
-    SignalGroup(c, SIGTERM);
+    SignalGroup(c, c.spec.stop_signal);
     running.push_back(&c);
   }
   if (!running.empty()) WaitAll(std::move(running), grace);

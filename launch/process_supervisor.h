@@ -31,6 +31,7 @@
 #include <sys/types.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -47,8 +48,12 @@ struct ProcessSpec {
   std::vector<std::string> argv;                        // argv[0] = executable
   std::vector<std::pair<std::string, std::string>> env; // added to (or overriding) the environment
   std::string log_path;                                 // stdout+stderr appended here; "" = inherit
+  // What Stop, StopAll and Restart send first (SIGKILL follows after the grace). SIGINT for a
+  // program that cleans up only on it: Fast DDS's discovery server removes its shared-memory
+  // files on SIGINT and leaves them in /dev/shm on SIGTERM.
+  int stop_signal = SIGTERM;
 
-  // Throws std::invalid_argument naming the field (name, argv, argv[0], env key).
+  // Throws std::invalid_argument naming the field (name, argv, argv[0], env key, stop_signal).
   void Validate() const;
 };
 
@@ -113,7 +118,8 @@ class ProcessSupervisor {
   // it is no longer running. Throws std::invalid_argument for a name never started.
   bool Kill(const std::string& name, int signal);
 
-  // SIGTERM to `name`, waits up to `grace`, then SIGKILL; reaps it. No-op if not running.
+  // Its stop_signal (SIGTERM) to `name`, waits up to `grace`, then SIGKILL; reaps it. No-op if
+  // not running.
   void Stop(const std::string& name, std::chrono::milliseconds grace = kDefaultGrace);
 
   // Starts `name` again with its last spec (stopping it first if it is still running) and
@@ -124,7 +130,8 @@ class ProcessSupervisor {
   // Throws std::invalid_argument for a name never started.
   ExitEvent Wait(const std::string& name);
 
-  // SIGTERM to every running child, waits up to `grace` for all of them, SIGKILL to the rest;
+  // Its stop_signal (SIGTERM) to every running child, waits up to `grace` for all of them,
+  // SIGKILL to the rest;
   // returns when every child is reaped.
   void StopAll(std::chrono::milliseconds grace = kDefaultGrace);
 

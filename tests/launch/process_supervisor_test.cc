@@ -164,6 +164,44 @@ TEST(ProcessSupervisor, StopAllKillsChildIgnoringSigtermWithinGracePlusBound) {
   EXPECT_TRUE(NoChildrenLeft());
 }
 
+// A child's stop_signal is what Stop and StopAll send first: the child below exits 3 on SIGINT
+// and 4 on SIGTERM, so its exit code says which one it got.
+TEST(ProcessSupervisor, StopAndStopAllSendTheChildsStopSignal) {
+  TempDir dir;
+  for (const int sig : {SIGINT, SIGTERM}) {
+    for (const bool all : {false, true}) {
+      SCOPED_TRACE(std::string(sig == SIGINT ? "SIGINT" : "SIGTERM") + (all ? ", StopAll" : ", Stop"));
+      const auto ready = dir.path() / "ready";
+      std::filesystem::remove(ready);
+      ProcessSupervisor dut;
+      ProcessSpec spec = Shell("picky", "trap 'exit 3' INT; trap 'exit 4' TERM; : > '" + ready.string() +
+                                            "'; while :; do /bin/sleep 0.05; done");
+      spec.stop_signal = sig;
+      dut.Start(spec);
+      const auto wait_deadline = Clock::now() + std::chrono::seconds(3);
+      while (!std::filesystem::exists(ready) && Clock::now() < wait_deadline) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
+      ASSERT_TRUE(std::filesystem::exists(ready));
+      if (all) {
+        dut.StopAll(std::chrono::seconds(5));
+      } else {
+        dut.Stop("picky", std::chrono::seconds(5));
+      }
+      const auto events = dut.Poll();
+      ASSERT_EQ(events.size(), 1u);
+      EXPECT_TRUE(events[0].requested);
+      EXPECT_EQ(events[0].signal, 0);
+      EXPECT_EQ(events[0].exit_code, sig == SIGINT ? 3 : 4);
+    }
+  }
+  ProcessSpec bad = Shell("bad", "true");
+  bad.stop_signal = SIGKILL;
+  EXPECT_THAT([&] { bad.Validate(); }, ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("stop_signal")));
+  bad.stop_signal = 0;
+  EXPECT_THAT([&] { bad.Validate(); }, ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("stop_signal")));
+}
+
 TEST(ProcessSupervisor, StopAllReachesGrandchildrenThroughProcessGroup) {
   TempDir dir;
   const auto pid_file = dir.path() / "grandchild.pid";
