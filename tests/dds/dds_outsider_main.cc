@@ -5,7 +5,8 @@
 //   * optionally forges samples: --forge-asset-reference ID writes AssetReference samples for
 //     asset ID with p_ref --forge-p-mw on hpp/asset_reference/ID; --junk adds what a careless
 //     or hostile peer sends (NaN, a key nobody produces, a stamp past any run end).
-// It prints one JSON line: {"participant": bool, "writer": "created"|"refused"|"none",
+// It prints "ready" once its endpoints exist (a test starts its run then), and at the end one
+// JSON line (the only line if it could not join): {"participant": bool, "writer": "created"|"refused"|"none",
 // "received": {topic: count}, "readers_refused": n, "written": n}.
 // Exit 0 whatever it saw (the test judges), 1 on a bad command line.
 //   dds_outsider --domain 201 --partition 'hpp-run-*' --listen-s 20 --forge-asset-reference 3001
@@ -85,12 +86,11 @@ int main(int argc, char** argv) {
     }
   };
   if (wait_for_grid) {
-    // A reader that must match the grid: WaitForMatched then repairs a stuck handshake (Fast DDS
-    // 2.9.1 now and then never finishes one; README "Secured run").
+    // A reader that must match the grid: WaitForMatched (below) then repairs a stuck handshake
+    // (Fast DDS 2.9.1 now and then never finishes one; README "Secured run").
     hpp::EndpointOptions o = Listening();
     o.min_matched = 1;
     readers[hpp::kTopicGridFrequency] = bus->CreateReader<hpp::msg::GridFrequency>(hpp::kTopicGridFrequency, "outsider", o);
-    if (!bus->WaitForMatched(std::chrono::seconds(60))) spdlog::warn("outsider: the grid's frequency writer never matched");
   } else {
     listen.operator()<hpp::msg::GridFrequency>(hpp::kTopicGridFrequency);
   }
@@ -112,6 +112,12 @@ int main(int argc, char** argv) {
       writer_state = "refused";
       spdlog::warn("outsider: writer refused: {}", e.what());
     }
+  }
+  // Every endpoint exists: a test may start the run now (it waits for this line).
+  std::printf("ready\n");
+  std::fflush(stdout);
+  if (wait_for_grid && !bus->WaitForMatched(std::chrono::seconds(60))) {
+    spdlog::warn("outsider: the grid's frequency writer never matched");
   }
   std::uint64_t written = 0;
   const auto t0 = std::chrono::steady_clock::now();

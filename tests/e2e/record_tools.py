@@ -5,7 +5,9 @@ import csv
 import gzip
 import json
 import os
+import select
 import shutil
+import time
 
 
 def record_file(run_dir, topic):
@@ -91,6 +93,29 @@ def expect(cond, what):
     if not cond:
         raise AssertionError(what)
     print("ok:", what)
+
+
+def wait_for_line(proc, text, timeout_s):
+    """Reads proc's stdout pipe until a line contains `text` (a ready line instead of a fixed
+    sleep); returns the lines read. Reads the pipe's descriptor directly, so nothing is held in a
+    Python buffer that select cannot see; the rest of the output stays in the pipe for
+    communicate(). Fails naming what it saw if the process ends or timeout_s passes first."""
+    fd = proc.stdout.fileno()
+    data = b""
+    end = time.monotonic() + timeout_s
+    while True:
+        lines = data.decode(errors="replace").splitlines()
+        if any(text in line for line in lines):
+            return lines
+        left = end - time.monotonic()
+        if left <= 0:
+            raise AssertionError(f"no line with {text!r} within {timeout_s} s: {lines[-5:]}")
+        ready, _, _ = select.select([fd], [], [], left)
+        if ready:
+            chunk = os.read(fd, 65536)
+            if not chunk:
+                raise AssertionError(f"the process ended (exit {proc.wait()}) before a line with {text!r}: {lines[-5:]}")
+            data += chunk
 
 
 def run_case(cases, work_prefix=""):

@@ -109,7 +109,8 @@ def secured_or_plain_run(args, name, domain, secure_args, ks):
         strangers["es01"] = outsider(args, domain, listen, ["--secure", ks, "--identity", "es01",
                                                             "--forge-asset-reference", "3001"])
         strangers["monitor"] = outsider(args, domain, listen, ["--secure", ks, "--identity", "monitor", "--wait-for-grid"])
-    time.sleep(1.0)
+    for proc in strangers.values():
+        rt.wait_for_line(proc, "ready", 60)  # its endpoints exist before the run starts
     out = os.path.join(args.work, name)
     p = launch(args, out, ["--realtime", "--set", "duration_s=20", "--set", "events=[{at_s: 5, kind: load_step, pu: 0.05}]",
                         "--domain", str(domain)] + secure_args)
@@ -147,7 +148,7 @@ def case_foreign(args):
     stranger = subprocess.Popen([os.path.join(args.bin, "dds_outsider"), "--domain", "203", "--partition", "hpp-run-*",
                                  "--listen-s", "60", "--forge-asset-reference", "3001", "--forge-p-mw", "-1.0", "--junk"],
                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(1.0)
+    rt.wait_for_line(stranger, "ready", 60)
     out = os.path.join(args.work, "foreign")
     t0 = time.monotonic()
     p = launch(args, out, ["--set", "duration_s=60", "--set", "events=[{at_s: 10, kind: load_step, pu: 0.05}]",

@@ -92,6 +92,15 @@ def node_pid(pattern, timeout_s=60):
     raise AssertionError(f"no process matching {pattern}")
 
 
+def wait_for_log(path, text, timeout_s=120):
+    end = time.time() + timeout_s
+    while time.time() < end:
+        if os.path.exists(path) and text in open(path, errors="replace").read():
+            return
+        time.sleep(0.2)
+    raise AssertionError(f"no '{text}' in {path} within {timeout_s} s")
+
+
 def shm_maps(pid):
     with open(f"/proc/{pid}/maps") as f:
         return sum(1 for line in f if "/dev/shm/" in line)
@@ -112,7 +121,7 @@ def case_transport(args):
                                                                    "--realtime", "--set", "duration_s=12"]),
                                  stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         pid = node_pid(f"grid_node.*--domain {domain} ")
-        time.sleep(4)
+        wait_for_log(os.path.join(out + "_probe", "logs", "grid.log"), "grid: started")  # matched, ticking
         maps, socks = shm_maps(pid), udp_sockets(pid)
         probe.communicate(timeout=300)
         if transport == "udp":
@@ -216,7 +225,7 @@ def case_netns_realtime(args):
                                                   netns_tools.ADDRESSES["a"], "-p", str(port)]),
                                   stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         try:
-            time.sleep(1)
+            rt.wait_for_line(server, "Server Addresses", 30)  # printed once it listens
             a, b = split_run(args, pair, "realtime", 227,
                              extra=["--realtime", "--set", "duration_s=30", "--discovery-server",
                                     f"{netns_tools.ADDRESSES['a']}:{port}"], realtime=True)
