@@ -64,79 +64,62 @@ TEST(QosProfiles, TheShippedFileIsFoundAndEveryProfileCreatesEndpoints) {
               ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("no_such_profile")));
 }
 
-TEST(QosProfiles, SetpointsAreTransientLocalForALateReader) {
+// Writes `written` (key, p_ref_mw) on an asset-reference writer with `options`; then a second
+// participant joins and takes for up to `wait` or until it has `keys_wanted` keys. Returns what
+// it got per key, in order.
+std::map<std::uint32_t, std::vector<double>> WhatALateReaderGets(TimeMode mode, int domain, const std::string& tag,
+                                                                 EndpointOptions options,
+                                                                 const std::vector<std::pair<std::uint32_t, double>>& written,
+                                                                 std::size_t keys_wanted, std::chrono::milliseconds wait) {
   DdsBusOptions opt;
-  opt.domain_id = 151;
-  opt.partitions.push_back(UniquePartition("late"));
+  opt.domain_id = domain;
+  opt.partitions.push_back(UniquePartition(tag));
   BusConfig config;
-  config.mode = TimeMode::kRealTime;
+  config.mode = mode;
   DdsBus writer_bus(config, opt);
-  EndpointOptions sp;
-  sp.qos_profile = "hpp_setpoint";
-  auto w = writer_bus.CreateWriter<msg::AssetReference>(kTopicAssetReference, sp);
-  for (std::uint32_t key : {1u, 2u}) {
-    for (int i = 0; i < 3; ++i) {
-      msg::AssetReference m;
-      m.id(key);
-      m.p_ref_mw(10.0 * key + i);
-      w.Write(m, SimTime::FromMilliseconds(100 * i));
-    }
+  auto w = writer_bus.CreateWriter<msg::AssetReference>(kTopicAssetReference, options);
+  std::map<std::uint32_t, int> tick;
+  for (const auto& [key, p_mw] : written) {
+    msg::AssetReference m;
+    m.id(key);
+    m.p_ref_mw(p_mw);
+    w.Write(m, SimTime::FromMilliseconds(100 * tick[key]++));
   }
-  // A "restarted asset" joins afterwards and still gets the last setpoint of each key.
   opt.participant_name = "late_reader";
   DdsBus reader_bus(config, opt);
-  sp.min_matched = 1;
-  auto r = reader_bus.CreateReader<msg::AssetReference>(kTopicAssetReference, "plant->asset", sp);
-  ASSERT_TRUE(reader_bus.WaitForMatched(5s));
-  std::map<std::uint32_t, double> last;
-  const auto deadline = std::chrono::steady_clock::now() + 5s;
-  while (last.size() < 2 && std::chrono::steady_clock::now() < deadline) {
-    for (const auto& i : r->Take(kZeroTime)) last[i.sample.id()] = i.sample.p_ref_mw();
+  options.min_matched = 1;
+  auto r = reader_bus.CreateReader<msg::AssetReference>(kTopicAssetReference, "plant->asset", options);
+  EXPECT_TRUE(reader_bus.WaitForMatched(5s));
+  std::map<std::uint32_t, std::vector<double>> got;
+  const auto until = std::chrono::steady_clock::now() + wait;
+  while (got.size() < keys_wanted && std::chrono::steady_clock::now() < until) {
+    for (const auto& i : r->Take(SimTime::FromSeconds(10))) got[i.sample.id()].push_back(i.sample.p_ref_mw());
     std::this_thread::sleep_for(2ms);
   }
-  EXPECT_EQ(last, (std::map<std::uint32_t, double>{{1, 12.0}, {2, 22.0}}));
+  return got;
+}
+
+TEST(QosProfiles, SetpointsAreTransientLocalForALateReader) {
+  EndpointOptions sp;
+  sp.qos_profile = "hpp_setpoint";
+  // A "restarted asset" joins afterwards and still gets the last setpoint of each key, and only
+  // that one (KEEP_LAST 1).
+  const auto got = WhatALateReaderGets(TimeMode::kRealTime, 151, "late", sp,
+                                       {{1, 10.0}, {1, 11.0}, {1, 12.0}, {2, 20.0}, {2, 21.0}, {2, 22.0}}, 2, 5s);
+  EXPECT_EQ(got, (std::map<std::uint32_t, std::vector<double>>{{1, {12.0}}, {2, {22.0}}}));
 }
 
 // EndpointOptions::realtime_qos_profile (the references' "hpp_setpoint") applies in real time
 // only: there a reader that joins late gets the last sample of each key; in lockstep the same
 // options give the lockstep profile (volatile), and a late reader gets nothing of the past.
 TEST(QosProfiles, ARealTimeProfileReplacesTheDefaultOnlyInRealTime) {
-  for (const TimeMode mode : {TimeMode::kRealTime, TimeMode::kLockstep}) {
-    const bool realtime = mode == TimeMode::kRealTime;
-    SCOPED_TRACE(realtime ? "real time" : "lockstep");
-    DdsBusOptions opt;
-    opt.domain_id = 157;
-    opt.partitions.push_back(UniquePartition(realtime ? "rt_profile" : "ls_profile"));
-    BusConfig config;
-    config.mode = mode;
-    DdsBus writer_bus(config, opt);
-    EndpointOptions sp;
-    sp.realtime_qos_profile = "hpp_setpoint";
-    auto w = writer_bus.CreateWriter<msg::AssetReference>(kTopicAssetReference, sp);
-    for (int i = 0; i < 3; ++i) {
-      msg::AssetReference m;
-      m.id(7);
-      m.p_ref_mw(1.0 + i);
-      w.Write(m, SimTime::FromMilliseconds(100 * i));
-    }
-    opt.participant_name = "late_reader";
-    DdsBus reader_bus(config, opt);
-    sp.min_matched = 1;
-    auto r = reader_bus.CreateReader<msg::AssetReference>(kTopicAssetReference, "plant->asset", sp);
-    ASSERT_TRUE(reader_bus.WaitForMatched(5s));
-    std::vector<double> got;
-    // Transient-local history arrives right after the match; half a second is ample for it.
-    const auto until = std::chrono::steady_clock::now() + (realtime ? 5s : 500ms);
-    while (got.empty() && std::chrono::steady_clock::now() < until) {
-      for (const auto& i : r->Take(SimTime::FromSeconds(10))) got.push_back(i.sample.p_ref_mw());
-      std::this_thread::sleep_for(2ms);
-    }
-    if (realtime) {
-      EXPECT_EQ(got, std::vector<double>{3.0});  // KEEP_LAST 1: only the last setpoint
-    } else {
-      EXPECT_TRUE(got.empty()) << got.size() << " samples written before the reader joined";
-    }
-  }
+  EndpointOptions sp;
+  sp.realtime_qos_profile = "hpp_setpoint";
+  const std::vector<std::pair<std::uint32_t, double>> written = {{7, 1.0}, {7, 2.0}, {7, 3.0}};
+  EXPECT_EQ(WhatALateReaderGets(TimeMode::kRealTime, 157, "rt_profile", sp, written, 1, 5s),
+            (std::map<std::uint32_t, std::vector<double>>{{7, {3.0}}}));
+  // Transient-local history arrives right after the match; half a second is ample for it.
+  EXPECT_TRUE(WhatALateReaderGets(TimeMode::kLockstep, 157, "ls_profile", sp, written, 1, 500ms).empty());
 }
 
 TEST(QosProfiles, ADeadlineMissIsCountedForAStaleInputInRealTimeMode) {
