@@ -131,8 +131,7 @@ class ProcessSupervisor {
   ExitEvent Wait(const std::string& name);
 
   // Its stop_signal (SIGTERM) to every running child, waits up to `grace` for all of them,
-  // SIGKILL to the rest;
-  // returns when every child is reaped.
+  // SIGKILL to the rest; returns when every child is reaped.
   void StopAll(std::chrono::milliseconds grace = kDefaultGrace);
 
   // Names of the children not yet reaped, in start order.

@@ -95,6 +95,19 @@ def expect(cond, what):
     print("ok:", what)
 
 
+def wait_until(ready, timeout_s, what, every_s=0.2):
+    """Calls ready() every `every_s` until it returns something true, and returns that; fails
+    naming `what` once timeout_s has passed."""
+    end = time.monotonic() + timeout_s
+    while True:
+        value = ready()
+        if value:
+            return value
+        if time.monotonic() >= end:
+            raise AssertionError(f"{what} within {timeout_s} s")
+        time.sleep(every_s)
+
+
 def wait_for_line(proc, text, timeout_s):
     """Reads proc's stdout pipe until a line contains `text` (a ready line instead of a fixed
     sleep); returns the lines read. Reads the pipe's descriptor directly, so nothing is held in a

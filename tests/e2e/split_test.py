@@ -25,7 +25,6 @@ import re
 import signal
 import subprocess
 import sys
-import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import record_tools as rt  # noqa: E402
@@ -83,22 +82,19 @@ def case_bad_input(args):
 
 
 def node_pid(pattern, timeout_s=60):
-    end = time.time() + timeout_s
-    while time.time() < end:
+    def pid():
         p = subprocess.run(["pgrep", "-f", pattern], capture_output=True, text=True)
-        if p.stdout.strip():
-            return int(p.stdout.split()[0])
-        time.sleep(0.2)
-    raise AssertionError(f"no process matching {pattern}")
+        return int(p.stdout.split()[0]) if p.stdout.strip() else None
+    return rt.wait_until(pid, timeout_s, f"no process matching {pattern}")
 
 
 def wait_for_log(path, text, timeout_s=120):
-    end = time.time() + timeout_s
-    while time.time() < end:
-        if os.path.exists(path) and text in open(path, errors="replace").read():
-            return
-        time.sleep(0.2)
-    raise AssertionError(f"no '{text}' in {path} within {timeout_s} s")
+    def logged():
+        if not os.path.exists(path):
+            return False
+        with open(path, errors="replace") as f:
+            return text in f.read()
+    rt.wait_until(logged, timeout_s, f"no '{text}' in {path}")
 
 
 def shm_maps(pid):

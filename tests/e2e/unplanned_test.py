@@ -44,29 +44,24 @@ def start(args, out, extra=(), scenario=SMALL):
 
 def node_pid(launcher, pattern, timeout_s=90):
     """pid of the node process of this launcher whose command line matches `pattern`."""
-    deadline = time.time() + timeout_s
-    while time.time() < deadline:
+    def pid():
         ps = subprocess.run(["pgrep", "-f", "--", f"--partition hpp-run-{launcher.pid} .*{pattern}"],
                             capture_output=True, text=True)
-        if ps.stdout.strip():
-            return int(ps.stdout.split()[0])
-        time.sleep(0.2)
-    raise AssertionError(f"no node process matching {pattern!r}")
+        return int(ps.stdout.split()[0]) if ps.stdout.strip() else None
+    return rt.wait_until(pid, timeout_s, f"no node process matching {pattern!r}")
 
 
 def wait_for_sim(out, sim_s, timeout_s=120):
     """Waits until the grid's progress file says the run reached `sim_s` (the run is in flow)."""
     path = os.path.join(out, "logs", "grid.progress")
-    deadline = time.time() + timeout_s
-    while time.time() < deadline:
+
+    def reached():
         try:
             with open(path) as f:
-                if int(f.read().strip() or -1) >= sim_s * 1e9:
-                    return
+                return int(f.read().strip() or -1) >= sim_s * 1e9
         except (OSError, ValueError):
-            pass
-        time.sleep(0.1)
-    raise AssertionError(f"the run did not reach {sim_s} s of simulated time")
+            return False
+    rt.wait_until(reached, timeout_s, f"the run did not reach {sim_s} s of simulated time", every_s=0.1)
 
 
 def nothing_left(launcher_pid, s):

@@ -68,6 +68,15 @@ class TempDir {
   std::filesystem::path path_;
 };
 
+// Whether `path` appears within 3 s (a child writes it once its signal traps are set).
+bool FileAppears(const std::filesystem::path& path) {
+  const auto deadline = Clock::now() + std::chrono::seconds(3);
+  while (!std::filesystem::exists(path) && Clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return std::filesystem::exists(path);
+}
+
 // State of a process from /proc ('Z' zombie, 'S', 'R', ...), or 0 when it no longer exists.
 char ProcState(pid_t pid) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
@@ -137,11 +146,7 @@ TEST(ProcessSupervisor, StopAllKillsChildIgnoringSigtermWithinGracePlusBound) {
   // The trap is set before the marker file is written, so the test knows SIGTERM is ignored.
   dut.Start(Shell("deaf_to_term", "trap '' TERM; : > '" + ready.string() + "'; while :; do /bin/sleep 1; done"));
   dut.Start(Shell("polite", "exec /bin/sleep 30"));
-  const auto wait_deadline = Clock::now() + std::chrono::seconds(3);
-  while (!std::filesystem::exists(ready) && Clock::now() < wait_deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  ASSERT_TRUE(std::filesystem::exists(ready));
+  ASSERT_TRUE(FileAppears(ready));
   const auto grace = std::chrono::milliseconds(300);
   const auto t0 = Clock::now();
   dut.StopAll(grace);
@@ -178,11 +183,7 @@ TEST(ProcessSupervisor, StopAndStopAllSendTheChildsStopSignal) {
                                             "'; while :; do /bin/sleep 0.05; done");
       spec.stop_signal = sig;
       dut.Start(spec);
-      const auto wait_deadline = Clock::now() + std::chrono::seconds(3);
-      while (!std::filesystem::exists(ready) && Clock::now() < wait_deadline) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-      }
-      ASSERT_TRUE(std::filesystem::exists(ready));
+      ASSERT_TRUE(FileAppears(ready));
       if (all) {
         dut.StopAll(std::chrono::seconds(5));
       } else {
